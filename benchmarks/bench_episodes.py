@@ -27,8 +27,7 @@ from spec.configs import CONFIGS
 def _cases(params, n: int) -> list[FuzzCase]:  # noqa: ANN001
     out: list[FuzzCase] = []
 
-    @settings(max_examples=n, database=None, deadline=None, phases=(Phase.generate,),
-              suppress_health_check=list(HealthCheck))
+    @settings(max_examples=n, database=None, deadline=None, phases=(Phase.generate,), suppress_health_check=list(HealthCheck))
     @hseed(1)
     @given(fuzz_cases(params))
     def draw(case: FuzzCase) -> None:
@@ -48,8 +47,9 @@ def _episodes(scenarios: list[Scenario]) -> tuple[float, float, int]:
 def _parts(sc: Scenario, repeat: int = 300) -> tuple[float, float, float]:
     ep = sc.run()
     poses = [tuple(p) for p in ep.poses[: max(1, ep.ticks)]][:repeat]
-    loop = Loop(sc.controller(), sc.world, Footprint.of(sc.params), sc.sonar, sc.goal, sc.params.period_s,
-                sc.limits.contact_tol_m)
+    loop = Loop(
+        sc.controller(), sc.world, Footprint.of(sc.params), sc.sonar, sc.goal, sc.params.period_s, sc.limits.contact_tol_m
+    )
     reads = []
     t0 = time.perf_counter()
     for p in poses:
@@ -76,8 +76,10 @@ def main() -> None:
     cfg = CONFIGS[args.variant]
     cases = _cases(cfg.params, args.worlds)
     print(f"{args.variant}: {len(cases)} fuzz worlds, paper world")
-    print(f"{'sonar':9s} {'world':6s} {'episodes/s':>10s} {'ticks/s':>9s} {'ticks':>7s}   "
-          f"{'scan':>6s} {'decide':>6s} {'clear':>6s}  (share of the three parts, paper world)")
+    print(
+        f"{'sonar':9s} {'world':6s} {'episodes/s':>10s} {'ticks/s':>9s} {'ticks':>7s}   "
+        f"{'scan':>6s} {'decide':>6s} {'clear':>6s}  (share of the three parts, paper world)"
+    )
     for sensor in SONAR_MODELS:
         fuzz = [scenario_for(c, cfg, sensor, 0) for c in cases]
         paper = paper_scenario(cfg, sensor)

@@ -20,8 +20,9 @@ from spec.configs import CONFIGS
 
 
 def _examples(prop: str, variant: str, sensor: str, examples: int, seed: int, targeting: bool) -> tuple[int | None, float]:
-    out = run_campaign(prop, CONFIGS[variant], sensor, examples=examples, seed=seed, budget_s=3600.0, save_dir=None,
-                       targeting=targeting)
+    out = run_campaign(
+        prop, CONFIGS[variant], sensor, examples=examples, seed=seed, budget_s=3600.0, save_dir=None, targeting=targeting
+    )
     return (out.details["examples"] if out.verdict is Verdict.refuted else None), out.details["min_clearance_m"]
 
 

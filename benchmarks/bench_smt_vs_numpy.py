@@ -55,7 +55,7 @@ class Grid:
         self.radices = _radices(vectors, n)
         self.size = math.prod(self.radices)
         self.levels = [_levels(params, r, invalid) for r in self.radices]
-        self.strides = [math.prod(self.radices[j + 1:]) for j in range(n)]
+        self.strides = [math.prod(self.radices[j + 1 :]) for j in range(n)]
         self.rhos = np.array([0.0, params.goal_tol_m, 2.0, math.inf])
 
     def chunks(self, size: int):  # noqa: ANN201 - a generator of (d, rho) arrays
@@ -90,8 +90,10 @@ def _grid_check(prop: Property, tree: Tree, c: CompiledTree, params: Params) -> 
         return lambda d, rho: int(np.sum(c.batch_states(d, rho) == State.NoRule.code)), lambda: "NoRule"
     if prop.kind == "mirror":
         swap = np.array([State.from_code(i).mirrored.code for i in range(len(State))])
-        return (lambda d, rho: int(np.sum(swap[c.batch_states(d, rho)] != c.batch_states(d[:, ::-1], rho))),
-                lambda: "mirror breaks")
+        return (
+            lambda d, rho: int(np.sum(swap[c.batch_states(d, rho)] != c.batch_states(d[:, ::-1], rho))),
+            lambda: "mirror breaks",
+        )
     if prop.kind == "reach":
         assert prop.state is not None
         return lambda d, rho: int(np.sum(c.batch_states(d, rho) == prop.state.code)), lambda: "hits"
@@ -117,8 +119,10 @@ def main() -> None:
     tree = supervisor_tree(cfg.variant, params)
     c = compile_tree(tree, params)
     grids = {inv: Grid(params, int(args.vectors), inv) for inv in (False, True)}
-    print(f"{cfg.name}: z3 (every input) vs numpy CompiledTree.batch on a grid of {grids[False].size:,} vectors "
-          f"({'x'.join(map(str, grids[False].radices))}), chunks of {args.chunk:,}")
+    print(
+        f"{cfg.name}: z3 (every input) vs numpy CompiledTree.batch on a grid of {grids[False].size:,} vectors "
+        f"({'x'.join(map(str, grids[False].radices))}), chunks of {args.chunk:,}"
+    )
     print(f"{'property':25s} {'z3 verdict':>10s} {'z3 s':>8s} {'numpy s':>9s} {'numpy/z3':>9s}  grid result")
     tz, tn = 0.0, 0.0
     for prop in CATALOGUE:

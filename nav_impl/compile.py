@@ -80,6 +80,7 @@ class CompiledTree:
 
 # ---- scalar code generation ----------------------------------------------------------------------
 
+
 class _ScalarGen:
     def __init__(self, tree: Tree, params: Params, values: dict[str, float]) -> None:
         self.params = params
@@ -148,6 +149,7 @@ class _ScalarGen:
 
 
 # ---- batched evaluation --------------------------------------------------------------------------
+
 
 class _BatchEval:
     def __init__(self, compiled: CompiledTree, d: NDArray[np.float64], rho: NDArray[np.float64]) -> None:
@@ -227,6 +229,12 @@ def compile_tree(tree: Tree, params: Params) -> CompiledTree:
     namespace: dict[str, object] = {"_sqrt": _safe_sqrt, "_INF": math.inf}
     exec(compile(src, "<navproof-supervisor>", "exec"), namespace)  # noqa: S102 - our own generated code
     lv = leaves(tree)
-    return CompiledTree(tree=tree, params=params, leaf_paths=tuple(p for p, _ in lv),
-                        leaf_states=tuple(n.state for _, n in lv), source=src,
-                        scalar=namespace["decide"], _values=values)  # type: ignore[arg-type]
+    return CompiledTree(
+        tree=tree,
+        params=params,
+        leaf_paths=tuple(p for p, _ in lv),
+        leaf_states=tuple(n.state for _, n in lv),
+        source=src,
+        scalar=namespace["decide"],
+        _values=values,
+    )  # type: ignore[arg-type]

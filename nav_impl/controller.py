@@ -84,9 +84,20 @@ class Controller:
             D = clipped_distance(np.where(np.isin(np.arange(n), bad), np.nan, d), self.params)
         m = region_minima(D, self.params)
         v, w = self.policy.command(state, xi_rad, rho_m, float(m.Dmin), self.params, self.law)
-        return Decision(state=state, leaf=self.tree.leaf_paths[leaf_idx], D=tuple(float(x) for x in D),
-                        DL=float(m.DL), DC=float(m.DC), DR=float(m.DR), Dmin=float(m.Dmin), invalid=bad,
-                        rho_m=float(rho_m), xi_rad=float(xi_rad), v_mps=v, omega_radps=w)
+        return Decision(
+            state=state,
+            leaf=self.tree.leaf_paths[leaf_idx],
+            D=tuple(float(x) for x in D),
+            DL=float(m.DL),
+            DC=float(m.DC),
+            DR=float(m.DR),
+            Dmin=float(m.Dmin),
+            invalid=bad,
+            rho_m=float(rho_m),
+            xi_rad=float(xi_rad),
+            v_mps=v,
+            omega_radps=w,
+        )
 
     def decide_pose(self, readings: Sequence[float], pose: Sequence[float], goal: Sequence[float]) -> Decision:
         """Decide with the goal given in the world frame and the robot's pose (Eq. 8)."""

@@ -64,8 +64,7 @@ class DirectionPolicy:
             return -reach, 0.0
         return reach * math.cos(angle), reach * math.sin(angle)
 
-    def command(self, state: State, xi_rad: float, rho_m: float, d_obs_m: float, params: Params,
-                law: str) -> tuple[float, float]:
+    def command(self, state: State, xi_rad: float, rho_m: float, d_obs_m: float, params: Params, law: str) -> tuple[float, float]:
         """(v, omega) for a state through the named velocity law."""
         point = self.steering_point(state, xi_rad, rho_m, params)
         if point is None or not math.isfinite(d_obs_m):

@@ -75,10 +75,8 @@ def eq16(phi_d: ArrayLike, mu: ArrayLike, params: Params) -> tuple[Array, Array]
     with np.errstate(all="ignore"):
         cot = np.where(np.tan(phi) != 0.0, 1.0 / np.tan(phi), np.inf)
         cot_back = np.where(np.tan(back) != 0.0, 1.0 / np.tan(back), np.inf)
-        v = np.where(b1, mu * vm, np.where(b2, mu * wm * np.abs(cot),
-                                           np.where(b3, -mu * vm, -mu * wm * np.abs(cot_back))))
-        w = np.where(b1, mu * vm * np.tan(phi), np.where(b2, mu * wm * sg,
-                                                         np.where(b3, mu * vm * np.tan(back), mu * wm * sg)))
+        v = np.where(b1, mu * vm, np.where(b2, mu * wm * np.abs(cot), np.where(b3, -mu * vm, -mu * wm * np.abs(cot_back))))
+        w = np.where(b1, mu * vm * np.tan(phi), np.where(b2, mu * wm * sg, np.where(b3, mu * vm * np.tan(back), mu * wm * sg)))
     # |cot| at +-pi/2 is ~6e-17 in floats; the law means exactly 0 there (pure rotation).
     v = np.where(np.isclose(a, math.pi / 2, rtol=0.0, atol=1e-15), 0.0, v)
     return v, w

@@ -120,8 +120,9 @@ def acceptances_from_dict(data: Mapping[str, Any], where: str = "accept") -> tup
                 raise InputError(f"{name}.{key}={value!r}: expected a non-empty string")
         if row["variant"] not in CONFIGS:
             raise InputError(f"{name}.variant={row['variant']!r}: expected one of {', '.join(CONFIGS)}")
-        a = Acceptance(id=row["id"].strip(), variant=row["variant"], reason=" ".join(row["reason"].split()),
-                       where=f"{where}: accept[{i}]")
+        a = Acceptance(
+            id=row["id"].strip(), variant=row["variant"], reason=" ".join(row["reason"].split()), where=f"{where}: accept[{i}]"
+        )
         for b in out:
             if (a.id, a.variant) == (b.id, b.variant):
                 raise InputError(f"{name}={a.key!r}: accepted twice (also {b.where.split(': ')[-1]})")

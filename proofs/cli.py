@@ -19,8 +19,12 @@ class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors and exit code 2."""
 
     def error(self, message: str) -> NoReturn:
-        self.exit(2, f"navproof: error: {message} (see 'navproof {self.prog.split()[-1]} --help')\n"
-                  if " " in self.prog else f"navproof: error: {message} (see 'navproof --help')\n")
+        self.exit(
+            2,
+            f"navproof: error: {message} (see 'navproof {self.prog.split()[-1]} --help')\n"
+            if " " in self.prog
+            else f"navproof: error: {message} (see 'navproof --help')\n",
+        )
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -44,10 +44,8 @@ def budgets(fast: bool, seed: int, jobs: int) -> Budget:
     """The CI budget (``fast``) or the thorough default, both sized for two cores."""
     sensors = _sensors()
     if fast:
-        return Budget("fast", proof_timeout_s=60.0, search_timeout_s=120.0, examples=50, seed=seed,
-                      sensors=sensors, jobs=jobs)
-    return Budget("thorough", proof_timeout_s=120.0, search_timeout_s=300.0, examples=300, seed=seed,
-                  sensors=sensors, jobs=jobs)
+        return Budget("fast", proof_timeout_s=60.0, search_timeout_s=120.0, examples=50, seed=seed, sensors=sensors, jobs=jobs)
+    return Budget("thorough", proof_timeout_s=120.0, search_timeout_s=300.0, examples=300, seed=seed, sensors=sensors, jobs=jobs)
 
 
 def _sensors() -> tuple[str, ...]:
@@ -60,20 +58,31 @@ def _sensors() -> tuple[str, ...]:
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the subcommand."""
-    p = sub.add_parser("check", help="run every obligation and write the safety report",
-                       description="Run the symbolic, SMT, falsification and paper-experiment obligations and write "
-                                   "report.html, report.md, results.json and junit.xml.")
+    p = sub.add_parser(
+        "check",
+        help="run every obligation and write the safety report",
+        description="Run the symbolic, SMT, falsification and paper-experiment obligations and write "
+        "report.html, report.md, results.json and junit.xml.",
+    )
     p.add_argument("--fast", action="store_true", help="the CI budget (a few minutes on 2 cores)")
-    p.add_argument("--variant", choices=list(SELECTIONS), default="all",
-                   help="configurations (default all: corrected as requirements, the paper's audited beside it)")
+    p.add_argument(
+        "--variant",
+        choices=list(SELECTIONS),
+        default="all",
+        help="configurations (default all: corrected as requirements, the paper's audited beside it)",
+    )
     p.add_argument("--out", default="reports", metavar="DIR", help="report folder (default reports/)")
     p.add_argument("--params", metavar="FILE", help="TOML parameter file over each configuration's parameters")
-    p.add_argument("--accept", metavar="FILE",
-                   help=f"accepted findings (TOML; default {DEFAULT_FILE} when it exists)")
+    p.add_argument("--accept", metavar="FILE", help=f"accepted findings (TOML; default {DEFAULT_FILE} when it exists)")
     p.add_argument("--only", nargs="+", default=[], metavar="PATTERN", help="only obligation ids matching a pattern")
     p.add_argument("--seed", type=int, default=0, help="seed of every falsification campaign (default 0)")
-    p.add_argument("--jobs", type=int, default=min(os.cpu_count() or 1, 2), metavar="N",
-                   help="parallel worker lanes (default: cores, at most 2)")
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=min(os.cpu_count() or 1, 2),
+        metavar="N",
+        help="parallel worker lanes (default: cores, at most 2)",
+    )
     p.set_defaults(func=run)
 
 
@@ -86,8 +95,7 @@ def obligations(sel: Sequence[Selected], budget: Budget, save_dir: Path) -> list
         return found
     campaigns, experiment = getattr(fuzz, "obligations", None), getattr(fuzz, "paper_obligations", None)
     if campaigns is not None:
-        found.extend(campaigns(sel, examples=budget.examples, seed=budget.seed, sensors=budget.sensors,
-                               save_dir=str(save_dir)))
+        found.extend(campaigns(sel, examples=budget.examples, seed=budget.seed, sensors=budget.sensors, save_dir=str(save_dir)))
     if experiment is not None:
         found.extend(experiment(sel))
     return found
@@ -108,9 +116,17 @@ def _run_order(obs: Sequence[Obligation]) -> list[Obligation]:
     return sorted(obs, key=lambda ob: rank.get(ob.kind, len(rank)))
 
 
-def execute(sel: list[Selected], budget: Budget, out_dir: str | Path, acceptances: tuple[Acceptance, ...] = (),
-            accept_path: str | None = None, only: Sequence[str] = (), selection_name: str = "all",
-            command: str = "navproof check", progress_stream: TextIO | None = None) -> Evidence:
+def execute(
+    sel: list[Selected],
+    budget: Budget,
+    out_dir: str | Path,
+    acceptances: tuple[Acceptance, ...] = (),
+    accept_path: str | None = None,
+    only: Sequence[str] = (),
+    selection_name: str = "all",
+    command: str = "navproof check",
+    progress_stream: TextIO | None = None,
+) -> Evidence:
     """Run a check and publish its report; returns the evidence the report was rendered from."""
     started = datetime.now(UTC).strftime("%Y-%m-%d %H:%M:%S UTC")
     t0 = time.monotonic()
@@ -122,17 +138,31 @@ def execute(sel: list[Selected], budget: Budget, out_dir: str | Path, acceptance
         progress = Progress(progress_stream or sys.stderr, len(obs))
         progress.message(f"navproof check ({budget.name}): {len(obs)} obligations on {budget.jobs} lane(s)")
         order = _run_order(obs)
-        ran = run_lanes(order, lambda ob: budget.proof_timeout_s if ob.kind in ("symbolic", "smt")
-                        else budget.search_timeout_s, budget.jobs, progress.started, progress.finished, progress.tick)
+        ran = run_lanes(
+            order,
+            lambda ob: budget.proof_timeout_s if ob.kind in ("symbolic", "smt") else budget.search_timeout_s,
+            budget.jobs,
+            progress.started,
+            progress.finished,
+            progress.tick,
+        )
         by_ob = {id(ob): r for ob, r in zip(order, ran)}
         # Counterexamples were saved in the staging folder; results name where they will be.
         results = tuple(staging.relocate(by_ob[id(ob)]) for ob in obs)
         run = RunResults(results, params_document(sel), __version__, environment())
-        ev = Evidence(run=run, judgement=judge(results, acceptances), acceptances=acceptances,
-                      accept_file=accept_path, trees={s.config.name: supervisor_tree(s.config.variant, s.config.params)
-                                                      for s in sel},
-                      budget=budget, selection=selection_name, only=tuple(only), command=command,
-                      started_utc=started, wall_seconds=time.monotonic() - t0)
+        ev = Evidence(
+            run=run,
+            judgement=judge(results, acceptances),
+            acceptances=acceptances,
+            accept_file=accept_path,
+            trees={s.config.name: supervisor_tree(s.config.variant, s.config.params) for s in sel},
+            budget=budget,
+            selection=selection_name,
+            only=tuple(only),
+            command=command,
+            started_utc=started,
+            wall_seconds=time.monotonic() - t0,
+        )
         progress.message(f"writing the report to {out_dir}")
         write_report(ev, staging.path)
         staging.publish()
@@ -174,13 +204,17 @@ def run(args: argparse.Namespace) -> int:
     results = ev.run.results
     j = ev.judgement
     # summary_line counts failing requirements before acceptances; say both.
-    print(summary_line(results).rsplit(";", 1)[0] + f"; {len(j.failing)} failing requirement(s), "
-          f"{len(j.accepted)} accepted finding(s), {len(j.stale)} stale acceptance(s)")
+    print(
+        summary_line(results).rsplit(";", 1)[0] + f"; {len(j.failing)} failing requirement(s), "
+        f"{len(j.accepted)} accepted finding(s), {len(j.stale)} stale acceptance(s)"
+    )
     for kind in KINDS:
         rs = [r for r in results if r.kind == kind]
         if rs:
-            print(f"  {kind:<8} {len(rs):>4}  " + ", ".join(f"{sum(r.verdict.value == v for r in rs)} {v}"
-                                                           for v in dict.fromkeys(r.verdict.value for r in rs)))
+            print(
+                f"  {kind:<8} {len(rs):>4}  "
+                + ", ".join(f"{sum(r.verdict.value == v for r in rs)} {v}" for v in dict.fromkeys(r.verdict.value for r in rs))
+            )
     for r in j.failing:
         print(f"FAIL  {r.id} ({r.variant or 'paper'}): {r.verdict.value}  {r.witness_line() or r.message}"[:200])
     for r, a in j.accepted:

@@ -14,8 +14,11 @@ from spec.configs import CONFIGS
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the subcommand."""
-    p = sub.add_parser("decide", help="decide one step for raw sonar readings",
-                       description="Run a supervisor variant on one raw sonar vector (Table 1 order).")
+    p = sub.add_parser(
+        "decide",
+        help="decide one step for raw sonar readings",
+        description="Run a supervisor variant on one raw sonar vector (Table 1 order).",
+    )
     p.add_argument("--variant", choices=list(CONFIGS), default="corrected")
     p.add_argument("--ranges", required=True, help="raw readings d0,d1,...,d7 in metres")
     p.add_argument("--goal", help="goal X,Y in the world frame (m)")
@@ -52,10 +55,21 @@ def as_json(dec: Decision, variant: str) -> dict[str, object]:
     def num(x: float) -> float | None:
         return x if math.isfinite(x) else (None if math.isnan(x) else _jsonable(x))
 
-    return {"variant": variant, "state": dec.state.value, "leaf": dec.leaf,
-            "D": [num(x) for x in dec.D], "DL": num(dec.DL), "DC": num(dec.DC), "DR": num(dec.DR),
-            "Dmin": num(dec.Dmin), "invalid": list(dec.invalid), "rho": num(dec.rho_m), "xi": dec.xi_rad,
-            "v": dec.v_mps, "omega": dec.omega_radps}
+    return {
+        "variant": variant,
+        "state": dec.state.value,
+        "leaf": dec.leaf,
+        "D": [num(x) for x in dec.D],
+        "DL": num(dec.DL),
+        "DC": num(dec.DC),
+        "DR": num(dec.DR),
+        "Dmin": num(dec.Dmin),
+        "invalid": list(dec.invalid),
+        "rho": num(dec.rho_m),
+        "xi": dec.xi_rad,
+        "v": dec.v_mps,
+        "omega": dec.omega_radps,
+    }
 
 
 def as_text(dec: Decision, variant: str) -> str:

@@ -28,15 +28,22 @@ DEFAULT_SAVE_DIR = "reports/counterexamples"
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the subcommand."""
-    p = sub.add_parser("fuzz", help="falsify collisions and deadlocks in generated worlds",
-                       description="Hypothesis campaigns SIM-NO-COLLISION and SIM-NO-DEADLOCK per configuration "
-                                   "and sonar model, plus the paper's experiment (SIM-PAPER-EXPERIMENT).")
+    p = sub.add_parser(
+        "fuzz",
+        help="falsify collisions and deadlocks in generated worlds",
+        description="Hypothesis campaigns SIM-NO-COLLISION and SIM-NO-DEADLOCK per configuration "
+        "and sonar model, plus the paper's experiment (SIM-PAPER-EXPERIMENT).",
+    )
     p.add_argument("--variant", choices=list(SELECTIONS), default="corrected")
     p.add_argument("--sensor", choices=[*SONAR_MODELS, "all"], default="ray", help="sonar model (default ray)")
     p.add_argument("--examples", type=int, default=100, metavar="N", help="examples per campaign (default 100)")
     p.add_argument("--seed", type=int, default=0, metavar="S", help="hypothesis seed (default 0)")
-    p.add_argument("--save", default=DEFAULT_SAVE_DIR, metavar="DIR",
-                   help=f"folder for shrunk counterexample scenarios (default {DEFAULT_SAVE_DIR})")
+    p.add_argument(
+        "--save",
+        default=DEFAULT_SAVE_DIR,
+        metavar="DIR",
+        help=f"folder for shrunk counterexample scenarios (default {DEFAULT_SAVE_DIR})",
+    )
     p.add_argument("--only", nargs="+", default=[], metavar="PATTERN", help="obligation id patterns, e.g. 'SIM-NO-COLL*'")
     p.add_argument("--timeout", type=float, default=900.0, metavar="SECONDS", help="budget per campaign (default 900)")
     p.add_argument("--params", help="TOML parameter file over each configuration's parameters")
@@ -102,9 +109,10 @@ def run(args: argparse.Namespace) -> int:
     sel = selection(args.variant, args.params)
     sensors = list(SONAR_MODELS) if args.sensor == "all" else [args.sensor]
     bar = ProgressBar(sys.stderr)
-    obs = [*obligations(sel, examples=args.examples, seed=args.seed, sensors=sensors, save_dir=args.save,
-                        progress=bar.examples),
-           *paper_obligations(sel, sensor=sensors[0])]
+    obs = [
+        *obligations(sel, examples=args.examples, seed=args.seed, sensors=sensors, save_dir=args.save, progress=bar.examples),
+        *paper_obligations(sel, sensor=sensors[0]),
+    ]
     obs = select_obligations(obs, args.only)
     if not obs:
         raise InputError(f"only={args.only!r}: no obligation matches")

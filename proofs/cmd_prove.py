@@ -21,8 +21,11 @@ from spec.params import load_params
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the subcommand."""
-    p = sub.add_parser("prove", help="prove the equations and supervisor properties",
-                       description="Run symbolic (sympy) and SMT (z3) obligations.")
+    p = sub.add_parser(
+        "prove",
+        help="prove the equations and supervisor properties",
+        description="Run symbolic (sympy) and SMT (z3) obligations.",
+    )
     p.add_argument("--variant", choices=list(SELECTIONS), default="corrected")
     p.add_argument("--only", nargs="+", default=[], metavar="PATTERN", help="obligation id patterns, e.g. 'EQ-*'")
     p.add_argument("--timeout", type=float, default=60.0, metavar="SECONDS", help="budget per obligation")
@@ -42,8 +45,16 @@ def selection(variant: str, params_file: str | None) -> list[Selected]:
 
 def params_document(sel: list[Selected]) -> dict[str, object]:
     """The parameters of every selected configuration, for the results file."""
-    return {s.config.name: {"variant": s.config.variant, "law": s.config.law, "policy": s.config.policy,
-                            "role": s.role, **s.config.params.to_dict()} for s in sel}
+    return {
+        s.config.name: {
+            "variant": s.config.variant,
+            "law": s.config.law,
+            "policy": s.config.policy,
+            "role": s.role,
+            **s.config.params.to_dict(),
+        }
+        for s in sel
+    }
 
 
 def environment() -> dict[str, str]:
@@ -52,8 +63,13 @@ def environment() -> dict[str, str]:
     import numpy
     import sympy
 
-    out = {"python": platform.python_version(), "numpy": numpy.__version__, "sympy": sympy.__version__,
-           "hypothesis": hypothesis.__version__, "platform": platform.platform()}
+    out = {
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "sympy": sympy.__version__,
+        "hypothesis": hypothesis.__version__,
+        "platform": platform.platform(),
+    }
     try:
         import z3
 
@@ -78,6 +94,7 @@ def _progress(stream):  # noqa: ANN001, ANN202
             stream.flush()
         elif result is not None and stream.isatty():
             stream.write("\r" + " " * 70 + "\r")
+
     return show
 
 

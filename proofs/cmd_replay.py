@@ -18,9 +18,11 @@ from proofs.fuzz.figure import episode_figure
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the subcommand."""
-    p = sub.add_parser("replay", help="re-run a saved scenario (a counterexample) and check it reproduces",
-                       description="Re-run a scenario file through the compiled controller and compare with its "
-                                   "expected outcome and digest.")
+    p = sub.add_parser(
+        "replay",
+        help="re-run a saved scenario (a counterexample) and check it reproduces",
+        description="Re-run a scenario file through the compiled controller and compare with its expected outcome and digest.",
+    )
     p.add_argument("file", metavar="FILE")
     p.add_argument("--plot", metavar="FILE", help="write the path, sonar points, heading, v and omega as SVG")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -38,8 +40,11 @@ def run(args: argparse.Namespace) -> int:
         write_text_atomic(args.plot, episode_figure(sc, ep))
     if args.json:
         out = episode_json(ep)
-        out["expected"] = None if exp is None else {"outcome": exp.outcome, "time_s": exp.time_s,
-                                                    "final_pose": list(exp.final_pose), "digest": exp.digest}
+        out["expected"] = (
+            None
+            if exp is None
+            else {"outcome": exp.outcome, "time_s": exp.time_s, "final_pose": list(exp.final_pose), "digest": exp.digest}
+        )
         out["reproduced"] = same_outcome
         out["bit_for_bit"] = bit_for_bit
         print(json.dumps(out, allow_nan=False))
@@ -48,9 +53,11 @@ def run(args: argparse.Namespace) -> int:
         if exp is None:
             lines.append("expected      none recorded")
         else:
-            lines.append(f"expected      {exp.outcome} at t={exp.time_s:.4f} s: "
-                         f"{'reproduced' if same_outcome else 'NOT reproduced'}"
-                         + ("" if bit_for_bit is None else f", {'bit for bit' if bit_for_bit else 'but not bit for bit'}"))
+            lines.append(
+                f"expected      {exp.outcome} at t={exp.time_s:.4f} s: "
+                f"{'reproduced' if same_outcome else 'NOT reproduced'}"
+                + ("" if bit_for_bit is None else f", {'bit for bit' if bit_for_bit else 'but not bit for bit'}")
+            )
         if args.plot:
             lines.append(f"plot          {args.plot}")
         print("\n".join(lines))

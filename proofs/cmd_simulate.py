@@ -22,12 +22,16 @@ from spec.configs import CONFIGS
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the subcommand."""
-    p = sub.add_parser("simulate", help="run the paper's experiment or a scenario file",
-                       description="Run one closed-loop episode: 'paper' (the reconstructed Section 4 world) or a "
-                                   "scenario FILE, and report outcome, time, final pose and minimum clearance.")
+    p = sub.add_parser(
+        "simulate",
+        help="run the paper's experiment or a scenario file",
+        description="Run one closed-loop episode: 'paper' (the reconstructed Section 4 world) or a "
+        "scenario FILE, and report outcome, time, final pose and minimum clearance.",
+    )
     p.add_argument("scenario", metavar="paper|FILE")
-    p.add_argument("--variant", choices=list(CONFIGS), help="configuration to run (paper default: corrected; "
-                                                             "FILE default: the file's)")
+    p.add_argument(
+        "--variant", choices=list(CONFIGS), help="configuration to run (paper default: corrected; FILE default: the file's)"
+    )
     p.add_argument("--sensor", choices=list(SONAR_MODELS), help="sonar model (default: ray / the file's)")
     p.add_argument("--plot", metavar="FILE", help="write the path, sonar points, heading, v and omega as SVG")
     p.add_argument("--json", action="store_true", help="print one JSON object")

@@ -14,13 +14,19 @@ def junit_xml(results: Sequence[Result]) -> str:
     root = ET.Element("testsuites", name="navproof")
     for kind in dict.fromkeys(r.kind for r in results):
         rs = [r for r in results if r.kind == kind]
-        suite = ET.SubElement(root, "testsuite", name=f"navproof.{kind}", tests=str(len(rs)),
-                              failures=str(sum(r.fails_run and r.verdict is not Verdict.error for r in rs)),
-                              errors=str(sum(r.fails_run and r.verdict is Verdict.error for r in rs)),
-                              time=f"{sum(r.seconds for r in rs):.3f}")
+        suite = ET.SubElement(
+            root,
+            "testsuite",
+            name=f"navproof.{kind}",
+            tests=str(len(rs)),
+            failures=str(sum(r.fails_run and r.verdict is not Verdict.error for r in rs)),
+            errors=str(sum(r.fails_run and r.verdict is Verdict.error for r in rs)),
+            time=f"{sum(r.seconds for r in rs):.3f}",
+        )
         for r in rs:
-            case = ET.SubElement(suite, "testcase", classname=f"navproof.{kind}.{r.variant or 'paper'}",
-                                 name=r.id, time=f"{r.seconds:.3f}")
+            case = ET.SubElement(
+                suite, "testcase", classname=f"navproof.{kind}.{r.variant or 'paper'}", name=r.id, time=f"{r.seconds:.3f}"
+            )
             text = f"verdict={r.verdict.value} role={r.role}"
             if r.witness:
                 text += f" witness: {r.witness_line()}"

@@ -51,8 +51,14 @@ def _lost(ob: Obligation, why: str) -> Result:
     return Result(ob.id, ob.kind, ob.variant, ob.role, Verdict.error, 0.0, ob.statement, None, why)
 
 
-def run_lanes(obligations: Sequence[Obligation], budget: Budget, jobs: int, started: Started,
-              finished: Finished, tick: Callable[[], None] | None = None) -> list[Result]:
+def run_lanes(
+    obligations: Sequence[Obligation],
+    budget: Budget,
+    jobs: int,
+    started: Started,
+    finished: Finished,
+    tick: Callable[[], None] | None = None,
+) -> list[Result]:
     """Run every obligation on up to ``jobs`` lanes; ``started``/``finished`` (and ``tick``, about
     once a second while lanes work) are called in this process."""
     results: list[Result | None] = [None] * len(obligations)
@@ -67,8 +73,15 @@ def run_lanes(obligations: Sequence[Obligation], budget: Budget, jobs: int, star
     return [r for r in results if r is not None]
 
 
-def _run_parallel(obligations: Sequence[Obligation], budget: Budget, jobs: int, started: Started,
-                  finished: Finished, results: list[Result | None], tick: Callable[[], None]) -> None:
+def _run_parallel(
+    obligations: Sequence[Obligation],
+    budget: Budget,
+    jobs: int,
+    started: Started,
+    finished: Finished,
+    results: list[Result | None],
+    tick: Callable[[], None],
+) -> None:
     ctx = mp.get_context("fork")
     counter = ctx.Value("i", 0)
     lanes: dict[Connection, tuple[mp.process.BaseProcess, list[int]]] = {}

@@ -59,11 +59,11 @@ def _cond_variants(c: Cond) -> Iterator[tuple[str, str, Cond]]:
         case And(args) | Or(args):
             build = And if isinstance(c, And) else Or
             for i, arg in enumerate(args):
-                rest = args[:i] + args[i + 1:]
+                rest = args[:i] + args[i + 1 :]
                 dropped = rest[0] if len(rest) == 1 else build(rest)
                 yield "drop-term", f"drop ({cond_text(arg)}) from {cond_text(c)}", dropped
                 for op, text, sub in _cond_variants(arg):
-                    yield op, text, build(args[:i] + (sub,) + args[i + 1:])
+                    yield op, text, build(args[:i] + (sub,) + args[i + 1 :])
         case Not(arg):
             for op, text, sub in _cond_variants(arg):
                 yield op, text, Not(sub)
@@ -79,11 +79,14 @@ def mutants(tree: Tree) -> Iterator[Mutant]:
                     yield Mutant("leaf-state", path, f"{node.state.value} -> {s.value}", replace_at(tree, path, Leaf(s)))
             continue
         assert isinstance(node, Branch)
-        yield Mutant("swap-branches", path, f"if ({cond_text(node.cond)}): then and else swapped",
-                     replace_at(tree, path, Branch(node.cond, node.else_, node.then)))
+        yield Mutant(
+            "swap-branches",
+            path,
+            f"if ({cond_text(node.cond)}): then and else swapped",
+            replace_at(tree, path, Branch(node.cond, node.else_, node.then)),
+        )
         for keep, sub in (("then", node.then), ("else", node.else_)):
-            yield Mutant("bypass-branch", path, f"if ({cond_text(node.cond)}) removed, {keep} kept",
-                         replace_at(tree, path, sub))
+            yield Mutant("bypass-branch", path, f"if ({cond_text(node.cond)}) removed, {keep} kept", replace_at(tree, path, sub))
         for op, text, cond in _cond_variants(node.cond):
             yield Mutant(op, path, text, replace_at(tree, path, Branch(cond, node.then, node.else_)))
     for s in states:

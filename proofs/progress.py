@@ -19,8 +19,7 @@ from proofs.results import Result, Verdict
 #: Seconds without output after which a plain display says what is still running.
 HEARTBEAT_S = 60.0
 
-_COLOURS = {Verdict.proved: "32", Verdict.not_refuted: "36", Verdict.refuted: "31",
-            Verdict.unknown: "33", Verdict.error: "35"}
+_COLOURS = {Verdict.proved: "32", Verdict.not_refuted: "36", Verdict.refuted: "31", Verdict.unknown: "33", Verdict.error: "35"}
 
 
 def is_rich(stream: TextIO) -> bool:
@@ -106,8 +105,10 @@ class Progress:
         if self._rich:
             verdict = f"\x1b[{_COLOURS[result.verdict]}m{verdict}\x1b[0m"
         width = len(str(self._total))
-        self._line(f"[{self._done:>{width}}/{self._total} {self._elapsed():>5}] {stage_of(ob):<8} "
-                   f"{ob.id} ({ob.variant or 'paper'}): {verdict} in {result.seconds:.2f}s")
+        self._line(
+            f"[{self._done:>{width}}/{self._total} {self._elapsed():>5}] {stage_of(ob):<8} "
+            f"{ob.id} ({ob.variant or 'paper'}): {verdict} in {result.seconds:.2f}s"
+        )
         self._draw()
 
     def tick(self) -> None:

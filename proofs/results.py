@@ -81,9 +81,15 @@ class Result:
     def to_json(self) -> dict[str, Any]:
         """The documented JSON object of one obligation."""
         return {
-            "id": self.id, "kind": self.kind, "variant": self.variant, "role": self.role,
-            "verdict": self.verdict.value, "seconds": round(self.seconds, 6),
-            "statement": self.statement, "witness": _jsonable(self.witness), "message": self.message,
+            "id": self.id,
+            "kind": self.kind,
+            "variant": self.variant,
+            "role": self.role,
+            "verdict": self.verdict.value,
+            "seconds": round(self.seconds, 6),
+            "statement": self.statement,
+            "witness": _jsonable(self.witness),
+            "message": self.message,
             "details": _jsonable(dict(self.details)),
         }
 
@@ -92,10 +98,17 @@ class Result:
         """Inverse of ``to_json`` (raises InputError naming the bad field)."""
         try:
             return Result(
-                id=str(obj["id"]), kind=obj["kind"], variant=obj["variant"], role=obj["role"],
-                verdict=Verdict(obj["verdict"]), seconds=float(obj["seconds"]),
-                statement=str(obj["statement"]), witness=obj.get("witness"),
-                message=str(obj.get("message", "")), details=obj.get("details") or {})
+                id=str(obj["id"]),
+                kind=obj["kind"],
+                variant=obj["variant"],
+                role=obj["role"],
+                verdict=Verdict(obj["verdict"]),
+                seconds=float(obj["seconds"]),
+                statement=str(obj["statement"]),
+                witness=obj.get("witness"),
+                message=str(obj.get("message", "")),
+                details=obj.get("details") or {},
+            )
         except KeyError as exc:
             raise InputError(f"obligation.{exc.args[0]}=None: missing field") from None
         except (ValueError, AssertionError) as exc:
@@ -141,9 +154,12 @@ class RunResults:
 
     def to_json(self) -> dict[str, Any]:
         """The documented results document."""
-        return {"navproof_version": self.navproof_version, "params": _jsonable(dict(self.params)),
-                "environment": _jsonable(dict(self.environment)),
-                "obligations": [r.to_json() for r in self.results]}
+        return {
+            "navproof_version": self.navproof_version,
+            "params": _jsonable(dict(self.params)),
+            "environment": _jsonable(dict(self.environment)),
+            "obligations": [r.to_json() for r in self.results],
+        }
 
     def dumps(self) -> str:
         """JSON text of ``to_json``."""
@@ -154,9 +170,12 @@ class RunResults:
         """Inverse of ``to_json``."""
         if not isinstance(obj, Mapping) or "obligations" not in obj:
             raise InputError("results.obligations=None: missing field")
-        return RunResults(results=tuple(Result.from_json(o) for o in obj["obligations"]),
-                          params=obj.get("params") or {}, navproof_version=str(obj.get("navproof_version")),
-                          environment=obj.get("environment") or {})
+        return RunResults(
+            results=tuple(Result.from_json(o) for o in obj["obligations"]),
+            params=obj.get("params") or {},
+            navproof_version=str(obj.get("navproof_version")),
+            environment=obj.get("environment") or {},
+        )
 
 
 def counts(results: Iterable[Result]) -> dict[str, int]:

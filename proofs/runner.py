@@ -82,17 +82,48 @@ def run_one(ob: Obligation, budget_s: float, isolate: bool = True) -> Result:
 def _result(ob: Obligation, outcome: Outcome, seconds: float) -> Result:
     verdict = outcome.verdict
     if verdict is Verdict.refuted and outcome.witness is None:
-        return Result(ob.id, ob.kind, ob.variant, ob.role, Verdict.error, seconds, ob.statement,
-                      None, "refuted without a witness: a toolkit bug", dict(outcome.details))
+        return Result(
+            ob.id,
+            ob.kind,
+            ob.variant,
+            ob.role,
+            Verdict.error,
+            seconds,
+            ob.statement,
+            None,
+            "refuted without a witness: a toolkit bug",
+            dict(outcome.details),
+        )
     if ob.kind in ("fuzz", "sim") and verdict is Verdict.proved:
-        return Result(ob.id, ob.kind, ob.variant, ob.role, Verdict.error, seconds, ob.statement,
-                      None, "a search claimed a proof: a toolkit bug", dict(outcome.details))
-    return Result(ob.id, ob.kind, ob.variant, ob.role, verdict, seconds, ob.statement,
-                  outcome.witness, outcome.message, dict(outcome.details))
+        return Result(
+            ob.id,
+            ob.kind,
+            ob.variant,
+            ob.role,
+            Verdict.error,
+            seconds,
+            ob.statement,
+            None,
+            "a search claimed a proof: a toolkit bug",
+            dict(outcome.details),
+        )
+    return Result(
+        ob.id,
+        ob.kind,
+        ob.variant,
+        ob.role,
+        verdict,
+        seconds,
+        ob.statement,
+        outcome.witness,
+        outcome.message,
+        dict(outcome.details),
+    )
 
 
-def run_all(obligations: Sequence[Obligation], budget_s: float, progress: Progress | None = None,
-            isolate: bool | None = None) -> list[Result]:
+def run_all(
+    obligations: Sequence[Obligation], budget_s: float, progress: Progress | None = None, isolate: bool | None = None
+) -> list[Result]:
     """Run every obligation in order; ``progress`` is told before (result None) and after each."""
     if isolate is None:
         isolate = os.environ.get("NAVPROOF_NO_FORK") != "1"

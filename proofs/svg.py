@@ -80,8 +80,17 @@ class Axes:
         used = sum(1 for m in self._marks if m.style.get("auto"))
         return PALETTE[used % len(PALETTE)]
 
-    def line(self, xs: Iterable[float], ys: Iterable[float], *, color: str | None = None, width: float = 1.5,
-             label: str = "", dash: str = "", step: bool = False) -> Axes:
+    def line(
+        self,
+        xs: Iterable[float],
+        ys: Iterable[float],
+        *,
+        color: str | None = None,
+        width: float = 1.5,
+        label: str = "",
+        dash: str = "",
+        step: bool = False,
+    ) -> Axes:
         """A polyline (``step``: hold each value until the next x, for piecewise-constant commands)."""
         pts = list(zip(xs, ys))
         if step and pts:
@@ -89,43 +98,71 @@ class Axes:
             for (x0, y0), (x1, _) in zip(pts, pts[1:]):
                 stepped += [(x0, y0), (x1, y0)]
             pts = stepped + [pts[-1]]
-        self._marks.append(_Mark("line", tuple(pts), {"color": self._color(color), "width": width, "label": label,
-                                                      "dash": dash, "auto": color is None}))
+        self._marks.append(
+            _Mark(
+                "line",
+                tuple(pts),
+                {"color": self._color(color), "width": width, "label": label, "dash": dash, "auto": color is None},
+            )
+        )
         return self
 
-    def scatter(self, xs: Iterable[float], ys: Iterable[float], *, color: str | None = None, size_px: float = 2.0,
-                label: str = "") -> Axes:
+    def scatter(
+        self, xs: Iterable[float], ys: Iterable[float], *, color: str | None = None, size_px: float = 2.0, label: str = ""
+    ) -> Axes:
         """Dots of a fixed pixel size."""
-        self._marks.append(_Mark("scatter", tuple(zip(xs, ys)), {"color": self._color(color), "size": size_px,
-                                                                  "label": label, "auto": color is None}))
+        self._marks.append(
+            _Mark(
+                "scatter",
+                tuple(zip(xs, ys)),
+                {"color": self._color(color), "size": size_px, "label": label, "auto": color is None},
+            )
+        )
         return self
 
-    def circle(self, x: float, y: float, r: float, *, fill: str = "#c8c8c8", stroke: str = "#555555",
-               label: str = "") -> Axes:
+    def circle(self, x: float, y: float, r: float, *, fill: str = "#c8c8c8", stroke: str = "#555555", label: str = "") -> Axes:
         """A circle with a radius in data units."""
         self._marks.append(_Mark("circle", (x, y, r), {"fill": fill, "stroke": stroke, "label": label}))
         return self
 
-    def polygon(self, points: Sequence[tuple[float, float]], *, fill: str = "#c8c8c8", stroke: str = "#555555",
-                label: str = "", width: float = 1.0) -> Axes:
+    def polygon(
+        self,
+        points: Sequence[tuple[float, float]],
+        *,
+        fill: str = "#c8c8c8",
+        stroke: str = "#555555",
+        label: str = "",
+        width: float = 1.0,
+    ) -> Axes:
         """A closed polygon in data units."""
-        self._marks.append(_Mark("polygon", tuple(points), {"fill": fill, "stroke": stroke, "label": label,
-                                                            "width": width}))
+        self._marks.append(_Mark("polygon", tuple(points), {"fill": fill, "stroke": stroke, "label": label, "width": width}))
         return self
 
-    def segment(self, x0: float, y0: float, x1: float, y1: float, *, color: str = "#444444", width: float = 3.0,
-                label: str = "") -> Axes:
+    def segment(
+        self, x0: float, y0: float, x1: float, y1: float, *, color: str = "#444444", width: float = 3.0, label: str = ""
+    ) -> Axes:
         """A straight segment (a wall)."""
-        self._marks.append(_Mark("line", ((x0, y0), (x1, y1)), {"color": color, "width": width, "label": label,
-                                                                "dash": "", "auto": False}))
+        self._marks.append(
+            _Mark("line", ((x0, y0), (x1, y1)), {"color": color, "width": width, "label": label, "dash": "", "auto": False})
+        )
         return self
 
-    def marker(self, x: float, y: float, *, shape: str = "circle", color: str = "#000000", size_px: float = 6.0,
-               label: str = "", text: str = "") -> Axes:
+    def marker(
+        self,
+        x: float,
+        y: float,
+        *,
+        shape: str = "circle",
+        color: str = "#000000",
+        size_px: float = 6.0,
+        label: str = "",
+        text: str = "",
+    ) -> Axes:
         """A symbol of fixed pixel size: circle, square, triangle, cross or star; ``text`` beside it."""
         assert shape in ("circle", "square", "triangle", "cross", "star"), shape
-        self._marks.append(_Mark("marker", (x, y), {"shape": shape, "color": color, "size": size_px, "label": label,
-                                                    "text": text}))
+        self._marks.append(
+            _Mark("marker", (x, y), {"shape": shape, "color": color, "size": size_px, "label": label, "text": text})
+        )
         return self
 
     def hline(self, y: float, *, color: str = "#888888", dash: str = "4 3", label: str = "") -> Axes:
@@ -195,34 +232,39 @@ class Axes:
         def Y(y: float) -> float:
             return top + ph - (y - y0) * sy
 
-        out = ['<g font-family="sans-serif" font-size="11">',
-               f'<clipPath id="{clip_id}"><rect x="{_f(left)}" y="{_f(top)}" width="{_f(pw)}" height="{_f(ph)}"/></clipPath>',
-               f'<rect x="{_f(left)}" y="{_f(top)}" width="{_f(pw)}" height="{_f(ph)}" fill="#ffffff" stroke="#999999"/>']
+        out = [
+            '<g font-family="sans-serif" font-size="11">',
+            f'<clipPath id="{clip_id}"><rect x="{_f(left)}" y="{_f(top)}" width="{_f(pw)}" height="{_f(ph)}"/></clipPath>',
+            f'<rect x="{_f(left)}" y="{_f(top)}" width="{_f(pw)}" height="{_f(ph)}" fill="#ffffff" stroke="#999999"/>',
+        ]
         xticks = self.xticks
         if xticks is None:
             xticks = [(t, _tick_label(t)) for t in nice_ticks(x0, x1, max(2, int(pw / 70)))]
         for t, label in xticks:
             out.append(f'<line x1="{_f(X(t))}" y1="{_f(top)}" x2="{_f(X(t))}" y2="{_f(top + ph)}" stroke="#eeeeee"/>')
-            out.append(f'<text x="{_f(X(t))}" y="{_f(top + ph + 13)}" text-anchor="middle" fill="#444444">'
-                       f'{escape(label)}</text>')
+            out.append(f'<text x="{_f(X(t))}" y="{_f(top + ph + 13)}" text-anchor="middle" fill="#444444">{escape(label)}</text>')
         for t in nice_ticks(y0, y1, max(2, int(ph / 45))):
             out.append(f'<line x1="{_f(left)}" y1="{_f(Y(t))}" x2="{_f(left + pw)}" y2="{_f(Y(t))}" stroke="#eeeeee"/>')
-            out.append(f'<text x="{_f(left - 4)}" y="{_f(Y(t) + 4)}" text-anchor="end" fill="#444444">'
-                       f'{escape(_tick_label(t))}</text>')
+            out.append(
+                f'<text x="{_f(left - 4)}" y="{_f(Y(t) + 4)}" text-anchor="end" fill="#444444">{escape(_tick_label(t))}</text>'
+            )
         out.append(f'<g clip-path="url(#{clip_id})">')
         for m in self._marks:
             out += self._draw(m, X, Y, sx, left, pw)
         out.append("</g>")
         if self.title:
-            out.append(f'<text x="{_f(left + pw / 2)}" y="{_f(oy + 18)}" text-anchor="middle" font-size="13" '
-                       f'font-weight="bold">{escape(self.title)}</text>')
+            out.append(
+                f'<text x="{_f(left + pw / 2)}" y="{_f(oy + 18)}" text-anchor="middle" font-size="13" '
+                f'font-weight="bold">{escape(self.title)}</text>'
+            )
         if self.xlabel:
-            out.append(f'<text x="{_f(left + pw / 2)}" y="{_f(top + ph + 28)}" text-anchor="middle">'
-                       f'{escape(self.xlabel)}</text>')
+            out.append(f'<text x="{_f(left + pw / 2)}" y="{_f(top + ph + 28)}" text-anchor="middle">{escape(self.xlabel)}</text>')
         if self.ylabel:
             yc = top + ph / 2
-            out.append(f'<text x="{_f(ox + 12)}" y="{_f(yc)}" text-anchor="middle" '
-                       f'transform="rotate(-90 {_f(ox + 12)} {_f(yc)})">{escape(self.ylabel)}</text>')
+            out.append(
+                f'<text x="{_f(ox + 12)}" y="{_f(yc)}" text-anchor="middle" '
+                f'transform="rotate(-90 {_f(ox + 12)} {_f(yc)})">{escape(self.ylabel)}</text>'
+            )
         if self.legend:
             out += self._legend(left + pw - 6, top + 6)
         out.append("</g>")
@@ -241,33 +283,45 @@ class Axes:
             if cur:
                 runs.append(cur)
             dash = f' stroke-dasharray="{st["dash"]}"' if st["dash"] else ""
-            return [f'<polyline points="{" ".join(r)}" fill="none" stroke="{st["color"]}" stroke-width="{st["width"]}"'
-                    f' stroke-linejoin="round"{dash}/>' for r in runs if len(r) > 1]
+            return [
+                f'<polyline points="{" ".join(r)}" fill="none" stroke="{st["color"]}" stroke-width="{st["width"]}"'
+                f' stroke-linejoin="round"{dash}/>'
+                for r in runs
+                if len(r) > 1
+            ]
         if m.kind == "scatter":
-            return [f'<circle cx="{_f(X(x))}" cy="{_f(Y(y))}" r="{st["size"]}" fill="{st["color"]}"/>'
-                    for x, y in m.data if _finite(x) and _finite(y)]
+            return [
+                f'<circle cx="{_f(X(x))}" cy="{_f(Y(y))}" r="{st["size"]}" fill="{st["color"]}"/>'
+                for x, y in m.data
+                if _finite(x) and _finite(y)
+            ]
         if m.kind == "circle":
             x, y, r = m.data
-            return [f'<circle cx="{_f(X(x))}" cy="{_f(Y(y))}" r="{_f(max(r * scale, 0.6))}" fill="{st["fill"]}" '
-                    f'stroke="{st["stroke"]}"/>']
+            return [
+                f'<circle cx="{_f(X(x))}" cy="{_f(Y(y))}" r="{_f(max(r * scale, 0.6))}" fill="{st["fill"]}" '
+                f'stroke="{st["stroke"]}"/>'
+            ]
         if m.kind == "polygon":
             pts = " ".join(f"{_f(X(x))},{_f(Y(y))}" for x, y in m.data)
             return [f'<polygon points="{pts}" fill="{st["fill"]}" stroke="{st["stroke"]}" stroke-width="{st["width"]}"/>']
         if m.kind == "hline":
             y = Y(m.data[0])
-            return [f'<line x1="{_f(left)}" y1="{_f(y)}" x2="{_f(left + pw)}" y2="{_f(y)}" stroke="{st["color"]}" '
-                    f'stroke-dasharray="{st["dash"]}"/>']
+            return [
+                f'<line x1="{_f(left)}" y1="{_f(y)}" x2="{_f(left + pw)}" y2="{_f(y)}" stroke="{st["color"]}" '
+                f'stroke-dasharray="{st["dash"]}"/>'
+            ]
         if m.kind == "text":
             x, y, s = m.data
-            return [f'<text x="{_f(X(x))}" y="{_f(Y(y))}" fill="{st["color"]}" font-size="{st["size"]}">'
-                    f'{escape(s)}</text>']
+            return [f'<text x="{_f(X(x))}" y="{_f(Y(y))}" fill="{st["color"]}" font-size="{st["size"]}">{escape(s)}</text>']
         x, y = m.data
         if not (_finite(x) and _finite(y)):
             return []
         out = [_symbol(st["shape"], X(x), Y(y), float(st["size"]), str(st["color"]))]  # type: ignore[arg-type]
         if st["text"]:
-            out.append(f'<text x="{_f(X(x) + st["size"] + 3)}" y="{_f(Y(y) - st["size"] - 2)}" font-weight="bold">'
-                       f'{escape(str(st["text"]))}</text>')
+            out.append(
+                f'<text x="{_f(X(x) + st["size"] + 3)}" y="{_f(Y(y) - st["size"] - 2)}" font-weight="bold">'
+                f"{escape(str(st['text']))}</text>"
+            )
         return out
 
     def _legend(self, right: float, top: float) -> list[str]:
@@ -275,18 +329,23 @@ class Axes:
         if not entries:
             return []
         w = 22 + 6.5 * max(len(str(label)) for label, _ in entries)
-        out = [f'<rect x="{_f(right - w)}" y="{_f(top)}" width="{_f(w)}" height="{_f(6 + 15 * len(entries))}" '
-               f'fill="#ffffff" fill-opacity="0.85" stroke="#cccccc"/>']
+        out = [
+            f'<rect x="{_f(right - w)}" y="{_f(top)}" width="{_f(w)}" height="{_f(6 + 15 * len(entries))}" '
+            f'fill="#ffffff" fill-opacity="0.85" stroke="#cccccc"/>'
+        ]
         for i, (label, m) in enumerate(entries):
             y = top + 13 + 15 * i
             x = right - w + 4
             st = m.style
             if m.kind == "line":
-                out.append(f'<line x1="{_f(x)}" y1="{_f(y - 4)}" x2="{_f(x + 12)}" y2="{_f(y - 4)}" stroke="{st["color"]}"'
-                           f' stroke-width="2"/>')
+                out.append(
+                    f'<line x1="{_f(x)}" y1="{_f(y - 4)}" x2="{_f(x + 12)}" y2="{_f(y - 4)}" stroke="{st["color"]}"'
+                    f' stroke-width="2"/>'
+                )
             elif m.kind in ("circle", "polygon"):
-                out.append(f'<rect x="{_f(x + 1)}" y="{_f(y - 9)}" width="10" height="10" fill="{st["fill"]}" '
-                           f'stroke="{st["stroke"]}"/>')
+                out.append(
+                    f'<rect x="{_f(x + 1)}" y="{_f(y - 9)}" width="10" height="10" fill="{st["fill"]}" stroke="{st["stroke"]}"/>'
+                )
             elif m.kind == "marker":
                 out.append(_symbol(str(st["shape"]), x + 6, y - 4, 4.5, str(st["color"])))
             else:
@@ -304,8 +363,10 @@ def _symbol(shape: str, x: float, y: float, s: float, color: str) -> str:
         pts = f"{_f(x)},{_f(y - s)} {_f(x + s)},{_f(y + s)} {_f(x - s)},{_f(y + s)}"
         return f'<polygon points="{pts}" fill="{color}" stroke="#000000"/>'
     if shape == "cross":
-        return (f'<path d="M{_f(x - s)} {_f(y - s)}L{_f(x + s)} {_f(y + s)}M{_f(x - s)} {_f(y + s)}L{_f(x + s)} {_f(y - s)}"'
-                f' stroke="{color}" stroke-width="2.5"/>')
+        return (
+            f'<path d="M{_f(x - s)} {_f(y - s)}L{_f(x + s)} {_f(y + s)}M{_f(x - s)} {_f(y + s)}L{_f(x + s)} {_f(y - s)}"'
+            f' stroke="{color}" stroke-width="2.5"/>'
+        )
     pts = []
     for k in range(10):
         r = s * (1.0 if k % 2 == 0 else 0.45)
@@ -320,16 +381,20 @@ def figure(panels: Sequence[Axes], columns: int = 1, title: str = "", ids: str =
     ``ids`` prefixes clip-path ids, so that several figures can be inlined in one HTML page.
     """
     assert panels and columns >= 1
-    rows = [panels[i:i + columns] for i in range(0, len(panels), columns)]
+    rows = [panels[i : i + columns] for i in range(0, len(panels), columns)]
     head = 24 if title else 0
     widths = [sum(p.width_px for p in row) for row in rows]
     heights = [max(p.height_px for p in row) for row in rows]
     W, H = max(widths), head + sum(heights)
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}">',
-           f'<rect width="{W}" height="{H}" fill="#ffffff"/>']
+    out = [
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}">',
+        f'<rect width="{W}" height="{H}" fill="#ffffff"/>',
+    ]
     if title:
-        out.append(f'<text x="{W / 2}" y="17" text-anchor="middle" font-family="sans-serif" font-size="14" '
-                   f'font-weight="bold">{escape(title)}</text>')
+        out.append(
+            f'<text x="{W / 2}" y="17" text-anchor="middle" font-family="sans-serif" font-size="14" '
+            f'font-weight="bold">{escape(title)}</text>'
+        )
     y, n = float(head), 0
     for row, h in zip(rows, heights):
         x = 0.0
@@ -342,8 +407,16 @@ def figure(panels: Sequence[Axes], columns: int = 1, title: str = "", ids: str =
     return "\n".join(out) + "\n"
 
 
-def line_plot(series: Mapping[str, tuple[Sequence[float], Sequence[float]]], *, title: str = "", xlabel: str = "",
-              ylabel: str = "", width_px: int = 520, height_px: int = 260, step: bool = False) -> str:
+def line_plot(
+    series: Mapping[str, tuple[Sequence[float], Sequence[float]]],
+    *,
+    title: str = "",
+    xlabel: str = "",
+    ylabel: str = "",
+    width_px: int = 520,
+    height_px: int = 260,
+    step: bool = False,
+) -> str:
     """One panel of named (xs, ys) series as a standalone ``<svg>``."""
     ax = Axes(title=title, xlabel=xlabel, ylabel=ylabel, width_px=width_px, height_px=height_px)
     for name, (xs, ys) in series.items():

@@ -16,8 +16,9 @@ def results_table(results: Sequence[Result], witness_width: int = 60) -> str:
     rows = [("id", "variant", "role", "verdict", "time", "witness / message")]
     for r in results:
         note = r.witness_line() or r.message
-        rows.append((r.id, r.variant or "-", r.role, r.verdict.value, f"{r.seconds:.2f}s",
-                     _fit(note.replace("\n", " "), witness_width)))
+        rows.append(
+            (r.id, r.variant or "-", r.role, r.verdict.value, f"{r.seconds:.2f}s", _fit(note.replace("\n", " "), witness_width))
+        )
     widths = [max(len(row[i]) for row in rows) for i in range(5)]
     lines = ["  ".join(c.ljust(w) for c, w in zip(row[:5], widths)) + "  " + row[5] for row in rows]
     lines.insert(1, "-" * min(120, len(lines[0])))

@@ -14,21 +14,21 @@ import sympy as sp
 Expr = sp.Expr
 
 # --- symbols (assumptions = what the paper's quantities are) --------------------------------
-d = sp.Symbol("d_i", nonnegative=True)              # raw sonar reading
-x_s, y_s = sp.symbols("x_i y_i", real=True)         # sensor position, body frame
-delta = sp.Symbol("delta_i", real=True)             # sensor ray angle, body frame
-X, Y, theta = sp.symbols("X Y theta", real=True)    # robot pose
-X_F, Y_F = sp.symbols("X_F Y_F", real=True)         # goal point F
-R = sp.Symbol("R", positive=True)                   # radius of the circle containing the robot
-D_s = sp.Symbol("D_s", nonnegative=True)            # security distance
+d = sp.Symbol("d_i", nonnegative=True)  # raw sonar reading
+x_s, y_s = sp.symbols("x_i y_i", real=True)  # sensor position, body frame
+delta = sp.Symbol("delta_i", real=True)  # sensor ray angle, body frame
+X, Y, theta = sp.symbols("X Y theta", real=True)  # robot pose
+X_F, Y_F = sp.symbols("X_F Y_F", real=True)  # goal point F
+R = sp.Symbol("R", positive=True)  # radius of the circle containing the robot
+D_s = sp.Symbol("D_s", nonnegative=True)  # security distance
 v_max = sp.Symbol("v_max", positive=True)
 omega_max = sp.Symbol("omega_max", positive=True)
-x_k, y_k = sp.symbols("x_k y_k", real=True)         # point the circular motion passes
-d_obs = sp.Symbol("dbar_obs", nonnegative=True)     # distance to the closest obstacle
-dmin_bar = sp.Symbol("dbar_min", positive=True)     # Eq. 15 threshold
-phi = sp.Symbol("phi_d", real=True)                 # moving direction
-mu = sp.Symbol("mu", nonnegative=True)              # speed factor
-phi0 = sp.Symbol("phi_0", positive=True)            # Eq. 12 switching angle
+x_k, y_k = sp.symbols("x_k y_k", real=True)  # point the circular motion passes
+d_obs = sp.Symbol("dbar_obs", nonnegative=True)  # distance to the closest obstacle
+dmin_bar = sp.Symbol("dbar_min", positive=True)  # Eq. 15 threshold
+phi = sp.Symbol("phi_d", real=True)  # moving direction
+mu = sp.Symbol("mu", nonnegative=True)  # speed factor
+phi0 = sp.Symbol("phi_0", positive=True)  # Eq. 12 switching angle
 
 
 # --- Section 2.2: sonar points, distances and frames ----------------------------------------
@@ -123,28 +123,30 @@ def eq16_sets(p0: Expr) -> tuple[sp.Set, sp.Set, sp.Set]:
     printed notation, not a simplification of it, is what gets checked.
     """
     pi = sp.pi
-    return (sp.Interval(-p0, p0),
-            sp.Intersection(sp.Interval.Ropen(-pi / 2, -p0), sp.Interval.Lopen(p0, pi / 2), evaluate=False),
-            sp.Intersection(sp.Interval(-pi, -pi + p0), sp.Interval(pi - p0, pi), evaluate=False))
+    return (
+        sp.Interval(-p0, p0),
+        sp.Intersection(sp.Interval.Ropen(-pi / 2, -p0), sp.Interval.Lopen(p0, pi / 2), evaluate=False),
+        sp.Intersection(sp.Interval(-pi, -pi + p0), sp.Interval(pi - p0, pi), evaluate=False),
+    )
 
 
 def eq16_commands(phi: Expr, mu: Expr, vmax: Expr, wmax: Expr) -> tuple[tuple[Expr, Expr], ...]:
     """Eq. 16's four (v, omega) branch expressions as printed, in order."""
     back = sp.sign(phi) * sp.pi - phi
-    return ((mu * vmax, mu * vmax * sp.tan(phi)),
-            (mu * wmax * sp.Abs(sp.cot(phi)), mu * wmax * sp.sign(phi)),
-            (-mu * vmax, mu * vmax * sp.tan(back)),
-            (-mu * wmax * sp.Abs(sp.cot(back)), mu * wmax * sp.sign(phi)))
+    return (
+        (mu * vmax, mu * vmax * sp.tan(phi)),
+        (mu * wmax * sp.Abs(sp.cot(phi)), mu * wmax * sp.sign(phi)),
+        (-mu * vmax, mu * vmax * sp.tan(back)),
+        (-mu * wmax * sp.Abs(sp.cot(back)), mu * wmax * sp.sign(phi)),
+    )
 
 
-def eq16(phi: Expr, mu: Expr, vmax: Expr, wmax: Expr,
-         sets: tuple[sp.Set, sp.Set, sp.Set] | None = None) -> tuple[Expr, Expr]:
+def eq16(phi: Expr, mu: Expr, vmax: Expr, wmax: Expr, sets: tuple[sp.Set, sp.Set, sp.Set] | None = None) -> tuple[Expr, Expr]:
     """Eq. 16 as a pair of Piecewise (v, omega) over the given branch sets (default: as printed)."""
     sets = eq16_sets(eq12(wmax, vmax)) if sets is None else sets
     conds = [s.as_relational(phi) for s in sets] + [sp.true]
     cmds = eq16_commands(phi, mu, vmax, wmax)
-    return (sp.Piecewise(*[(c[0], k) for c, k in zip(cmds, conds)]),
-            sp.Piecewise(*[(c[1], k) for c, k in zip(cmds, conds)]))
+    return (sp.Piecewise(*[(c[0], k) for c, k in zip(cmds, conds)]), sp.Piecewise(*[(c[1], k) for c, k in zip(cmds, conds)]))
 
 
 # --- navproof's readings and corrections (stated, so the report can list them) ----------------
@@ -166,9 +168,11 @@ def heading_on_arc(xk: Expr, yk: Expr) -> Expr:
 def eq16_sets_union(p0: Expr) -> tuple[sp.Set, sp.Set, sp.Set]:
     """Eq. 16's branch sets with the printed intersections read as the unions they must mean."""
     pi = sp.pi
-    return (sp.Interval(-p0, p0),
-            sp.Union(sp.Interval.Ropen(-pi / 2, -p0), sp.Interval.Lopen(p0, pi / 2)),
-            sp.Union(sp.Interval(-pi, -pi + p0), sp.Interval(pi - p0, pi)))
+    return (
+        sp.Interval(-p0, p0),
+        sp.Union(sp.Interval.Ropen(-pi / 2, -p0), sp.Interval.Lopen(p0, pi / 2)),
+        sp.Union(sp.Interval(-pi, -pi + p0), sp.Interval(pi - p0, pi)),
+    )
 
 
 def arc_curvature(xk: Expr, yk: Expr) -> Expr:

@@ -37,22 +37,22 @@ class Params:
     """
 
     sensors: SensorArray = TABLE_1
-    length_m: float = 0.44                 # l_1, Section 4.1
-    width_m: float = 0.38                  # l_2, Section 4.1
-    footprint_x_offset_m: float = 0.0      # rectangle centre on the body x-axis (see docstring)
-    robot_radius_m: float = 0.22           # R, Section 3.1
-    security_distance_m: float = 0.1       # D_s
-    threshold_m: float = 4.0               # R_th: D_i is clipped here
-    dbar_m: float = 0.3                    # D-bar, the turn preference margin
-    dmin_bar_m: float = 4.0                # d-bar_min of Eq. 15
-    period_s: float = 0.1                  # control loop time, Section 4.1
-    v_max_mps: float = 0.3                 # see docstring
-    omega_max_radps: float = 0.523         # see docstring
-    goal_tol_m: float = 0.05               # "rho ~ 0", see docstring
-    range_max_m: float = 5.0               # P3-DX sonar maximum range (raw readings d_i)
+    length_m: float = 0.44  # l_1, Section 4.1
+    width_m: float = 0.38  # l_2, Section 4.1
+    footprint_x_offset_m: float = 0.0  # rectangle centre on the body x-axis (see docstring)
+    robot_radius_m: float = 0.22  # R, Section 3.1
+    security_distance_m: float = 0.1  # D_s
+    threshold_m: float = 4.0  # R_th: D_i is clipped here
+    dbar_m: float = 0.3  # D-bar, the turn preference margin
+    dmin_bar_m: float = 4.0  # d-bar_min of Eq. 15
+    period_s: float = 0.1  # control loop time, Section 4.1
+    v_max_mps: float = 0.3  # see docstring
+    omega_max_radps: float = 0.523  # see docstring
+    goal_tol_m: float = 0.05  # "rho ~ 0", see docstring
+    range_max_m: float = 5.0  # P3-DX sonar maximum range (raw readings d_i)
     sector_width_rad: float = math.pi / 3  # the three 60 degree regions of Fig. 6
-    sector_tol_rad: float = 1e-3           # Table 1 angles are rounded to 1e-3 rad
-    lookahead_m: float = 1.0               # direction policy: distance of the steering point
+    sector_tol_rad: float = 1e-3  # Table 1 angles are rounded to 1e-3 rad
+    lookahead_m: float = 1.0  # direction policy: distance of the steering point
 
     def __post_init__(self) -> None:
         for name, (lo, hi) in _RANGES.items():

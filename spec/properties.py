@@ -75,9 +75,9 @@ class Property:
     variants: tuple[str, ...] = VARIANTS
     domain: str = "sonar"
     semantics: tuple[str, ...] = SEMANTICS
-    claims: Claims | None = None      # kind "never"
-    state: State | None = None        # kind "reach"
-    lifts: tuple[str, ...] = ()       # kind "parametric": the ``never`` properties it quantifies
+    claims: Claims | None = None  # kind "never"
+    state: State | None = None  # kind "reach"
+    lifts: tuple[str, ...] = ()  # kind "parametric": the ``never`` properties it quantifies
 
     def __post_init__(self) -> None:
         assert self.kind in KINDS and self.domain in DOMAINS, (self.kind, self.domain)
@@ -87,6 +87,7 @@ class Property:
 
 
 # ---- premises in the rule language -------------------------------------------------------------
+
 
 def _any_invalid(n: int) -> Cond:
     return Or(tuple(Invalid(i) for i in range(n)))
@@ -99,8 +100,7 @@ def forward_free(q: Quantities) -> Cond:
 
 def _pause_zone(q: Quantities, n: int) -> tuple[Never, ...]:
     some_inside = Or(tuple(Cmp("<", Dist(i), q.zone) for i in range(n)))
-    return (Never("pause", Cmp("<", q.Dmin, q.zone), MOTION),
-            Never("never-forward", some_inside, frozenset((State.Forward,))))
+    return (Never("pause", Cmp("<", q.Dmin, q.zone), MOTION), Never("never-forward", some_inside, frozenset((State.Forward,))))
 
 
 def _pause_goal(q: Quantities, n: int) -> tuple[Never, ...]:
@@ -119,13 +119,17 @@ def _forward_clear(q: Quantities, n: int) -> tuple[Never, ...]:
 def _no_turn_into_blocked(q: Quantities, n: int) -> tuple[Never, ...]:
     left_only = And((Cmp("<", q.DL, q.op1), Cmp(">=", q.DR, q.op1)))
     right_only = And((Cmp("<", q.DR, q.op1), Cmp(">=", q.DL, q.op1)))
-    return (Never("left-blocked", left_only, frozenset((State.TurnLeft,))),
-            Never("right-blocked", right_only, frozenset((State.TurnRight,))))
+    return (
+        Never("left-blocked", left_only, frozenset((State.TurnLeft,))),
+        Never("right-blocked", right_only, frozenset((State.TurnRight,))),
+    )
 
 
 def _turn_open_side(q: Quantities, n: int) -> tuple[Never, ...]:
-    return (Never("left-blocked", Cmp("<", q.DL, q.op1), frozenset((State.TurnLeft,))),
-            Never("right-blocked", Cmp("<", q.DR, q.op1), frozenset((State.TurnRight,))))
+    return (
+        Never("left-blocked", Cmp("<", q.DL, q.op1), frozenset((State.TurnLeft,))),
+        Never("right-blocked", Cmp("<", q.DR, q.op1), frozenset((State.TurnRight,))),
+    )
 
 
 def _backward_blocked(q: Quantities, n: int) -> tuple[Never, ...]:
@@ -143,55 +147,121 @@ def _invalid_goal(q: Quantities, n: int) -> tuple[Never, ...]:
 _REACHABLE = (State.Pause, State.Forward, State.TurnLeft, State.TurnRight, State.Backward)
 
 CATALOGUE: tuple[Property, ...] = (
-    Property("SUP-PAUSE-ZONE",
-             "An obstacle inside the security zone (D_min < R + D_s) makes the robot pause; in particular it "
-             "never moves forward while any D_i < R + D_s.", "never", claims=_pause_zone),
-    Property("SUP-PAUSE-GOAL",
-             "Once the goal is reached (rho <= goal tolerance) the robot does not move, whatever the sonars read, "
-             "free space included.", "never", claims=_pause_goal),
-    Property("SUP-PAUSE-CAUSE",
-             "The robot only stops for a reason: an obstacle in the security zone, the goal reached or an invalid "
-             "reading; otherwise it keeps moving.", "never", claims=_pause_cause),
-    Property("SUP-TOTAL",
-             "Every valid input (readings in [0, range_max], rho >= 0) is decided by exactly one rule, and no input "
-             "is left without a rule (NoRule).", "total"),
-    *(Property(f"SUP-REACH-{s.value.upper()}",
-               f"Some realisable sonar vector and goal distance make the supervisor choose {s.value}.", "reach", state=s)
-      for s in _REACHABLE),
-    Property("SUP-BRANCH-COVERAGE",
-             "Every branch and leaf of the rule tree is taken by some realisable input (a failed sonar may read NaN or "
-             "inf); a dead branch is a design error.", "coverage", domain="nonfinite"),
-    Property("SUP-FORWARD-CLEAR",
-             "The robot moves forward only when the forward rectangle of Fig. 6 is free: min(D_1, D_6) >= oP1 and "
-             "D^C >= oP2.", "never", claims=_forward_clear),
-    Property("SUP-NO-TURN-INTO-BLOCKED",
-             "The robot never turns toward a side whose minimum distance is below oP1 while the other side's is not.",
-             "never", claims=_no_turn_into_blocked),
-    Property("SUP-TURN-OPEN-SIDE",
-             "The robot turns only toward a side whose minimum distance is at least oP1 (never into a blocked side, "
-             "even when both are blocked).", "never", claims=_turn_open_side),
-    Property("SUP-BACKWARD-BLOCKED",
-             "The robot reverses (into space no sonar watches) only when the forward rectangle of Fig. 6 is not free.",
-             "never", claims=_backward_blocked),
-    Property("SUP-MIRROR",
-             "Mirroring the world left-right (reading i -> N-1-i, goal distance unchanged) mirrors the decision: "
-             "TurnLeft and TurnRight swap, every other state stays.", "mirror"),
-    Property("SUP-PARAMETRIC",
-             "The safety properties hold for every R, D_s, D-bar < R_th and R_th in the loader's ranges, with oP1 and "
-             "oP2 derived from them by Eq. 10-11, not only at this configuration's values (real arithmetic).",
-             "parametric", semantics=("real",),
-             lifts=("SUP-PAUSE-ZONE", "SUP-PAUSE-GOAL", "SUP-FORWARD-CLEAR", "SUP-NO-TURN-INTO-BLOCKED",
-                    "SUP-TURN-OPEN-SIDE", "SUP-BACKWARD-BLOCKED")),
-    Property("SUP-FLOAT-NAN",
-             "In double arithmetic, a NaN or infinite reading never yields a motion state, whatever the other "
-             "readings.", "never", domain="nonfinite", semantics=("double",), claims=_invalid_pause),
-    Property("SUP-INVALID-PAUSE",
-             "In double arithmetic, any invalid reading (NaN, infinite or negative) makes the robot pause, whatever "
-             "the other readings (any double, beyond range_max included).", "never", domain="double",
-             semantics=("double",), claims=_invalid_pause),
-    Property("SUP-INVALID-GOAL",
-             "In double arithmetic, a goal distance that is NaN or negative (a broken localisation) makes the robot "
-             "pause, whatever the readings.", "never", domain="double", semantics=("double",), claims=_invalid_goal),
+    Property(
+        "SUP-PAUSE-ZONE",
+        "An obstacle inside the security zone (D_min < R + D_s) makes the robot pause; in particular it "
+        "never moves forward while any D_i < R + D_s.",
+        "never",
+        claims=_pause_zone,
+    ),
+    Property(
+        "SUP-PAUSE-GOAL",
+        "Once the goal is reached (rho <= goal tolerance) the robot does not move, whatever the sonars read, "
+        "free space included.",
+        "never",
+        claims=_pause_goal,
+    ),
+    Property(
+        "SUP-PAUSE-CAUSE",
+        "The robot only stops for a reason: an obstacle in the security zone, the goal reached or an invalid "
+        "reading; otherwise it keeps moving.",
+        "never",
+        claims=_pause_cause,
+    ),
+    Property(
+        "SUP-TOTAL",
+        "Every valid input (readings in [0, range_max], rho >= 0) is decided by exactly one rule, and no input "
+        "is left without a rule (NoRule).",
+        "total",
+    ),
+    *(
+        Property(
+            f"SUP-REACH-{s.value.upper()}",
+            f"Some realisable sonar vector and goal distance make the supervisor choose {s.value}.",
+            "reach",
+            state=s,
+        )
+        for s in _REACHABLE
+    ),
+    Property(
+        "SUP-BRANCH-COVERAGE",
+        "Every branch and leaf of the rule tree is taken by some realisable input (a failed sonar may read NaN or "
+        "inf); a dead branch is a design error.",
+        "coverage",
+        domain="nonfinite",
+    ),
+    Property(
+        "SUP-FORWARD-CLEAR",
+        "The robot moves forward only when the forward rectangle of Fig. 6 is free: min(D_1, D_6) >= oP1 and D^C >= oP2.",
+        "never",
+        claims=_forward_clear,
+    ),
+    Property(
+        "SUP-NO-TURN-INTO-BLOCKED",
+        "The robot never turns toward a side whose minimum distance is below oP1 while the other side's is not.",
+        "never",
+        claims=_no_turn_into_blocked,
+    ),
+    Property(
+        "SUP-TURN-OPEN-SIDE",
+        "The robot turns only toward a side whose minimum distance is at least oP1 (never into a blocked side, "
+        "even when both are blocked).",
+        "never",
+        claims=_turn_open_side,
+    ),
+    Property(
+        "SUP-BACKWARD-BLOCKED",
+        "The robot reverses (into space no sonar watches) only when the forward rectangle of Fig. 6 is not free.",
+        "never",
+        claims=_backward_blocked,
+    ),
+    Property(
+        "SUP-MIRROR",
+        "Mirroring the world left-right (reading i -> N-1-i, goal distance unchanged) mirrors the decision: "
+        "TurnLeft and TurnRight swap, every other state stays.",
+        "mirror",
+    ),
+    Property(
+        "SUP-PARAMETRIC",
+        "The safety properties hold for every R, D_s, D-bar < R_th and R_th in the loader's ranges, with oP1 and "
+        "oP2 derived from them by Eq. 10-11, not only at this configuration's values (real arithmetic).",
+        "parametric",
+        semantics=("real",),
+        lifts=(
+            "SUP-PAUSE-ZONE",
+            "SUP-PAUSE-GOAL",
+            "SUP-FORWARD-CLEAR",
+            "SUP-NO-TURN-INTO-BLOCKED",
+            "SUP-TURN-OPEN-SIDE",
+            "SUP-BACKWARD-BLOCKED",
+        ),
+    ),
+    Property(
+        "SUP-FLOAT-NAN",
+        "In double arithmetic, a NaN or infinite reading never yields a motion state, whatever the other readings.",
+        "never",
+        domain="nonfinite",
+        semantics=("double",),
+        claims=_invalid_pause,
+    ),
+    Property(
+        "SUP-INVALID-PAUSE",
+        "In double arithmetic, any invalid reading (NaN, infinite or negative) makes the robot pause, whatever "
+        "the other readings (any double, beyond range_max included).",
+        "never",
+        domain="double",
+        semantics=("double",),
+        claims=_invalid_pause,
+    ),
+    Property(
+        "SUP-INVALID-GOAL",
+        "In double arithmetic, a goal distance that is NaN or negative (a broken localisation) makes the robot "
+        "pause, whatever the readings.",
+        "never",
+        domain="double",
+        semantics=("double",),
+        claims=_invalid_goal,
+    ),
 )
 
 BY_ID: dict[str, Property] = {p.id: p for p in CATALOGUE}
@@ -202,5 +272,15 @@ def properties_for(variant: str) -> list[Property]:
     return [p for p in CATALOGUE if variant in p.variants]
 
 
-__all__ = ["BY_ID", "CATALOGUE", "DOMAINS", "MOTION", "PARAMETRIC_BOX", "SEMANTICS", "Never", "Property",
-           "forward_free", "properties_for"]
+__all__ = [
+    "BY_ID",
+    "CATALOGUE",
+    "DOMAINS",
+    "MOTION",
+    "PARAMETRIC_BOX",
+    "SEMANTICS",
+    "Never",
+    "Property",
+    "forward_free",
+    "properties_for",
+]

@@ -32,29 +32,31 @@ PARAM_SOURCES: dict[str, Source] = {
     "sensors": Source(PAPER_VALUE, "Table 1: sonar positions, heights and ray angles"),
     "length_m": Source(PAPER_VALUE, "l_1, Section 4.1"),
     "width_m": Source(PAPER_VALUE, "l_2, Section 4.1"),
-    "footprint_x_offset_m": Source(READING, "footprint centred on the body origin: R = l_1/2 is the circle "
-                                            "about that origin and Table 1's front ring sits inside half the length"),
-    "robot_radius_m": Source(PAPER_VALUE, "R, Section 3.1 (\"0.22 m in this paper\")"),
+    "footprint_x_offset_m": Source(
+        READING,
+        "footprint centred on the body origin: R = l_1/2 is the circle "
+        "about that origin and Table 1's front ring sits inside half the length",
+    ),
+    "robot_radius_m": Source(PAPER_VALUE, 'R, Section 3.1 ("0.22 m in this paper")'),
     "security_distance_m": Source(PAPER_VALUE, "D_s, Section 4.1"),
     "threshold_m": Source(PAPER_VALUE, "R_th, Section 4.1; D_i is clipped here"),
     "dbar_m": Source(PAPER_VALUE, "D-bar, Section 4.1 (turn preference margin)"),
     "dmin_bar_m": Source(PAPER_VALUE, "d-bar_min of Eq. 15, Section 3.2"),
     "period_s": Source(PAPER_VALUE, "control loop time, Section 4.1"),
-    "v_max_mps": Source(NAVPROOF, "the OCR lost v_max; 0.3 m/s, a conservative indoor P3-DX speed whose "
-                                  "one-period travel (0.03 m) stays inside D_s"),
-    "omega_max_radps": Source(READING, "the OCR's \"v_max = 0.523 rad/s\" read as omega_max (30 deg/s)"),
-    "goal_tol_m": Source(NAVPROOF, "the paper's \"rho ~ 0\" has no number; 0.05 m covers its final pose, "
-                                   "0.034 m from the target"),
+    "v_max_mps": Source(
+        NAVPROOF,
+        "the OCR lost v_max; 0.3 m/s, a conservative indoor P3-DX speed whose one-period travel (0.03 m) stays inside D_s",
+    ),
+    "omega_max_radps": Source(READING, 'the OCR\'s "v_max = 0.523 rad/s" read as omega_max (30 deg/s)'),
+    "goal_tol_m": Source(NAVPROOF, 'the paper\'s "rho ~ 0" has no number; 0.05 m covers its final pose, 0.034 m from the target'),
     "range_max_m": Source(PLATFORM, "P3-DX sonar maximum range; the paper gives none"),
     "sector_width_rad": Source(PAPER_VALUE, "the three 60 degree regions of Fig. 6, Section 3.1"),
-    "sector_tol_rad": Source(NAVPROOF, "Table 1 angles are rounded to 1e-3 rad, so region membership "
-                                       "allows that much"),
-    "lookahead_m": Source(NAVPROOF, "distance of the direction policy's steering point (the paper names "
-                                    "no point)"),
+    "sector_tol_rad": Source(NAVPROOF, "Table 1 angles are rounded to 1e-3 rad, so region membership allows that much"),
+    "lookahead_m": Source(NAVPROOF, "distance of the direction policy's steering point (the paper names no point)"),
 }
 
 #: Why navproof's own configuration departs from the paper's value, per changed field.
 CORRECTED_CHANGES: dict[str, str] = {
     "robot_radius_m": "raised to 0.30 m so the circle encloses the footprint's corners (half-diagonal "
-                      "0.2907 m > 0.22 m, see GEOM-FOOTPRINT)",
+    "0.2907 m > 0.22 m, see GEOM-FOOTPRINT)",
 }

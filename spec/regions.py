@@ -24,7 +24,7 @@ class Regions:
     centre: tuple[int, ...]
     right: tuple[int, ...]
     all: tuple[int, ...]
-    edge_pair: tuple[int, int]    # sensors shared by a side and the centre: (2, 5) in Table 1
+    edge_pair: tuple[int, int]  # sensors shared by a side and the centre: (2, 5) in Table 1
     corner_pair: tuple[int, int]  # the next sensors outward from the edge pair: (1, 6)
 
 
@@ -50,8 +50,7 @@ def regions(params: Params) -> Regions:
     # The corner sensor is the next one outward (larger |delta|) in the same side region.
     cl = _next_outward(left, el, deltas, params)
     cr = _next_outward(right, er, deltas, params)
-    return Regions(left=left, centre=centre, right=right, all=tuple(range(len(deltas))),
-                   edge_pair=(el, er), corner_pair=(cl, cr))
+    return Regions(left=left, centre=centre, right=right, all=tuple(range(len(deltas))), edge_pair=(el, er), corner_pair=(cl, cr))
 
 
 def _next_outward(region: tuple[int, ...], edge: int, deltas: list[float], params: Params) -> int:

@@ -51,6 +51,7 @@ MOTION_STATES = (State.Forward, State.TurnLeft, State.TurnRight, State.Backward)
 
 # ---- expressions -------------------------------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class Dist:
     """D_i: Eq. 5 of raw reading d_i, clipped at R_th."""
@@ -161,6 +162,7 @@ Cond = Cmp | And | Or | Not | Invalid
 
 # ---- trees -------------------------------------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class Leaf:
     """A decision."""
@@ -181,6 +183,7 @@ Tree = Branch | Leaf
 
 
 # ---- walkers -----------------------------------------------------------------------------------
+
 
 def nodes(tree: Tree, path: str = "") -> Iterator[tuple[str, Tree]]:
     """Every node with its path: "" is the root, then "T"/"E" per then/else step."""
@@ -252,8 +255,13 @@ def uses_goal(node: Tree | Cond | Expr) -> bool:
 # ---- printing ----------------------------------------------------------------------------------
 
 _PARAM_SYMBOLS = {
-    "robot_radius_m": "R", "security_distance_m": "D_s", "threshold_m": "R_th",
-    "dbar_m": "Dbar", "goal_tol_m": "rho_tol", "op1_m": "oP1", "op2_m": "oP2",
+    "robot_radius_m": "R",
+    "security_distance_m": "D_s",
+    "threshold_m": "R_th",
+    "dbar_m": "Dbar",
+    "goal_tol_m": "rho_tol",
+    "op1_m": "oP1",
+    "op2_m": "oP2",
 }
 
 

@@ -46,8 +46,12 @@ class SensorArray:
         """Whether sensor N-1-i is sensor i reflected in the x-axis, for every i."""
         for i, s in enumerate(self.sonars):
             m = self.sonars[self.mirror_index(i)]
-            if (abs(s.x_m - m.x_m) > tol or abs(s.y_m + m.y_m) > tol
-                    or abs(s.delta_rad + m.delta_rad) > tol or abs(s.height_m - m.height_m) > tol):
+            if (
+                abs(s.x_m - m.x_m) > tol
+                or abs(s.y_m + m.y_m) > tol
+                or abs(s.delta_rad + m.delta_rad) > tol
+                or abs(s.height_m - m.height_m) > tol
+            ):
                 return False
         return True
 
@@ -57,13 +61,15 @@ def _row(x: float, y: float, delta: float) -> Sonar:
 
 
 #: Table 1 of the paper, in its sensor order [0]..[7] (left side sensor first).
-TABLE_1 = SensorArray((
-    _row(0.069, 0.136, 1.571),
-    _row(0.114, 0.119, 0.873),
-    _row(0.148, 0.078, 0.524),
-    _row(0.166, 0.027, 0.175),
-    _row(0.166, -0.027, -0.175),
-    _row(0.148, -0.078, -0.524),
-    _row(0.114, -0.119, -0.873),
-    _row(0.069, -0.136, -1.571),
-))
+TABLE_1 = SensorArray(
+    (
+        _row(0.069, 0.136, 1.571),
+        _row(0.114, 0.119, 0.873),
+        _row(0.148, 0.078, 0.524),
+        _row(0.166, 0.027, 0.175),
+        _row(0.166, -0.027, -0.175),
+        _row(0.148, -0.078, -0.524),
+        _row(0.114, -0.119, -0.873),
+        _row(0.069, -0.136, -1.571),
+    )
+)

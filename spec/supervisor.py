@@ -63,11 +63,17 @@ def quantities(reg: Regions) -> Quantities:
         return Named(name, Min(tuple(Dist(i) for i in idx)))
 
     return Quantities(
-        DL=named_min("DL", reg.left), DC=named_min("DC", reg.centre), DR=named_min("DR", reg.right),
+        DL=named_min("DL", reg.left),
+        DC=named_min("DC", reg.centre),
+        DR=named_min("DR", reg.right),
         Dmin=named_min("Dmin", reg.all),
-        D_corner_left=Dist(reg.corner_pair[0]), D_corner_right=Dist(reg.corner_pair[1]),
+        D_corner_left=Dist(reg.corner_pair[0]),
+        D_corner_right=Dist(reg.corner_pair[1]),
         zone=Add(Param("robot_radius_m"), Param("security_distance_m")),
-        op1=Param("op1_m"), op2=Param("op2_m"), dbar=Param("dbar_m"), goal_tol=Param("goal_tol_m"),
+        op1=Param("op1_m"),
+        op2=Param("op2_m"),
+        dbar=Param("dbar_m"),
+        goal_tol=Param("goal_tol_m"),
     )
 
 
@@ -100,9 +106,13 @@ def _option1_printed(q: Quantities) -> Tree:
     """Option 1 as printed: turn only when both sides are wider than oP2."""
     return Branch(
         _gt(Min((q.DL, q.DR)), q.op2),
-        Branch(And((_lt(q.DL, q.DR), _lt(q.DC, Sub(q.DR, q.dbar)))), RIGHT,
-               Branch(And((_gt(q.DL, q.DR), _lt(q.DC, Sub(q.DL, q.dbar)))), LEFT, FORWARD)),
-        FORWARD)
+        Branch(
+            And((_lt(q.DL, q.DR), _lt(q.DC, Sub(q.DR, q.dbar)))),
+            RIGHT,
+            Branch(And((_gt(q.DL, q.DR), _lt(q.DC, Sub(q.DL, q.dbar)))), LEFT, FORWARD),
+        ),
+        FORWARD,
+    )
 
 
 def printed_tree(q: Quantities) -> Tree:
@@ -116,13 +126,18 @@ def printed_tree(q: Quantities) -> Tree:
     branches print TurnLeft, the first while the left side is the blocked one.
     """
     return Branch(
-        _pause_condition(q), PAUSE,
+        _pause_condition(q),
+        PAUSE,
         Branch(
             _corners_clear(q),
-            Branch(_ge(q.DC, q.op2), _option1_printed(q),
-                   Branch(_lt(q.DL, Sub(q.DR, q.dbar)), RIGHT, LEFT)),            # Option 2
-            Branch(And((_lt(q.DL, q.op1), _gt(q.DR, q.op1))), LEFT,            # Option 3
-                   Branch(And((_gt(q.DL, q.op1), _lt(q.DR, q.op1))), LEFT, BACK))))
+            Branch(_ge(q.DC, q.op2), _option1_printed(q), Branch(_lt(q.DL, Sub(q.DR, q.dbar)), RIGHT, LEFT)),  # Option 2
+            Branch(
+                And((_lt(q.DL, q.op1), _gt(q.DR, q.op1))),
+                LEFT,  # Option 3
+                Branch(And((_gt(q.DL, q.op1), _lt(q.DR, q.op1))), LEFT, BACK),
+            ),
+        ),
+    )
 
 
 def prose_tree(q: Quantities) -> Tree:
@@ -136,15 +151,18 @@ def prose_tree(q: Quantities) -> Tree:
     """
     option1 = Branch(
         _gt(Min((q.DL, q.DR)), q.op2),
-        Branch(And((_gt(q.DL, q.DR), _lt(q.DC, Sub(q.DL, q.dbar)))), LEFT,
-               Branch(And((_lt(q.DL, q.DR), _lt(q.DC, q.dbar))), RIGHT, FORWARD)),
-        FORWARD)
-    option2 = Branch(_lt(q.DL, Sub(q.DR, q.dbar)), RIGHT,
-                     Branch(_lt(q.DR, Sub(q.DL, q.dbar)), LEFT, NORULE))
-    option3 = Branch(And((_lt(q.DR, q.op1), _gt(q.DL, q.op1))), LEFT,
-                     Branch(And((_gt(q.DR, q.op1), _lt(q.DL, q.op1))), RIGHT, BACK))
-    return Branch(_pause_condition(q), PAUSE,
-                  Branch(_corners_clear(q), Branch(_ge(q.DC, q.op2), option1, option2), option3))
+        Branch(
+            And((_gt(q.DL, q.DR), _lt(q.DC, Sub(q.DL, q.dbar)))),
+            LEFT,
+            Branch(And((_lt(q.DL, q.DR), _lt(q.DC, q.dbar))), RIGHT, FORWARD),
+        ),
+        FORWARD,
+    )
+    option2 = Branch(_lt(q.DL, Sub(q.DR, q.dbar)), RIGHT, Branch(_lt(q.DR, Sub(q.DL, q.dbar)), LEFT, NORULE))
+    option3 = Branch(
+        And((_lt(q.DR, q.op1), _gt(q.DL, q.op1))), LEFT, Branch(And((_gt(q.DR, q.op1), _lt(q.DL, q.op1))), RIGHT, BACK)
+    )
+    return Branch(_pause_condition(q), PAUSE, Branch(_corners_clear(q), Branch(_ge(q.DC, q.op2), option1, option2), option3))
 
 
 def corrected_tree(q: Quantities) -> Tree:
@@ -160,13 +178,18 @@ def corrected_tree(q: Quantities) -> Tree:
     forward_free = And((_corners_clear(q), _ge(q.DC, q.op2)))
     option1 = Branch(
         _gt(Min((q.DL, q.DR)), q.op2),
-        Branch(And((_gt(q.DR, q.DL), _lt(q.DC, Sub(q.DR, q.dbar)))), RIGHT,
-               Branch(And((_gt(q.DL, q.DR), _lt(q.DC, Sub(q.DL, q.dbar)))), LEFT, FORWARD)),
-        FORWARD)
+        Branch(
+            And((_gt(q.DR, q.DL), _lt(q.DC, Sub(q.DR, q.dbar)))),
+            RIGHT,
+            Branch(And((_gt(q.DL, q.DR), _lt(q.DC, Sub(q.DL, q.dbar)))), LEFT, FORWARD),
+        ),
+        FORWARD,
+    )
     blocked = Branch(
         And((left_open, right_open)),
         Branch(_gt(q.DR, q.DL), RIGHT, Branch(_gt(q.DL, q.DR), LEFT, BACK)),
-        Branch(left_open, LEFT, Branch(right_open, RIGHT, BACK)))
+        Branch(left_open, LEFT, Branch(right_open, RIGHT, BACK)),
+    )
     return Branch(_pause_condition(q), PAUSE, Branch(forward_free, option1, blocked))
 
 

@@ -40,8 +40,9 @@ def thresholds(params: Params) -> list[float]:
     """Every value a rule compares a distance with: R + D_s, oP1, oP2, R_th and D-bar offsets."""
     v = param_values(params)
     zone = v["robot_radius_m"] + v["security_distance_m"]
-    return sorted({zone, v["op1_m"], v["op2_m"], v["threshold_m"], v["dbar_m"], v["op2_m"] + v["dbar_m"],
-                   v["op1_m"] + v["dbar_m"]})
+    return sorted(
+        {zone, v["op1_m"], v["op2_m"], v["threshold_m"], v["dbar_m"], v["op2_m"] + v["dbar_m"], v["op1_m"] + v["dbar_m"]}
+    )
 
 
 def boundary_readings(params: Params) -> list[float]:
@@ -56,8 +57,7 @@ def boundary_readings(params: Params) -> list[float]:
 def sonar_vectors(params: Params, allow_invalid: bool = False) -> st.SearchStrategy[list[float]]:
     """Raw reading vectors: uniform, near thresholds, repeated values (ties) and optional NaN/inf."""
     n = len(params.sensors)
-    per_sensor = [st.sampled_from(raw_for_distance(params, i, t) or [0.0]) for i in range(n)
-                  for t in thresholds(params)]
+    per_sensor = [st.sampled_from(raw_for_distance(params, i, t) or [0.0]) for i in range(n) for t in thresholds(params)]
     reading = st.one_of(
         st.floats(0.0, params.range_max_m, allow_nan=False),
         st.sampled_from(boundary_readings(params)),
@@ -82,6 +82,7 @@ def random_batch(params: Params, size: int, seed: int) -> np.ndarray:
 
 # ---- simulator: poses and constant commands (issue 5) ----
 
+
 def poses(span_m: float = 10.0) -> st.SearchStrategy[tuple[float, float, float]]:
     """Robot poses (X, Y, theta): positions within +-span_m, theta in [-pi, pi]."""
     coord = st.floats(-span_m, span_m, allow_nan=False)
@@ -90,5 +91,7 @@ def poses(span_m: float = 10.0) -> st.SearchStrategy[tuple[float, float, float]]
 
 def commands(v_max_mps: float = 1.0, omega_max_radps: float = 2.0) -> st.SearchStrategy[tuple[float, float]]:
     """Constant (v, omega) commands within the given bounds, zero included."""
-    return st.tuples(st.one_of(st.just(0.0), st.floats(-v_max_mps, v_max_mps)),
-                     st.one_of(st.just(0.0), st.floats(-omega_max_radps, omega_max_radps)))
+    return st.tuples(
+        st.one_of(st.just(0.0), st.floats(-v_max_mps, v_max_mps)),
+        st.one_of(st.just(0.0), st.floats(-omega_max_radps, omega_max_radps)),
+    )

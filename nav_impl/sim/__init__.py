@@ -7,6 +7,23 @@ from nav_impl.sim.scenario import Scenario, load_scenario, loads_scenario, scena
 from nav_impl.sim.sonar import SONAR_MODELS, SonarModel, sonar_model
 from nav_impl.sim.world import Circle, Polygon, Segment, World, box
 
-__all__ = ["OUTCOMES", "SONAR_MODELS", "Circle", "Episode", "Limits", "Polygon", "Scenario", "Segment",
-           "SonarModel", "World", "box", "closed_loop_step", "load_scenario", "loads_scenario", "run_episode",
-           "scenario_from_dict", "shipped_scenario", "sonar_model"]
+__all__ = [
+    "OUTCOMES",
+    "SONAR_MODELS",
+    "Circle",
+    "Episode",
+    "Limits",
+    "Polygon",
+    "Scenario",
+    "Segment",
+    "SonarModel",
+    "World",
+    "box",
+    "closed_loop_step",
+    "load_scenario",
+    "loads_scenario",
+    "run_episode",
+    "scenario_from_dict",
+    "shipped_scenario",
+    "sonar_model",
+]

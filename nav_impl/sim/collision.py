@@ -99,7 +99,7 @@ def clearance(world: World, fp: Footprint, pose: Pose, solid: bool = True) -> tu
         x, y, th = pose
         c, s = math.cos(th), math.sin(th)
         ax, ay = _to_box(pose, fp, wax, way)
-        ex, ey = c * wex + s * wey, c * wey - s * wex      # the direction rotates, it does not shift
+        ex, ey = c * wex + s * wey, c * wey - s * wex  # the direction rotates, it does not shift
         hx, hy = fp.half_length_m, fp.half_width_m
         cx, cy = _CORNER_SIGNS[:, 0:1] * hx, _CORNER_SIGNS[:, 1:2] * hy
         sp = np.clip(((cx - ax) * ex + (cy - ay) * ey) / (ex * ex + ey * ey), 0.0, 1.0)
@@ -124,8 +124,17 @@ def clearance(world: World, fp: Footprint, pose: Pose, solid: bool = True) -> tu
     return best, owner
 
 
-def first_contact(world: World, fp: Footprint, pose: Pose, v_mps: float, omega_radps: float, period_s: float,
-                  c_start: float, c_end: float, contact_tol_m: float) -> Contact | None:
+def first_contact(
+    world: World,
+    fp: Footprint,
+    pose: Pose,
+    v_mps: float,
+    omega_radps: float,
+    period_s: float,
+    c_start: float,
+    c_end: float,
+    contact_tol_m: float,
+) -> Contact | None:
     """The earliest instant in [0, period] at which the footprint's clearance is within
     ``contact_tol_m``, or None when the whole swept motion keeps clear.
 
@@ -137,6 +146,7 @@ def first_contact(world: World, fp: Footprint, pose: Pose, v_mps: float, omega_r
     shorter than ``_MIN_DT_S`` are judged by their ends: within one the footprint moves less than
     L * 1e-9 m, far below any sensible tolerance.
     """
+
     def contact(t: float) -> Contact:
         p = arc_pose(pose, v_mps, omega_radps, t)
         return Contact(t, p, clearance(world, fp, p, solid=False)[1])

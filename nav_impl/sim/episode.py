@@ -58,8 +58,9 @@ def closed_loop_step(loop: Loop, pose: Pose, clearance_m: float, rng: np.random.
     dec = loop.controller.decide_pose(d.tolist(), pose, loop.goal_xy)
     nxt = arc_pose(pose, dec.v_mps, dec.omega_radps, loop.period_s)
     c_next, _ = clearance(loop.world, loop.footprint, nxt, solid=False)
-    hit = first_contact(loop.world, loop.footprint, pose, dec.v_mps, dec.omega_radps, loop.period_s,
-                        clearance_m, c_next, loop.contact_tol_m)
+    hit = first_contact(
+        loop.world, loop.footprint, pose, dec.v_mps, dec.omega_radps, loop.period_s, clearance_m, c_next, loop.contact_tol_m
+    )
     return Step(d, dec, nxt, c_next, hit)
 
 
@@ -102,14 +103,22 @@ class Episode:
     def summary(self) -> dict[str, Any]:
         """The documented key numbers (JSON-ready)."""
         out: dict[str, Any] = {
-            "outcome": self.outcome, "reason": self.reason, "time_s": self.time_s,
-            "final_pose": list(self.final_pose), "min_clearance_m": self.min_clearance_m,
-            "ticks": self.ticks, "stagnation_s": self.stagnation_s, "collision": None, "digest": self.digest(),
+            "outcome": self.outcome,
+            "reason": self.reason,
+            "time_s": self.time_s,
+            "final_pose": list(self.final_pose),
+            "min_clearance_m": self.min_clearance_m,
+            "ticks": self.ticks,
+            "stagnation_s": self.stagnation_s,
+            "collision": None,
+            "digest": self.digest(),
         }
         if self.contact is not None:
-            out["collision"] = {"time_s": self.contact.time_s, "pose": [self.contact.pose[0], self.contact.pose[1],
-                                                                         wrap(self.contact.pose[2])],
-                                "obstacle": self.contact.obstacle}
+            out["collision"] = {
+                "time_s": self.contact.time_s,
+                "pose": [self.contact.pose[0], self.contact.pose[1], wrap(self.contact.pose[2])],
+                "obstacle": self.contact.obstacle,
+            }
         return out
 
     def series(self, max_points: int = 300) -> dict[str, list[float] | list[str]]:
@@ -119,14 +128,27 @@ class Episode:
         idx = np.unique(np.linspace(0, n - 1, min(n, max_points)).round().astype(int))
         cmd = np.vstack([self.commands, self.commands[-1:] if len(self.commands) else np.zeros((1, 2))])
         states = [*self.states, self.states[-1] if self.states else "Pause"]
-        return {"t": [float(self.times_s[i]) for i in idx], "x": [float(self.poses[i, 0]) for i in idx],
-                "y": [float(self.poses[i, 1]) for i in idx], "heading": [wrap(float(self.poses[i, 2])) for i in idx],
-                "v": [float(cmd[i, 0]) for i in idx], "omega": [float(cmd[i, 1]) for i in idx],
-                "state": [states[i] for i in idx]}
+        return {
+            "t": [float(self.times_s[i]) for i in idx],
+            "x": [float(self.poses[i, 0]) for i in idx],
+            "y": [float(self.poses[i, 1]) for i in idx],
+            "heading": [wrap(float(self.poses[i, 2])) for i in idx],
+            "v": [float(cmd[i, 0]) for i in idx],
+            "omega": [float(cmd[i, 1]) for i in idx],
+            "state": [states[i] for i in idx],
+        }
 
 
-def run_episode(controller: Controller, world: World, start: Pose, goal_xy: Sequence[float], sonar: SonarModel,
-                *, seed: int = 0, limits: Limits | None = None) -> Episode:
+def run_episode(
+    controller: Controller,
+    world: World,
+    start: Pose,
+    goal_xy: Sequence[float],
+    sonar: SonarModel,
+    *,
+    seed: int = 0,
+    limits: Limits | None = None,
+) -> Episode:
     """Run the closed loop from ``start`` until the goal is reached, the footprint touches an
     obstacle, the deadlock rules fire or the time limit passes."""
     limits = limits or Limits()
@@ -172,9 +194,12 @@ def run_episode(controller: Controller, world: World, start: Pose, goal_xy: Sequ
         why = monitor.update(k, rho, dec.v_mps, dec.omega_radps)
         if why is not None:
             outcome, t_end = "deadlock", (k + 1) * dt
-            reason = (f"stall: still for {limits.stall_s:g} s in state {dec.state.value}" if why == "stall" else
-                      f"no progress: best rho {monitor.best:.3f} m improved < {limits.progress_m:g} m "
-                      f"in {limits.progress_window_s:g} s")
+            reason = (
+                f"stall: still for {limits.stall_s:g} s in state {dec.state.value}"
+                if why == "stall"
+                else f"no progress: best rho {monitor.best:.3f} m improved < {limits.progress_m:g} m "
+                f"in {limits.progress_window_s:g} s"
+            )
             break
     n = len(cmds)
     times = np.array([k * dt for k in range(len(poses))])
@@ -182,8 +207,17 @@ def run_episode(controller: Controller, world: World, start: Pose, goal_xy: Sequ
         times[-1] = contact.time_s
     final = poses[-1]
     return Episode(
-        outcome=outcome, reason=reason, time_s=t_end, final_pose=(final[0], final[1], wrap(final[2])),
-        min_clearance_m=float(min(clear)), contact=contact, stagnation_s=monitor.stagnation_s,
-        times_s=times, poses=np.array(poses, dtype=float), clearance_m=np.array(clear, dtype=float),
-        commands=np.array(cmds, dtype=float).reshape(n, 2), states=tuple(states),
-        readings=np.array(reads, dtype=float).reshape(n, len(params.sensors)))
+        outcome=outcome,
+        reason=reason,
+        time_s=t_end,
+        final_pose=(final[0], final[1], wrap(final[2])),
+        min_clearance_m=float(min(clear)),
+        contact=contact,
+        stagnation_s=monitor.stagnation_s,
+        times_s=times,
+        poses=np.array(poses, dtype=float),
+        clearance_m=np.array(clear, dtype=float),
+        commands=np.array(cmds, dtype=float).reshape(n, 2),
+        states=tuple(states),
+        readings=np.array(reads, dtype=float).reshape(n, len(params.sensors)),
+    )

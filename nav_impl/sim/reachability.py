@@ -16,8 +16,14 @@ import numpy as np
 from nav_impl.sim.world import World
 
 
-def reachable(world: World, start_xy: tuple[float, float], goal_xy: tuple[float, float], radius_m: float,
-              cell_m: float = 0.05, margin_m: float = 1.5) -> bool:
+def reachable(
+    world: World,
+    start_xy: tuple[float, float],
+    goal_xy: tuple[float, float],
+    radius_m: float,
+    cell_m: float = 0.05,
+    margin_m: float = 1.5,
+) -> bool:
     """Whether a disk of ``radius_m`` can travel from start to goal inside the bounding box of the
     world, start and goal, grown by ``margin_m``."""
     x0, y0, x1, y1 = world.bounds()

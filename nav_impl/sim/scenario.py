@@ -45,8 +45,24 @@ from spec.params import Params, params_from_dict
 
 FORMAT = "navproof-scenario"
 FORMAT_VERSION = 1
-_TOP_KEYS = {"format", "format_version", "navproof_version", "name", "notes", "variant", "law", "policy", "params",
-             "sonar", "seed", "limits", "start", "goal", "world", "expected"}
+_TOP_KEYS = {
+    "format",
+    "format_version",
+    "navproof_version",
+    "name",
+    "notes",
+    "variant",
+    "law",
+    "policy",
+    "params",
+    "sonar",
+    "seed",
+    "limits",
+    "start",
+    "goal",
+    "world",
+    "expected",
+}
 
 
 @dataclass(frozen=True)
@@ -84,28 +100,55 @@ class Scenario:
 
     def run(self) -> Episode:
         """Run the episode."""
-        return run_episode(self.controller(), self.world, self.start, self.goal, self.sonar, seed=self.seed,
-                           limits=self.limits)
+        return run_episode(self.controller(), self.world, self.start, self.goal, self.sonar, seed=self.seed, limits=self.limits)
 
     def with_expected(self, episode: Episode) -> Scenario:
         """This scenario recording ``episode`` as what it must reproduce."""
         exp = Expected(episode.outcome, episode.time_s, episode.final_pose, episode.min_clearance_m, episode.digest())
-        return Scenario(self.world, self.start, self.goal, self.variant, self.law, self.policy, self.params, self.sonar,
-                        self.seed, self.limits, self.name, self.notes, exp)
+        return Scenario(
+            self.world,
+            self.start,
+            self.goal,
+            self.variant,
+            self.law,
+            self.policy,
+            self.params,
+            self.sonar,
+            self.seed,
+            self.limits,
+            self.name,
+            self.notes,
+            exp,
+        )
 
     def to_dict(self, navproof_version: str) -> dict[str, Any]:
         """The JSON document of this scenario (full parameters, so it does not depend on defaults)."""
         out: dict[str, Any] = {
-            "format": FORMAT, "format_version": FORMAT_VERSION, "navproof_version": navproof_version,
-            "name": self.name, "notes": self.notes, "variant": self.variant, "law": self.law, "policy": self.policy,
-            "params": self.params.to_dict(), "sonar": self.sonar.to_dict(), "seed": self.seed,
-            "limits": self.limits.to_dict(), "start": list(self.start), "goal": list(self.goal),
+            "format": FORMAT,
+            "format_version": FORMAT_VERSION,
+            "navproof_version": navproof_version,
+            "name": self.name,
+            "notes": self.notes,
+            "variant": self.variant,
+            "law": self.law,
+            "policy": self.policy,
+            "params": self.params.to_dict(),
+            "sonar": self.sonar.to_dict(),
+            "seed": self.seed,
+            "limits": self.limits.to_dict(),
+            "start": list(self.start),
+            "goal": list(self.goal),
             "world": {"obstacles": [_obstacle_to_dict(o) for o in self.world.obstacles]},
         }
         if self.expected is not None:
             e = self.expected
-            out["expected"] = {"outcome": e.outcome, "time_s": e.time_s, "final_pose": list(e.final_pose),
-                               "min_clearance_m": e.min_clearance_m, "digest": e.digest}
+            out["expected"] = {
+                "outcome": e.outcome,
+                "time_s": e.time_s,
+                "final_pose": list(e.final_pose),
+                "min_clearance_m": e.min_clearance_m,
+                "digest": e.digest,
+            }
         return out
 
     def dumps(self, navproof_version: str) -> str:
@@ -137,6 +180,7 @@ def _obstacle_to_dict(o: Obstacle) -> dict[str, Any]:
 
 # ---- reading and validating ---------------------------------------------------------------------
 
+
 def _num(where: str, value: object, lo: float = -math.inf, hi: float = math.inf) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise InputError(f"{where}={value!r}: expected a finite number")
@@ -166,8 +210,7 @@ def _require(where: str, data: dict[str, Any], key: str) -> Any:
 def _obstacle(where: str, data: object) -> Obstacle:
     d = _obj(where, data)
     kind = _require(where, d, "type")
-    keys = {"circle": {"type", "x_m", "y_m", "radius_m"}, "segment": {"type", "a", "b"},
-            "polygon": {"type", "vertices"}}
+    keys = {"circle": {"type", "x_m", "y_m", "radius_m"}, "segment": {"type", "a", "b"}, "polygon": {"type", "vertices"}}
     if kind not in keys:
         raise InputError(f"{where}.type={kind!r}: expected circle, segment or polygon")
     extra = set(d) - keys[kind]
@@ -193,8 +236,9 @@ def _obstacle(where: str, data: object) -> Obstacle:
     return Polygon(tuple(_vec(f"{where}.vertices[{i}]", v, 2) for i, v in enumerate(vs)))  # type: ignore[misc]
 
 
-def scenario_from_dict(data: object, source: str = "scenario", *, variant: str | None = None,
-                       sensor: str | None = None) -> Scenario:
+def scenario_from_dict(
+    data: object, source: str = "scenario", *, variant: str | None = None, sensor: str | None = None
+) -> Scenario:
     """Validate plain data as a scenario (raises InputError/VersionError naming the field).
 
     ``variant`` runs the file under that configuration instead of its own (its variant, law
@@ -206,8 +250,10 @@ def scenario_from_dict(data: object, source: str = "scenario", *, variant: str |
         raise InputError(f"format={d.get('format')!r}: expected {FORMAT!r} (is {source} a navproof scenario?)")
     version = _require("", d, "format_version")
     if version != FORMAT_VERSION:
-        raise VersionError(f"format_version={version!r}: this navproof reads scenario format_version {FORMAT_VERSION}"
-                           f" (file written by navproof {d.get('navproof_version')!r})")
+        raise VersionError(
+            f"format_version={version!r}: this navproof reads scenario format_version {FORMAT_VERSION}"
+            f" (file written by navproof {d.get('navproof_version')!r})"
+        )
     extra = set(d) - _TOP_KEYS
     if extra:
         k = sorted(extra)[0]
@@ -258,19 +304,34 @@ def scenario_from_dict(data: object, source: str = "scenario", *, variant: str |
         digest = e.get("digest", "")
         if not isinstance(digest, str):
             raise InputError(f"expected.digest={digest!r}: expected a string")
-        expected = Expected(outcome, _num("expected.time_s", _require("expected", e, "time_s"), 0.0),
-                            _vec("expected.final_pose", _require("expected", e, "final_pose"), 3),  # type: ignore[arg-type]
-                            _num("expected.min_clearance_m", _require("expected", e, "min_clearance_m"), 0.0), digest)
+        expected = Expected(
+            outcome,
+            _num("expected.time_s", _require("expected", e, "time_s"), 0.0),
+            _vec("expected.final_pose", _require("expected", e, "final_pose"), 3),  # type: ignore[arg-type]
+            _num("expected.min_clearance_m", _require("expected", e, "min_clearance_m"), 0.0),
+            digest,
+        )
     for key in ("name", "notes", "navproof_version"):
         if key in d and not isinstance(d[key], str):
             raise InputError(f"{key}={d[key]!r}: expected a string")
-    return Scenario(world=world, start=start, goal=goal, variant=cfg.variant, law=law, policy=pol,  # type: ignore[arg-type]
-                    params=params, sonar=sonar, seed=seed, limits=limits, name=d.get("name", ""),
-                    notes=d.get("notes", ""), expected=expected)
+    return Scenario(
+        world=world,
+        start=start,
+        goal=goal,
+        variant=cfg.variant,
+        law=law,
+        policy=pol,  # type: ignore[arg-type]
+        params=params,
+        sonar=sonar,
+        seed=seed,
+        limits=limits,
+        name=d.get("name", ""),
+        notes=d.get("notes", ""),
+        expected=expected,
+    )
 
 
-def loads_scenario(text: str, source: str = "scenario", *, variant: str | None = None,
-                   sensor: str | None = None) -> Scenario:
+def loads_scenario(text: str, source: str = "scenario", *, variant: str | None = None, sensor: str | None = None) -> Scenario:
     """A scenario from JSON text (overrides as for ``scenario_from_dict``)."""
     try:
         data = json.loads(text)

@@ -135,10 +135,18 @@ class World:
 
     def bounds(self) -> tuple[float, float, float, float]:
         """(xmin, ymin, xmax, ymax) of every obstacle, or zeros for an empty world."""
-        xs = [*self.segments[:, 0], *self.segments[:, 2], *(self.circles[:, 0] - self.circles[:, 2]),
-              *(self.circles[:, 0] + self.circles[:, 2])]
-        ys = [*self.segments[:, 1], *self.segments[:, 3], *(self.circles[:, 1] - self.circles[:, 2]),
-              *(self.circles[:, 1] + self.circles[:, 2])]
+        xs = [
+            *self.segments[:, 0],
+            *self.segments[:, 2],
+            *(self.circles[:, 0] - self.circles[:, 2]),
+            *(self.circles[:, 0] + self.circles[:, 2]),
+        ]
+        ys = [
+            *self.segments[:, 1],
+            *self.segments[:, 3],
+            *(self.circles[:, 1] - self.circles[:, 2]),
+            *(self.circles[:, 1] + self.circles[:, 2]),
+        ]
         return (min(xs), min(ys), max(xs), max(ys)) if xs else (0.0, 0.0, 0.0, 0.0)
 
     @cached_property
@@ -166,10 +174,10 @@ class World:
         with np.errstate(divide="ignore", invalid="ignore"):
             if self.segments.shape[0]:
                 ax, ay, ex, ey, inv_len = self.segment_columns
-                denom = ux * ey - uy * ex                  # cross(u, e)  [K, M]
-                wx, wy = ax - ox, ay - oy                  # a - o        [K, M]
-                t = (wx * ey - wy * ex) / denom            # along the ray
-                s = (wx * uy - wy * ux) / denom            # along the wall, in [0, 1]
+                denom = ux * ey - uy * ex  # cross(u, e)  [K, M]
+                wx, wy = ax - ox, ay - oy  # a - o        [K, M]
+                t = (wx * ey - wy * ex) / denom  # along the ray
+                s = (wx * uy - wy * ux) / denom  # along the wall, in [0, 1]
                 t[~((t >= 0.0) & (s >= 0.0) & (s <= 1.0))] = np.inf
                 j = np.argmin(t, axis=1)
                 best = t[rows, j]
@@ -178,7 +186,7 @@ class World:
                 owner = np.where(np.isfinite(best), self.segment_owner[j], -1)
             cir = self.circles
             if cir.shape[0]:
-                qx, qy = ox - cir[:, 0], oy - cir[:, 1]    # o - c  [K, C]
+                qx, qy = ox - cir[:, 0], oy - cir[:, 1]  # o - c  [K, C]
                 b = ux * qx + uy * qy
                 cc = qx * qx + qy * qy - cir[:, 2] * cir[:, 2]
                 t = -b - np.sqrt(b * b - cc)
@@ -230,8 +238,12 @@ class World:
                 dists.append(np.where(ok, n, np.inf))
         # both boundary rays of every sector (the axis turned by -half_angle, then +half_angle), in one cast
         k = origins.shape[0]
-        edges = np.concatenate([np.concatenate([ux * cos_a + uy * sin_a, uy * cos_a - ux * sin_a], axis=1),
-                                np.concatenate([ux * cos_a - uy * sin_a, uy * cos_a + ux * sin_a], axis=1)])
+        edges = np.concatenate(
+            [
+                np.concatenate([ux * cos_a + uy * sin_a, uy * cos_a - ux * sin_a], axis=1),
+                np.concatenate([ux * cos_a - uy * sin_a, uy * cos_a + ux * sin_a], axis=1),
+            ]
+        )
         hits = self.ray_cast(np.concatenate([origins, origins]), edges)
         dists.append(hits.distance_m.reshape(2, k).T)
         d = np.concatenate(dists, axis=1)

@@ -22,15 +22,32 @@ from spec.errors import InputError
 ExampleProgress = Callable[[str, str, int, int], None]
 
 
-def _campaign_check(prop_id: str, ob_id: str, sel: Selected, sensor: str, examples: int, seed: int,
-                    save_dir: str | None, progress: ExampleProgress | None, budget_s: float) -> Outcome:
+def _campaign_check(
+    prop_id: str,
+    ob_id: str,
+    sel: Selected,
+    sensor: str,
+    examples: int,
+    seed: int,
+    save_dir: str | None,
+    progress: ExampleProgress | None,
+    budget_s: float,
+) -> Outcome:
     tell = (lambda done, total: progress(ob_id, sel.config.name, done, total)) if progress else None
-    return run_campaign(prop_id, sel.config, sensor, examples=examples, seed=seed, budget_s=budget_s,
-                        save_dir=save_dir, progress=tell)
+    return run_campaign(
+        prop_id, sel.config, sensor, examples=examples, seed=seed, budget_s=budget_s, save_dir=save_dir, progress=tell
+    )
 
 
-def obligations(selected: Sequence[Selected], *, examples: int, seed: int, sensors: Sequence[str],
-                save_dir: str | None, progress: ExampleProgress | None = None) -> list[Obligation]:
+def obligations(
+    selected: Sequence[Selected],
+    *,
+    examples: int,
+    seed: int,
+    sensors: Sequence[str],
+    save_dir: str | None,
+    progress: ExampleProgress | None = None,
+) -> list[Obligation]:
     """Collision and deadlock campaigns for every selected configuration and sonar model."""
     if isinstance(examples, bool) or not isinstance(examples, int) or examples < 1:
         raise InputError(f"examples={examples!r}: expected a positive integer")
@@ -45,8 +62,17 @@ def obligations(selected: Sequence[Selected], *, examples: int, seed: int, senso
             for prop in PROPERTIES.values():
                 ob_id = f"{prop.id}-{sensor.upper()}"
                 check = partial(_campaign_check, prop.id, ob_id, sel, sensor, examples, seed, save_dir, progress)
-                out.append(Obligation(id=ob_id, kind="fuzz", statement=f"{prop.statement} (sonar model {sensor})",
-                                      role=sel.role, variant=sel.config.name, check=check, stage="fuzz"))
+                out.append(
+                    Obligation(
+                        id=ob_id,
+                        kind="fuzz",
+                        statement=f"{prop.statement} (sonar model {sensor})",
+                        role=sel.role,
+                        variant=sel.config.name,
+                        check=check,
+                        stage="fuzz",
+                    )
+                )
     return out
 
 
@@ -54,9 +80,18 @@ def paper_obligations(selected: Sequence[Selected], *, sensor: str = "ray") -> l
     """The Section 4 experiment in the reconstructed world, one run per configuration."""
     if sensor not in SONAR_MODELS:
         raise InputError(f"sensor={sensor!r}: expected one of {', '.join(SONAR_MODELS)}")
-    return [Obligation(id="SIM-PAPER-EXPERIMENT", kind="sim", statement=STATEMENT, role=sel.role,
-                       variant=sel.config.name, check=lambda _budget, c=sel.config: run_paper_experiment(c, sensor),
-                       stage="sim") for sel in selected]
+    return [
+        Obligation(
+            id="SIM-PAPER-EXPERIMENT",
+            kind="sim",
+            statement=STATEMENT,
+            role=sel.role,
+            variant=sel.config.name,
+            check=lambda _budget, c=sel.config: run_paper_experiment(c, sensor),
+            stage="sim",
+        )
+        for sel in selected
+    ]
 
 
 __all__ = ["ExampleProgress", "obligations", "paper_obligations"]

@@ -71,12 +71,20 @@ def _stagnation(episode: Episode, feasible: bool | None) -> float:
 
 PROPERTIES = {
     "SIM-NO-COLLISION": Property(
-        "SIM-NO-COLLISION", "From a collision-free start, the robot's footprint never touches an obstacle "
-        "in any generated world.", False, _collides, _closeness),
+        "SIM-NO-COLLISION",
+        "From a collision-free start, the robot's footprint never touches an obstacle in any generated world.",
+        False,
+        _collides,
+        _closeness,
+    ),
     "SIM-NO-DEADLOCK": Property(
-        "SIM-NO-DEADLOCK", "In every generated world where a disk of radius R + D_s can travel from start to goal, "
-        "the robot never deadlocks (stalls or stops making progress; thresholds in details).", True, _deadlocks,
-        _stagnation),
+        "SIM-NO-DEADLOCK",
+        "In every generated world where a disk of radius R + D_s can travel from start to goal, "
+        "the robot never deadlocks (stalls or stops making progress; thresholds in details).",
+        True,
+        _deadlocks,
+        _stagnation,
+    ),
 }
 
 
@@ -86,9 +94,20 @@ class _Refuted(Exception):
 
 def scenario_for(case: FuzzCase, config: Config, sensor: str, seed: int, name: str = "") -> Scenario:
     """The scenario that runs a drawn case under a configuration and sonar model."""
-    return Scenario(world=case.world, start=case.start, goal=case.goal, variant=config.variant, law=config.law,
-                    policy=config.policy, params=config.params, sonar=sonar_model(sensor), seed=seed,
-                    limits=FUZZ_LIMITS, name=name, notes=f"family={case.family}")
+    return Scenario(
+        world=case.world,
+        start=case.start,
+        goal=case.goal,
+        variant=config.variant,
+        law=config.law,
+        policy=config.policy,
+        params=config.params,
+        sonar=sonar_model(sensor),
+        seed=seed,
+        limits=FUZZ_LIMITS,
+        name=name,
+        notes=f"family={case.family}",
+    )
 
 
 def _feasible(case: FuzzCase, config: Config) -> bool:
@@ -99,9 +118,19 @@ def _key(case: FuzzCase) -> str:
     return repr((case.world.obstacles, case.start, case.goal))
 
 
-def run_campaign(prop: str | Property, config: Config, sensor: str, *, examples: int, seed: int, budget_s: float,
-                 save_dir: str | None, progress: Progress | None = None,
-                 families: tuple[str, ...] = FAMILIES, targeting: bool = True) -> Outcome:
+def run_campaign(
+    prop: str | Property,
+    config: Config,
+    sensor: str,
+    *,
+    examples: int,
+    seed: int,
+    budget_s: float,
+    save_dir: str | None,
+    progress: Progress | None = None,
+    families: tuple[str, ...] = FAMILIES,
+    targeting: bool = True,
+) -> Outcome:
     """Search for a counterexample to one property (by id, or given) over worlds of ``families``;
     see the module docstring. ``targeting=False`` drops hypothesis's target phase (to measure
     what targeting buys)."""
@@ -115,9 +144,17 @@ def run_campaign(prop: str | Property, config: Config, sensor: str, *, examples:
     failing_keys: set[str] = set()
     out_of_time = False
 
-    @settings(max_examples=examples, database=None, deadline=None, derandomize=False, print_blob=False,
-              report_multiple_bugs=False, verbosity=Verbosity.quiet, suppress_health_check=list(HealthCheck),
-              phases=(Phase.generate, Phase.target, Phase.shrink) if targeting else (Phase.generate, Phase.shrink))
+    @settings(
+        max_examples=examples,
+        database=None,
+        deadline=None,
+        derandomize=False,
+        print_blob=False,
+        report_multiple_bugs=False,
+        verbosity=Verbosity.quiet,
+        suppress_health_check=list(HealthCheck),
+        phases=(Phase.generate, Phase.target, Phase.shrink) if targeting else (Phase.generate, Phase.shrink),
+    )
     @hypothesis_seed(seed)
     @given(case=fuzz_cases(config.params, families))
     def search(case: FuzzCase) -> None:
@@ -157,27 +194,57 @@ def run_campaign(prop: str | Property, config: Config, sensor: str, *, examples:
     except _Refuted:
         pass
     details: dict[str, Any] = {
-        "property": prop_id, "sensor": sensor, "sonar": sonar_model(sensor).to_dict(), "seed": seed,
-        "examples": stats["examples"], "shrink_episodes": stats["shrink_episodes"], "outcomes": dict(outcomes),
-        "families": dict(family_counts), "min_clearance_m": stats["min_clearance_m"], "limits": FUZZ_LIMITS.to_dict(),
+        "property": prop_id,
+        "sensor": sensor,
+        "sonar": sonar_model(sensor).to_dict(),
+        "seed": seed,
+        "examples": stats["examples"],
+        "shrink_episodes": stats["shrink_episodes"],
+        "outcomes": dict(outcomes),
+        "families": dict(family_counts),
+        "min_clearance_m": stats["min_clearance_m"],
+        "limits": FUZZ_LIMITS.to_dict(),
     }
     if prop.needs_feasibility:
         details["infeasible_worlds"] = stats["infeasible"]
     budget_note = " (time budget reached)" if out_of_time else ""
     if not failing:
-        return Outcome(Verdict.not_refuted, message=f"no counterexample in {stats['examples']} examples{budget_note}; "
-                       "a search, not a proof", details=details)
+        return Outcome(
+            Verdict.not_refuted,
+            message=f"no counterexample in {stats['examples']} examples{budget_note}; a search, not a proof",
+            details=details,
+        )
     return _report(prop, config, sensor, seed, failing[-1], save_dir, details, budget_note)
 
 
-def _report(prop: Property, config: Config, sensor: str, seed: int, found: tuple[FuzzCase, Scenario, Episode, bool | None],
-            save_dir: str | None, details: dict[str, Any], budget_note: str) -> Outcome:
+def _report(
+    prop: Property,
+    config: Config,
+    sensor: str,
+    seed: int,
+    found: tuple[FuzzCase, Scenario, Episode, bool | None],
+    save_dir: str | None,
+    details: dict[str, Any],
+    budget_note: str,
+) -> Outcome:
     """Save the shrunk counterexample, replay it from its file text and build the outcome."""
     case, sc, ep, feasible = found
     name = f"{prop.id.lower()}-{config.name}-{sensor}-seed{seed}"
-    scenario = Scenario(sc.world, sc.start, sc.goal, sc.variant, sc.law, sc.policy, sc.params, sc.sonar, sc.seed,
-                        sc.limits, name, f"{prop.id} counterexample found by navproof fuzz; family={case.family}",
-                        None).with_expected(ep)
+    scenario = Scenario(
+        sc.world,
+        sc.start,
+        sc.goal,
+        sc.variant,
+        sc.law,
+        sc.policy,
+        sc.params,
+        sc.sonar,
+        sc.seed,
+        sc.limits,
+        name,
+        f"{prop.id} counterexample found by navproof fuzz; family={case.family}",
+        None,
+    ).with_expected(ep)
     text = scenario.dumps(__version__)
     file_name = f"{name}.json"
     if save_dir is not None:
@@ -188,12 +255,20 @@ def _report(prop: Property, config: Config, sensor: str, seed: int, found: tuple
     replay = loads_scenario(text, file_name).run()
     details["replayed"] = replay.digest() == ep.digest()
     if not details["replayed"]:
-        return Outcome(Verdict.error, message=f"counterexample {file_name} does not replay bit for bit "
-                       f"({replay.outcome} vs {ep.outcome}): a toolkit bug", details=details)
+        return Outcome(
+            Verdict.error,
+            message=f"counterexample {file_name} does not replay bit for bit ({replay.outcome} vs {ep.outcome}): a toolkit bug",
+            details=details,
+        )
     witness: dict[str, Any] = {
-        "scenario": file_name, "family": case.family, "outcome": ep.outcome, "time_s": round(ep.time_s, 4),
-        "pose": [round(x, 4) for x in ep.final_pose], "state": ep.states[-1] if ep.states else "",
-        "obstacles": len(sc.world.obstacles), "min_clearance_m": round(ep.min_clearance_m, 6),
+        "scenario": file_name,
+        "family": case.family,
+        "outcome": ep.outcome,
+        "time_s": round(ep.time_s, 4),
+        "pose": [round(x, 4) for x in ep.final_pose],
+        "state": ep.states[-1] if ep.states else "",
+        "obstacles": len(sc.world.obstacles),
+        "min_clearance_m": round(ep.min_clearance_m, 6),
     }
     if ep.contact is not None:
         ob = sc.world.obstacles[ep.contact.obstacle]
@@ -204,6 +279,8 @@ def _report(prop: Property, config: Config, sensor: str, seed: int, found: tuple
     if feasible is not None:
         witness["feasible"] = feasible
     where = f"saved to {details['scenario_file']}" if save_dir is not None else "not saved (no save dir)"
-    msg = (f"{ep.outcome} after {ep.time_s:.1f} s in a shrunk {case.family} world of {len(sc.world.obstacles)} "
-           f"obstacle(s), found within {details['examples']} examples{budget_note}; {where}; replays bit for bit")
+    msg = (
+        f"{ep.outcome} after {ep.time_s:.1f} s in a shrunk {case.family} world of {len(sc.world.obstacles)} "
+        f"obstacle(s), found within {details['examples']} examples{budget_note}; {where}; replays bit for bit"
+    )
     return Outcome(Verdict.refuted, witness=witness, message=msg, details=details)

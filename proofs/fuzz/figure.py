@@ -31,8 +31,9 @@ def world_axes(world: World, *, title: str = "", width_px: int = 640, height_px:
 def episode_figure(scenario: Scenario, episode: Episode, title: str = "") -> str:
     """(a) the path with the sonar points the robot saw, start, goal and end footprint; (b) the
     heading; (c) v and omega over time, as one SVG document."""
-    world = world_axes(scenario.world, title=title or f"{scenario.name or 'scenario'}: {episode.outcome} "
-                                                      f"at t = {episode.time_s:.1f} s")
+    world = world_axes(
+        scenario.world, title=title or f"{scenario.name or 'scenario'}: {episode.outcome} at t = {episode.time_s:.1f} s"
+    )
     p = episode.poses
     n = episode.ticks
     if n:

@@ -70,8 +70,9 @@ _size = _coord(0.05, 0.4)
 
 
 @st.composite
-def _blob(draw: st.DrawFn, x: st.SearchStrategy[float], y: st.SearchStrategy[float],
-          size: st.SearchStrategy[float] = _size) -> Obstacle:
+def _blob(
+    draw: st.DrawFn, x: st.SearchStrategy[float], y: st.SearchStrategy[float], size: st.SearchStrategy[float] = _size
+) -> Obstacle:
     """A bin (circle) or a box at a drawn place."""
     cx, cy, s = draw(x), draw(y), draw(size)
     if draw(st.booleans()):
@@ -104,10 +105,11 @@ def corridor(draw: st.DrawFn, params: Params) -> FuzzCase:
     length, heading = draw(_length), draw(_coord(-0.5, 0.5))
     width, offset, t = draw(_coord(0.6, 2.0)), draw(_coord(-0.2, 0.2)), draw(_thickness)
     half = width / 2
-    obs = [_wall(-1.0, offset + half + t / 2, length + 1.0, offset + half + t / 2, t),
-           _wall(-1.0, offset - half - t / 2, length + 1.0, offset - half - t / 2, t)]
-    obs += draw(st.lists(_blob(_coord(0.5, length), _coord(offset - half, offset + half), _coord(0.03, 0.2)),
-                         max_size=3))
+    obs = [
+        _wall(-1.0, offset + half + t / 2, length + 1.0, offset + half + t / 2, t),
+        _wall(-1.0, offset - half - t / 2, length + 1.0, offset - half - t / 2, t),
+    ]
+    obs += draw(st.lists(_blob(_coord(0.5, length), _coord(offset - half, offset + half), _coord(0.03, 0.2)), max_size=3))
     return _case("corridor", obs, heading, length, params)
 
 
@@ -137,11 +139,14 @@ def poles(draw: st.DrawFn, params: Params) -> FuzzCase:
     """Thin poles near the route; some on the bisector between two neighbouring beams."""
     length, heading = draw(_length), draw(_heading)
     radius = _coord(0.005, 0.04)
-    obs: list[Obstacle] = [Circle(x, y, max(r, 0.005)) for x, y, r in
-                           draw(st.lists(st.tuples(_coord(0.4, length - 0.2), _coord(-0.6, 0.6), radius), max_size=4))]
+    obs: list[Obstacle] = [
+        Circle(x, y, max(r, 0.005))
+        for x, y, r in draw(st.lists(st.tuples(_coord(0.4, length - 0.2), _coord(-0.6, 0.6), radius), max_size=4))
+    ]
     sonars = params.sensors.sonars
-    for j, dist, r in draw(st.lists(st.tuples(st.integers(0, len(sonars) - 2), _coord(0.3, 2.0), radius),
-                                    min_size=1 if not obs else 0, max_size=4)):
+    for j, dist, r in draw(
+        st.lists(st.tuples(st.integers(0, len(sonars) - 2), _coord(0.3, 2.0), radius), min_size=1 if not obs else 0, max_size=4)
+    ):
         bearing = heading + (sonars[j].delta_rad + sonars[j + 1].delta_rad) / 2
         obs.append(Circle(round(dist * math.cos(bearing), 3), round(dist * math.sin(bearing), 3), max(r, 0.005)))
     return _case("poles", obs, heading, length, params)
@@ -190,8 +195,15 @@ def _case(family: str, obs: list[Obstacle], heading: float, length: float, param
     return FuzzCase(family, World(_valid(obs, start, goal, params)), start, goal)
 
 
-_BUILDERS = {"clutter": clutter, "corridor": corridor, "passage": passage, "u_trap": u_trap, "poles": poles,
-             "surrounded": surrounded, "echoes": echoes}
+_BUILDERS = {
+    "clutter": clutter,
+    "corridor": corridor,
+    "passage": passage,
+    "u_trap": u_trap,
+    "poles": poles,
+    "surrounded": surrounded,
+    "echoes": echoes,
+}
 
 
 def fuzz_cases(params: Params, families: tuple[str, ...] = FAMILIES) -> st.SearchStrategy[FuzzCase]:
@@ -200,5 +212,16 @@ def fuzz_cases(params: Params, families: tuple[str, ...] = FAMILIES) -> st.Searc
     return st.sampled_from(families).flatmap(lambda f: _BUILDERS[f](params))
 
 
-__all__ = ["FAMILIES", "FuzzCase", "clutter", "corridor", "echo_poles", "echoes", "fuzz_cases", "passage", "poles",
-           "surrounded", "u_trap"]
+__all__ = [
+    "FAMILIES",
+    "FuzzCase",
+    "clutter",
+    "corridor",
+    "echo_poles",
+    "echoes",
+    "fuzz_cases",
+    "passage",
+    "poles",
+    "surrounded",
+    "u_trap",
+]

@@ -24,12 +24,17 @@ def build_document(ev: Evidence, scenarios: Path | None = None) -> Document:
 
     ``scenarios`` is the folder holding the run's saved counterexamples (for their plots).
     """
-    configs = {name: CONFIGS[str(doc.get("variant", name))].with_params(config_params(doc))
-               for name, doc in ev.run.params.items() if isinstance(doc, Mapping) and name in CONFIGS}
+    configs = {
+        name: CONFIGS[str(doc.get("variant", name))].with_params(config_params(doc))
+        for name, doc in ev.run.params.items()
+        if isinstance(doc, Mapping) and name in CONFIGS
+    }
     verdict = "PASS" if ev.exit_code == 0 else "FAIL"
     names = ", ".join(ev.trees) or "-"
-    subtitle = (f"{verdict} · navproof {ev.run.navproof_version} · {ev.budget.name} budget · configurations {names} · "
-                f"{len(ev.run.results)} obligations · {ev.started_utc}")
+    subtitle = (
+        f"{verdict} · navproof {ev.run.navproof_version} · {ev.budget.name} budget · configurations {names} · "
+        f"{len(ev.run.results)} obligations · {ev.started_utc}"
+    )
     return Document(
         title="navproof safety report",
         subtitle=subtitle,

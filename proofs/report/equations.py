@@ -51,8 +51,11 @@ def _piecewise(expr: Any) -> str:
 
     rows = []
     for value, cond in expr.args:
-        when = "<mtext>otherwise</mtext>" if cond is True or str(cond) == "True" else (
-            "<mtext>if&#160;</mtext>" + mathml(cond, printer="presentation"))
+        when = (
+            "<mtext>otherwise</mtext>"
+            if cond is True or str(cond) == "True"
+            else ("<mtext>if&#160;</mtext>" + mathml(cond, printer="presentation"))
+        )
         rows.append(f"<mtr><mtd>{mathml(value, printer='presentation')}</mtd><mtd>{when}</mtd></mtr>")
     return f'<mrow><mo>{{</mo><mtable columnalign="left">{"".join(rows)}</mtable></mrow>'
 
@@ -63,8 +66,9 @@ def formula(text: str) -> Inline:
     if "; " in s:  # several formulas in one field
         parts = [formula(p) for p in s.split("; ")]
         if all(isinstance(p, Math) for p in parts):
-            inner = "<mo>;</mo><mspace width=\"1em\"/>".join(p.mathml[len('<math display="inline">'):-len("</math>")]
-                                                             for p in parts if isinstance(p, Math))
+            inner = '<mo>;</mo><mspace width="1em"/>'.join(
+                p.mathml[len('<math display="inline">') : -len("</math>")] for p in parts if isinstance(p, Math)
+            )
             return Math(f'<math display="inline"><mrow>{inner}</mrow></math>', s)
     whole = _mathml_expr(s)
     if whole:
@@ -108,24 +112,53 @@ def equations_section(ev: Evidence) -> Section:
     """Every symbolic obligation, then the errata."""
     sym = [r for r in ev.run.results if r.kind == "symbolic"]
     j = ev.judgement
-    blocks: list[Block] = [Para((
-        "Each equation of the paper is derived from the geometry or the kinematics and compared with its printed "
-        "form; obligations about the configurations (footprint, security zone, one-step clearance, the velocity "
-        "law in use) are checked at each configuration's parameters.",))]
+    blocks: list[Block] = [
+        Para(
+            (
+                "Each equation of the paper is derived from the geometry or the kinematics and compared with its printed "
+                "form; obligations about the configurations (footprint, security zone, one-step clearance, the velocity "
+                "law in use) are checked at each configuration's parameters.",
+            )
+        )
+    ]
     if not sym:
         blocks.append(Para(("No symbolic obligation ran in this run.",)))
         return Section("equations", "Equations and errata", tuple(blocks))
-    rows = tuple(((Code(r.id),), (config_name(r),), (r.role,), (verdict_badge(r, j),), (r.statement,),
-                  (Code(note(r)[:160]) if note(r) else "",)) for r in sym)
-    blocks.append(Table(("obligation", "configuration", "role", "verdict", "statement", "witness / message"), rows,
-                        caption="Symbolic obligations"))
+    rows = tuple(
+        (
+            (Code(r.id),),
+            (config_name(r),),
+            (r.role,),
+            (verdict_badge(r, j),),
+            (r.statement,),
+            (Code(note(r)[:160]) if note(r) else "",),
+        )
+        for r in sym
+    )
+    blocks.append(
+        Table(
+            ("obligation", "configuration", "role", "verdict", "statement", "witness / message"),
+            rows,
+            caption="Symbolic obligations",
+        )
+    )
     errata = [(r, e) for r in sym if (e := erratum_of(r)) is not None]
-    cards: list[Block] = [Para((f"{len(errata)} erratum record(s), each from a refuted obligation or one that holds "
-                                "only under a reading the paper does not state.",))]
+    cards: list[Block] = [
+        Para(
+            (
+                f"{len(errata)} erratum record(s), each from a refuted obligation or one that holds "
+                "only under a reading the paper does not state.",
+            )
+        )
+    ]
     for r, e in errata:
-        rows = (((Strong("printed"),), _value(e.get("printed"))), ((Strong("finding"),), (str(e.get("finding", "")),)),
-                ((Strong("witness"),), _value(e.get("witness"))), ((Strong("corrected"),), _value(e.get("corrected"))),
-                ((Strong("obligation"),), (Code(r.id), f" ({config_name(r)}) ", verdict_badge(r, j))))
+        rows = (
+            ((Strong("printed"),), _value(e.get("printed"))),
+            ((Strong("finding"),), (str(e.get("finding", "")),)),
+            ((Strong("witness"),), _value(e.get("witness"))),
+            ((Strong("corrected"),), _value(e.get("corrected"))),
+            ((Strong("obligation"),), (Code(r.id), f" ({config_name(r)}) ", verdict_badge(r, j))),
+        )
         eq = str(e.get("equation", r.id))
         cards.append(Table(("", ""), rows, caption=f"{'Eq. ' if eq[:1].isdigit() else ''}{eq} ({config_name(r)})"))
     if not errata:

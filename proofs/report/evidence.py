@@ -17,13 +17,13 @@ from spec.rules import Tree
 class Budget:
     """How much effort a check spends: per-obligation time limits and search sizes."""
 
-    name: str                   # "fast" (the CI budget) or "thorough" (the default)
-    proof_timeout_s: float      # per symbolic / SMT obligation
-    search_timeout_s: float     # per falsification campaign or simulated experiment
-    examples: int               # hypothesis examples per falsification campaign
-    seed: int                   # seed of every falsification campaign
-    sensors: tuple[str, ...]    # sonar models the campaigns search with
-    jobs: int                   # parallel worker lanes
+    name: str  # "fast" (the CI budget) or "thorough" (the default)
+    proof_timeout_s: float  # per symbolic / SMT obligation
+    search_timeout_s: float  # per falsification campaign or simulated experiment
+    examples: int  # hypothesis examples per falsification campaign
+    seed: int  # seed of every falsification campaign
+    sensors: tuple[str, ...]  # sonar models the campaigns search with
+    jobs: int  # parallel worker lanes
 
 
 @dataclass(frozen=True)
@@ -34,10 +34,10 @@ class Evidence:
     judgement: Judgement
     acceptances: tuple[Acceptance, ...]
     accept_file: str | None
-    trees: Mapping[str, Tree]       # configuration name -> the guarded rule tree that ran
+    trees: Mapping[str, Tree]  # configuration name -> the guarded rule tree that ran
     budget: Budget
-    selection: str                  # the --variant argument
-    only: tuple[str, ...]           # --only patterns (empty: everything)
+    selection: str  # the --variant argument
+    only: tuple[str, ...]  # --only patterns (empty: everything)
     command: str
     started_utc: str
     wall_seconds: float

@@ -43,23 +43,38 @@ def _comparison(sims: Sequence[Result], ev: Evidence) -> Table:
         if not any(key in r.details for r in sims) and key not in paper:
             continue
         rows.append(((label,), (_fmt(paper.get(key)),), *((_fmt(r.details.get(key)),) for r in sims)))
-    return Table(("quantity", "paper (Section 4.2)", *(f"{config_name(r)}: {r.id}" for r in sims)), tuple(rows),
-                 caption="The experiment beside the paper's numbers")
+    return Table(
+        ("quantity", "paper (Section 4.2)", *(f"{config_name(r)}: {r.id}" for r in sims)),
+        tuple(rows),
+        caption="The experiment beside the paper's numbers",
+    )
 
 
 def experiment_section(ev: Evidence, figures: Figures) -> Section:
     """Outcome, time and final pose beside the paper's, then the path, heading and velocity plots."""
     sims = [r for r in ev.run.results if r.kind == "sim"]
-    blocks: list[Block] = [Para((
-        "Section 4.2's run, reconstructed as a world (start (0, 0, 0), target (5.5, 3.5): a sparse zone, a densely "
-        "cluttered zone, a narrow passage, and the target surrounded by obstacles) and simulated with each "
-        "configuration's controller.",))]
+    blocks: list[Block] = [
+        Para(
+            (
+                "Section 4.2's run, reconstructed as a world (start (0, 0, 0), target (5.5, 3.5): a sparse zone, a densely "
+                "cluttered zone, a narrow passage, and the target surrounded by obstacles) and simulated with each "
+                "configuration's controller.",
+            )
+        )
+    ]
     if not sims:
         blocks.append(Para(("The paper's experiment was not simulated in this run.",)))
         return Section("experiment", "The paper's experiment", tuple(blocks))
     blocks.append(_comparison(sims, ev))
     for r in sims:
         if r.message:
-            blocks.append(Para((Code(r.id), f" ({config_name(r)}): {r.message}",)))
+            blocks.append(
+                Para(
+                    (
+                        Code(r.id),
+                        f" ({config_name(r)}): {r.message}",
+                    )
+                )
+            )
     blocks.extend(figures(sims))
     return Section("experiment", "The paper's experiment", tuple(blocks))

@@ -46,9 +46,17 @@ def _campaign_rows(fuzz: Sequence[Result], ev: Evidence) -> tuple[tuple[Text, ..
     for r in fuzz:
         scen = scenario_of(r)
         n = examples_of(r)
-        rows.append(((config_name(r),), (sonar_of(r) or "-",), (Code(r.id),), (verdict_badge(r, ev.judgement),),
-                     (str(n) if n is not None else "-",), (f"{r.seconds:.1f}",),
-                     (Link(scen, f"{ev.scenario_dir}/{scen}"),) if scen else ("-",)))
+        rows.append(
+            (
+                (config_name(r),),
+                (sonar_of(r) or "-",),
+                (Code(r.id),),
+                (verdict_badge(r, ev.judgement),),
+                (str(n) if n is not None else "-",),
+                (f"{r.seconds:.1f}",),
+                (Link(scen, f"{ev.scenario_dir}/{scen}"),) if scen else ("-",),
+            )
+        )
     return tuple(rows)
 
 
@@ -61,17 +69,36 @@ def _counts(fuzz: Sequence[Result]) -> Table:
     rows = []
     for variant, sonar in keys:
         rs = [r for r in fuzz if (config_name(r), sonar_of(r) or "-") == (variant, sonar)]
-        rows.append(((variant,), (sonar,), (str(len(rs)),), (str(sum(examples_of(r) or 0 for r in rs)),),
-                     (str(sum(r.verdict is Verdict.refuted for r in rs)),),
-                     (str(sum(r.verdict is Verdict.not_refuted for r in rs)),),
-                     (str(sum(r.verdict in (Verdict.unknown, Verdict.error) for r in rs)),)))
-    return Table(("variant", "sonar model", "properties", "examples", "refuted", "not refuted", "undecided"),
-                 tuple(rows), caption="Counts per (variant, sonar model)", numeric=(2, 3, 4, 5, 6))
+        rows.append(
+            (
+                (variant,),
+                (sonar,),
+                (str(len(rs)),),
+                (str(sum(examples_of(r) or 0 for r in rs)),),
+                (str(sum(r.verdict is Verdict.refuted for r in rs)),),
+                (str(sum(r.verdict is Verdict.not_refuted for r in rs)),),
+                (str(sum(r.verdict in (Verdict.unknown, Verdict.error) for r in rs)),),
+            )
+        )
+    return Table(
+        ("variant", "sonar model", "properties", "examples", "refuted", "not refuted", "undecided"),
+        tuple(rows),
+        caption="Counts per (variant, sonar model)",
+        numeric=(2, 3, 4, 5, 6),
+    )
 
 
 def _counterexample(r: Result, ev: Evidence, plot: Plot) -> Section:
     scen = scenario_of(r)
-    blocks: list[Block] = [Para((verdict_badge(r, ev.judgement), " ", r.statement,))]
+    blocks: list[Block] = [
+        Para(
+            (
+                verdict_badge(r, ev.judgement),
+                " ",
+                r.statement,
+            )
+        )
+    ]
     if r.message:
         blocks.append(Para((r.message,)))
     facts: list[tuple[str, Any]] = [("witness", note(r))]
@@ -80,11 +107,18 @@ def _counterexample(r: Result, ev: Evidence, plot: Plot) -> Section:
             facts.append((key, r.details[key]))
     if scen:
         facts.append(("scenario file", scen))
-    rows = tuple(((k,), (Link(str(v), f"{ev.scenario_dir}/{v}") if k == "scenario file" else Code(_fmt(v)),))
-                 for k, v in facts)
+    rows = tuple(((k,), (Link(str(v), f"{ev.scenario_dir}/{v}") if k == "scenario file" else Code(_fmt(v)),)) for k, v in facts)
     blocks.append(Table(("", ""), rows))
     if scen:
-        blocks.append(Para(("Replay with ", Code(f"navproof replay {ev.scenario_dir}/{scen}"), ".",)))
+        blocks.append(
+            Para(
+                (
+                    "Replay with ",
+                    Code(f"navproof replay {ev.scenario_dir}/{scen}"),
+                    ".",
+                )
+            )
+        )
     fig = plot(r)
     if fig is not None:
         blocks.append(fig)
@@ -100,20 +134,31 @@ def _fmt(v: Any) -> str:
 def falsification_section(ev: Evidence, plot: Plot) -> Section:
     """Counts per campaign, then one subsection per counterexample."""
     fuzz = [r for r in ev.run.results if r.kind == "fuzz"]
-    blocks: list[Block] = [Para((
-        "hypothesis draws worlds (clutter, walls and corridors, narrow passages, U-shaped traps, thin poles between "
-        "beams, a goal surrounded by obstacles), starts and goals, and runs closed-loop episodes of the controller "
-        "compiled from the rule tree in the kinematic simulator, searching for a collision or a deadlock.",))]
+    blocks: list[Block] = [
+        Para(
+            (
+                "hypothesis draws worlds (clutter, walls and corridors, narrow passages, U-shaped traps, thin poles between "
+                "beams, a goal surrounded by obstacles), starts and goals, and runs closed-loop episodes of the controller "
+                "compiled from the rule tree in the kinematic simulator, searching for a collision or a deadlock.",
+            )
+        )
+    ]
     if not fuzz:
         blocks.append(Para(("No falsification campaign ran in this run.",)))
         return Section("falsification", "Falsification", tuple(blocks))
     blocks.append(_counts(fuzz))
-    blocks.append(Table(("variant", "sonar model", "property", "verdict", "examples", "seconds", "scenario"),
-                        _campaign_rows(fuzz, ev), caption="Every campaign"))
+    blocks.append(
+        Table(
+            ("variant", "sonar model", "property", "verdict", "examples", "seconds", "scenario"),
+            _campaign_rows(fuzz, ev),
+            caption="Every campaign",
+        )
+    )
     cex = [r for r in fuzz if r.verdict is Verdict.refuted]
     if cex:
-        blocks.append(Section("counterexamples", f"Counterexamples ({len(cex)})",
-                              tuple(_counterexample(r, ev, plot) for r in cex)))
+        blocks.append(
+            Section("counterexamples", f"Counterexamples ({len(cex)})", tuple(_counterexample(r, ev, plot) for r in cex))
+        )
     else:
         blocks.append(Para(("No campaign found a counterexample.",)))
     return Section("falsification", "Falsification", tuple(blocks))

@@ -37,13 +37,20 @@ def check_junit_xml(results: tuple[Result, ...], judgement: Judgement) -> str:
             suite.set("failures", str(int(suite.get("failures", "0")) - skipped))
             suite.set("skipped", str(skipped))
     if judgement.stale:
-        suite = ET.SubElement(root, "testsuite", name="navproof.acceptance", tests=str(len(judgement.stale)),
-                              failures=str(len(judgement.stale)), errors="0", time="0.000")
+        suite = ET.SubElement(
+            root,
+            "testsuite",
+            name="navproof.acceptance",
+            tests=str(len(judgement.stale)),
+            failures=str(len(judgement.stale)),
+            errors="0",
+            time="0.000",
+        )
         for a, outcomes in judgement.stale:
-            case = ET.SubElement(suite, "testcase", classname=f"navproof.acceptance.{a.variant}", name=a.key,
-                                 time="0.000")
+            case = ET.SubElement(suite, "testcase", classname=f"navproof.acceptance.{a.variant}", name=a.key, time="0.000")
             verdicts = ", ".join(r.verdict.value for r in outcomes)
-            ET.SubElement(case, "failure", message=f"stale acceptance ({a.where})", type="stale").text = (
-                f"the accepted finding is no longer reported (verdicts: {verdicts}); reason was: {a.reason}")
+            ET.SubElement(
+                case, "failure", message=f"stale acceptance ({a.where})", type="stale"
+            ).text = f"the accepted finding is no longer reported (verdicts: {verdicts}); reason was: {a.reason}"
     ET.indent(root)
     return '<?xml version="1.0" encoding="utf-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"

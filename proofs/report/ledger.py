@@ -76,11 +76,14 @@ def _params_table(configs: Mapping[str, Mapping[str, Any]]) -> Table:
         if changed and len({_fmt(v) for v in values}) > 1:
             where = (*where, " · navproof: " + changed)
         rows.append(((Code(f),), (unit(f),), *((_fmt(v),) for v in values), where))
-    meta_rows = [((Strong(m),), ("",), *((str(configs[n].get(m, "")),) for n in names), ("configuration",))
-                 for m in _META]
+    meta_rows = [((Strong(m),), ("",), *((str(configs[n].get(m, "")),) for n in names), ("configuration",)) for m in _META]
     rows = meta_rows + rows
-    return Table(("parameter", "unit", *names, "source"), tuple(rows), caption="Parameters of every configuration",
-                 numeric=tuple(range(2, 2 + len(names))))
+    return Table(
+        ("parameter", "unit", *names, "source"),
+        tuple(rows),
+        caption="Parameters of every configuration",
+        numeric=tuple(range(2, 2 + len(names))),
+    )
 
 
 def _sensor_table(p: Params) -> Table:
@@ -88,17 +91,30 @@ def _sensor_table(p: Params) -> Table:
     rows = []
     for i, s in enumerate(p.sensors.sonars):
         member = [name for name, idx in (("left", reg.left), ("centre", reg.centre), ("right", reg.right)) if i in idx]
-        rows.append(((str(i),), (f"{s.x_m:.3f}",), (f"{s.y_m:.3f}",), (f"{s.height_m:.3f}",),
-                     (f"{s.delta_rad:.3f}",), (f"{math.degrees(s.delta_rad):.1f}",), (", ".join(member),)))
+        rows.append(
+            (
+                (str(i),),
+                (f"{s.x_m:.3f}",),
+                (f"{s.y_m:.3f}",),
+                (f"{s.height_m:.3f}",),
+                (f"{s.delta_rad:.3f}",),
+                (f"{math.degrees(s.delta_rad):.1f}",),
+                (", ".join(member),),
+            )
+        )
     src = PARAM_SOURCES["sensors"]
-    return Table(("sonar", "x (m)", "y (m)", "height (m)", "delta (rad)", "delta (deg)", "regions (Eq. 9)"),
-                 tuple(rows), caption=f"Sonar array ({src.kind}: {src.where})", numeric=(0, 1, 2, 3, 4, 5))
+    return Table(
+        ("sonar", "x (m)", "y (m)", "height (m)", "delta (rad)", "delta (deg)", "regions (Eq. 9)"),
+        tuple(rows),
+        caption=f"Sonar array ({src.kind}: {src.where})",
+        numeric=(0, 1, 2, 3, 4, 5),
+    )
 
 
 def ray_point(p: Params, i: int, r: float) -> tuple[float, float] | None:
     """Where sensor i's ray is at distance r from the robot centre (Eq. 5 inverted), if it gets there."""
     s = p.sensors[i]
-    rad = s.eq5_c_m ** 2 - s.eq5_k_m2 + r * r
+    rad = s.eq5_c_m**2 - s.eq5_k_m2 + r * r
     if rad < 0:
         return None
     d = -s.eq5_c_m + math.sqrt(rad)
@@ -125,54 +141,90 @@ def blind_spots(p: Params, radii: Sequence[float]) -> tuple[list[tuple[int, int,
 def _blind_blocks(p: Params) -> list[Block]:
     radii = (p.zone_m, 1.0, 2.0)
     pairs, rear = blind_spots(p, radii)
-    rows = tuple(((f"{a} - {b}",), (f"{math.degrees(g):.1f}",),
-                  *((f"{w:.3f}" if w is not None else "-",) for w in ws)) for a, b, g, ws in pairs)
+    rows = tuple(
+        ((f"{a} - {b}",), (f"{math.degrees(g):.1f}",), *((f"{w:.3f}" if w is not None else "-",) for w in ws))
+        for a, b, g, ws in pairs
+    )
     heights = sorted({s.height_m for s in p.sensors.sonars})
     return [
-        Para(("With one ray per sonar (the paper's idealisation and the ", Code("ray"), " model), an obstacle "
-              "narrower than the gap between two neighbouring rays can stand between them unseen; the cone "
-              "model narrows these gaps by its aperture. Widths are the distance between the two rays where "
-              "they are at the given distance from the robot centre.",)),
-        Table(("neighbouring sonars", "angle between rays (deg)",
-               *(f"gap at {r:.2f} m (m)" for r in radii)), rows,
-              caption="Between the beams (computed from the sensor array)", numeric=tuple(range(1, 2 + len(radii)))),
-        Bullets((
-            (f"Behind the robot: no ray covers {math.degrees(rear):.1f} deg of directions (the rays span "
-             f"{math.degrees(2 * math.pi - rear):.1f} deg); Backward moves into space no sonar has looked at.",),
-            ("Out of the beam plane: every sonar is mounted at " + ", ".join(f"{h:.3f} m" for h in heights)
-             + " height; obstacles entirely below or above the beams (steps, table tops) are invisible to the "
-               "model and to the controller.",),
-            (f"Beyond R_th = {p.threshold_m:g} m every distance reads as R_th, and raw readings are capped at "
-             f"range_max = {p.range_max_m:g} m.",),
-        )),
+        Para(
+            (
+                "With one ray per sonar (the paper's idealisation and the ",
+                Code("ray"),
+                " model), an obstacle "
+                "narrower than the gap between two neighbouring rays can stand between them unseen; the cone "
+                "model narrows these gaps by its aperture. Widths are the distance between the two rays where "
+                "they are at the given distance from the robot centre.",
+            )
+        ),
+        Table(
+            ("neighbouring sonars", "angle between rays (deg)", *(f"gap at {r:.2f} m (m)" for r in radii)),
+            rows,
+            caption="Between the beams (computed from the sensor array)",
+            numeric=tuple(range(1, 2 + len(radii))),
+        ),
+        Bullets(
+            (
+                (
+                    f"Behind the robot: no ray covers {math.degrees(rear):.1f} deg of directions (the rays span "
+                    f"{math.degrees(2 * math.pi - rear):.1f} deg); Backward moves into space no sonar has looked at.",
+                ),
+                (
+                    "Out of the beam plane: every sonar is mounted at "
+                    + ", ".join(f"{h:.3f} m" for h in heights)
+                    + " height; obstacles entirely below or above the beams (steps, table tops) are invisible to the "
+                    "model and to the controller.",
+                ),
+                (
+                    f"Beyond R_th = {p.threshold_m:g} m every distance reads as R_th, and raw readings are capped at "
+                    f"range_max = {p.range_max_m:g} m.",
+                ),
+            )
+        ),
     ]
 
 
 def _search_blocks(results: Sequence[Result]) -> list[Block]:
     fuzz = [r for r in results if r.kind == "fuzz"]
     examples = sorted({int(r.details["examples"]) for r in fuzz if isinstance(r.details.get("examples"), int)})
-    blocks: list[Block] = [Para((
-        "A falsification result ", Code("not_refuted"), " means hypothesis generated that many examples (sonar "
-        "vectors, worlds, starts and goals, steered toward low clearance) and none violated the property. It is "
-        "not a proof and is never reported as ", Code("proved"), ": a failure that needs a world the strategies "
-        "rarely draw, or more examples than were run, stays undetected. A counterexample, once found, is "
-        "shrunk and saved as a scenario that replays bit for bit.",))]
+    blocks: list[Block] = [
+        Para(
+            (
+                "A falsification result ",
+                Code("not_refuted"),
+                " means hypothesis generated that many examples (sonar "
+                "vectors, worlds, starts and goals, steered toward low clearance) and none violated the property. It is "
+                "not a proof and is never reported as ",
+                Code("proved"),
+                ": a failure that needs a world the strategies "
+                "rarely draw, or more examples than were run, stays undetected. A counterexample, once found, is "
+                "shrunk and saved as a scenario that replays bit for bit.",
+            )
+        )
+    ]
     if examples:
         rng = f"{examples[0]}" if len(examples) == 1 else f"{examples[0]} to {examples[-1]}"
         found = sum(r.verdict is Verdict.refuted for r in fuzz)
-        blocks.append(Para((f"In this run: {len(fuzz)} campaign(s) of {rng} example(s) each; {found} found a "
-                            "counterexample.",)))
+        blocks.append(Para((f"In this run: {len(fuzz)} campaign(s) of {rng} example(s) each; {found} found a counterexample.",)))
     return blocks
 
 
 def _sonar_blocks(results: Sequence[Result], models: Mapping[str, str]) -> list[Block]:
     used = sorted({s for r in results if (s := sonar_of(r))})
     if not used:
-        return [Para(("No falsification campaign ran, so no sonar model was exercised in this run; z3 and sympy "
-                      "reason about readings, not about how they arise.",))]
+        return [
+            Para(
+                (
+                    "No falsification campaign ran, so no sonar model was exercised in this run; z3 and sympy "
+                    "reason about readings, not about how they arise.",
+                )
+            )
+        ]
     items = tuple((Code(name), ": ", *rst(models.get(name) or "no description recorded")) for name in used)
-    blocks: list[Block] = [Para(("Sonar models the campaigns searched with (from the simulator's own documentation):",)),
-                           Bullets(items)]
+    blocks: list[Block] = [
+        Para(("Sonar models the campaigns searched with (from the simulator's own documentation):",)),
+        Bullets(items),
+    ]
     if "*" in models:
         blocks.append(Para(rst(models["*"])))
     return blocks
@@ -201,11 +253,19 @@ def _semantics_blocks(results: Sequence[Result]) -> list[Block]:
     except ImportError:  # no property catalogue in this installation
         return blocks
     ran = {r.id for r in results if r.kind == "smt"}
-    rows = tuple(((Code(p.id),), (", ".join(p.semantics),), (Code(p.domain),), (_DOMAINS.get(p.domain, ""),))
-                 for p in CATALOGUE if p.id in ran)
+    rows = tuple(
+        ((Code(p.id),), (", ".join(p.semantics),), (Code(p.domain),), (_DOMAINS.get(p.domain, ""),))
+        for p in CATALOGUE
+        if p.id in ran
+    )
     if rows:
-        blocks.append(Table(("property", "semantics", "input domain", "what the domain allows"), rows,
-                            caption="How each supervisor property of this run is encoded (spec/properties.py)"))
+        blocks.append(
+            Table(
+                ("property", "semantics", "input domain", "what the domain allows"),
+                rows,
+                caption="How each supervisor property of this run is encoded (spec/properties.py)",
+            )
+        )
     return blocks
 
 
@@ -216,20 +276,41 @@ def ledger_section(ev: Evidence, sonar_models: Mapping[str, str]) -> Section:
     if configs:
         blocks.append(_params_table(configs))
         first = config_params(next(iter(configs.values())))
-        blocks.append(Section("ledger-readings", "Reading decisions",
-                              (Para(("Where the paper is damaged or silent, navproof reads it as follows "
-                                     "(spec/params.py):",)),
-                               Bullets(tuple(rst(p) for p in paragraphs(Params.__doc__))))))
-        blocks.append(Section("ledger-sonar", "Sonar array and sonar models",
-                              (_sensor_table(first), *_sonar_blocks(ev.run.results, sonar_models))))
+        blocks.append(
+            Section(
+                "ledger-readings",
+                "Reading decisions",
+                (
+                    Para(("Where the paper is damaged or silent, navproof reads it as follows (spec/params.py):",)),
+                    Bullets(tuple(rst(p) for p in paragraphs(Params.__doc__))),
+                ),
+            )
+        )
+        blocks.append(
+            Section(
+                "ledger-sonar",
+                "Sonar array and sonar models",
+                (_sensor_table(first), *_sonar_blocks(ev.run.results, sonar_models)),
+            )
+        )
         policies = sorted({str(d.get("policy")) for d in configs.values()})
-        blocks.append(Section("ledger-policy", "Direction policy",
-                              (Para(("The paper does not say which point each state steers toward; configurations "
-                                     "use policy ", *[Code(p) for p in policies], " (nav_impl/policy.py):",)),
-                               Bullets(tuple(rst(p) for p in paragraphs(nav_impl.policy.__doc__))))))
+        blocks.append(
+            Section(
+                "ledger-policy",
+                "Direction policy",
+                (
+                    Para(
+                        (
+                            "The paper does not say which point each state steers toward; configurations use policy ",
+                            *[Code(p) for p in policies],
+                            " (nav_impl/policy.py):",
+                        )
+                    ),
+                    Bullets(tuple(rst(p) for p in paragraphs(nav_impl.policy.__doc__))),
+                ),
+            )
+        )
         blocks.append(Section("ledger-blind", "What the sonar cannot see", tuple(_blind_blocks(first))))
-    blocks.append(Section("ledger-semantics", "Real and floating-point semantics",
-                          tuple(_semantics_blocks(ev.run.results))))
-    blocks.append(Section("ledger-search", "What \"no counterexample in N examples\" means",
-                          tuple(_search_blocks(ev.run.results))))
+    blocks.append(Section("ledger-semantics", "Real and floating-point semantics", tuple(_semantics_blocks(ev.run.results))))
+    blocks.append(Section("ledger-search", 'What "no counterexample in N examples" means', tuple(_search_blocks(ev.run.results))))
     return Section("ledger", "Assumption ledger", tuple(blocks))

@@ -22,16 +22,28 @@ from proofs.results import KINDS, Result, Verdict
 from proofs.svg import Axes, figure
 
 #: Verdict colours, matching the badges of the HTML page.
-VERDICT_COLOURS = {Verdict.proved: "#1a7f37", Verdict.not_refuted: "#0969da", Verdict.refuted: "#cf222e",
-                   Verdict.unknown: "#9a6700", Verdict.error: "#8250df"}
+VERDICT_COLOURS = {
+    Verdict.proved: "#1a7f37",
+    Verdict.not_refuted: "#0969da",
+    Verdict.refuted: "#cf222e",
+    Verdict.unknown: "#9a6700",
+    Verdict.error: "#8250df",
+}
+
 
 def counts_chart(results: Sequence[Result]) -> Figure | None:
     """Stacked bars: obligations per kind, split by verdict."""
     kinds = [k for k in KINDS if any(r.kind == k for r in results)]
     if not kinds:
         return None
-    ax = Axes(title="obligations per kind and verdict", ylabel="obligations", width_px=560, height_px=280,
-              xlim=(-0.6, len(kinds) - 0.4), xticks=[(i, k) for i, k in enumerate(kinds)])
+    ax = Axes(
+        title="obligations per kind and verdict",
+        ylabel="obligations",
+        width_px=560,
+        height_px=280,
+        xlim=(-0.6, len(kinds) - 0.4),
+        xticks=[(i, k) for i, k in enumerate(kinds)],
+    )
     seen: set[Verdict] = set()
     top = max(sum(r.kind == k for r in results) for k in kinds)
     for i, k in enumerate(kinds):
@@ -40,15 +52,20 @@ def counts_chart(results: Sequence[Result]) -> Figure | None:
             n = sum(r.kind == k and r.verdict is v for r in results)
             if not n:
                 continue
-            ax.polygon([(i - 0.3, base), (i + 0.3, base), (i + 0.3, base + n), (i - 0.3, base + n)],
-                       fill=VERDICT_COLOURS[v], stroke="#ffffff", label="" if v in seen else v.value)
+            ax.polygon(
+                [(i - 0.3, base), (i + 0.3, base), (i + 0.3, base + n), (i - 0.3, base + n)],
+                fill=VERDICT_COLOURS[v],
+                stroke="#ffffff",
+                label="" if v in seen else v.value,
+            )
             seen.add(v)
             base += n
         ax.text(i - 0.1, base + 0.03 * top, str(base), size_px=12)
     ax.ylim = (0, top * 1.2 + 0.5)
     svg = figure([ax], ids="counts-")
-    return Figure(svg.strip(), "Obligations of this run per kind, coloured by verdict (the table above has the numbers).",
-                  "fig-counts")
+    return Figure(
+        svg.strip(), "Obligations of this run per kind, coloured by verdict (the table above has the numbers).", "fig-counts"
+    )
 
 
 def _episode_figure(scenario: Any, expected_digest: str | None, title: str) -> tuple[str | None, str]:
@@ -69,8 +86,9 @@ def trajectory_figure(r: Result, scenarios: Path | None) -> Figure | Note | None
     svg, why = _episode_figure(sc, digest, f"{r.id} ({config_name(r)}): {r.witness.get('outcome', '') if r.witness else ''}")
     if svg is None:
         return Note((f"Scenario {name}: {why}.",), "warn")
-    caption = (f"(a) path with sonar points, start, goal and final footprint; (b) heading; (c) v and omega. "
-               f"Scenario {name}, {why}.")
+    caption = (
+        f"(a) path with sonar points, start, goal and final footprint; (b) heading; (c) v and omega. Scenario {name}, {why}."
+    )
     return Figure(_unique_ids(svg, _tag(r)).strip(), caption, "fig-" + _tag(r).rstrip("-"))
 
 
@@ -83,16 +101,22 @@ def experiment_figures(sims: Sequence[Result], configs: Mapping[str, Any]) -> li
             continue
         sc = paper_scenario(cfg, sonar_of(r) or "ray")
         digest = r.details.get("digest")
-        svg, why = _episode_figure(sc, digest if isinstance(digest, str) else None,
-                                   f"{config_name(r)}: {r.details.get('outcome', '')} at t = "
-                                   f"{_num(r.details.get('time_s'))} s")
+        svg, why = _episode_figure(
+            sc,
+            digest if isinstance(digest, str) else None,
+            f"{config_name(r)}: {r.details.get('outcome', '')} at t = {_num(r.details.get('time_s'))} s",
+        )
         if svg is None:
             out.append(Note((f"{config_name(r)}, paper scenario: {why}.",), "warn"))
         else:
-            out.append(Figure(_unique_ids(svg, _tag(r)).strip(),
-                              f"{config_name(r)}: (a) the path executed with sonar points (Fig. 7a), (b) heading "
-                              f"(Fig. 7b), (c) linear and angular velocities (Fig. 7c); {why}.",
-                              "fig-" + _tag(r).rstrip("-")))
+            out.append(
+                Figure(
+                    _unique_ids(svg, _tag(r)).strip(),
+                    f"{config_name(r)}: (a) the path executed with sonar points (Fig. 7a), (b) heading "
+                    f"(Fig. 7b), (c) linear and angular velocities (Fig. 7c); {why}.",
+                    "fig-" + _tag(r).rstrip("-"),
+                )
+            )
     return out
 
 

@@ -35,14 +35,21 @@ def _versions(ev: Evidence) -> Table:
 def _budget(ev: Evidence) -> Table:
     b = ev.budget
     rows = (
-        ("budget", b.name), ("time limit per symbolic / SMT obligation", f"{b.proof_timeout_s:g} s"),
+        ("budget", b.name),
+        ("time limit per symbolic / SMT obligation", f"{b.proof_timeout_s:g} s"),
         ("time limit per falsification campaign / simulation", f"{b.search_timeout_s:g} s"),
-        ("examples per falsification campaign", str(b.examples)), ("falsification seed", str(b.seed)),
-        ("sonar models searched", ", ".join(b.sensors)), ("worker lanes", str(b.jobs)),
-        ("configurations", ev.selection), ("accepted findings file", ev.accept_file or "none"),
+        ("examples per falsification campaign", str(b.examples)),
+        ("falsification seed", str(b.seed)),
+        ("sonar models searched", ", ".join(b.sensors)),
+        ("worker lanes", str(b.jobs)),
+        ("configurations", ev.selection),
+        ("accepted findings file", ev.accept_file or "none"),
     )
-    return Table(("setting", "value"), tuple(((k,), (Code(v) if k == "falsification seed" else v,)) for k, v in rows),
-                 caption="Budget and inputs")
+    return Table(
+        ("setting", "value"),
+        tuple(((k,), (Code(v) if k == "falsification seed" else v,)) for k, v in rows),
+        caption="Budget and inputs",
+    )
 
 
 def _timing(ev: Evidence) -> Table:
@@ -63,22 +70,57 @@ def provenance_section(ev: Evidence) -> Section:
     """How the evidence was produced, and the full list of obligations."""
     seeds = seeds_of(ev.run.results)
     blocks: list[Block] = [
-        Para(("Reproduce with ", Code(ev.command), ".",)),
-        _versions(ev), _budget(ev), _timing(ev),
+        Para(
+            (
+                "Reproduce with ",
+                Code(ev.command),
+                ".",
+            )
+        ),
+        _versions(ev),
+        _budget(ev),
+        _timing(ev),
     ]
     if seeds:
         by_seed: dict[str, list[str]] = {}
         for i, c, s in seeds:
             by_seed.setdefault(str(s), []).append(f"{i} ({c})")
-        blocks.append(Table(("seed", "results that record it"),
-                            tuple(((Code(s),), (f"{len(ids)}: " + ", ".join(ids),)) for s, ids in by_seed.items()),
-                            caption="Seeds recorded by the results"))
+        blocks.append(
+            Table(
+                ("seed", "results that record it"),
+                tuple(((Code(s),), (f"{len(ids)}: " + ", ".join(ids),)) for s, ids in by_seed.items()),
+                caption="Seeds recorded by the results",
+            )
+        )
     files = [Link(name, name) for name in ENTRIES if name not in ("scenarios", "report.html")]
-    blocks.append(Para(("Files beside this report: ", *sum(([f, ", "] for f in files), [])[:-1],
-                        "; counterexample scenarios in ", Code(ev.scenario_dir + "/"), ".",)))
-    rows = tuple(((Code(r.id),), (r.kind,), (config_name(r),), (r.role,), (verdict_badge(r, ev.judgement),),
-                  (f"{r.seconds:.2f}",), (Code(note(r)[:160]) if note(r) else "",)) for r in ev.run.results)
-    blocks.append(Section("all-obligations", "Every obligation",
-                          (Table(("id", "kind", "configuration", "role", "verdict", "seconds", "witness / message"),
-                                 rows, numeric=(5,)),)))
+    blocks.append(
+        Para(
+            (
+                "Files beside this report: ",
+                *sum(([f, ", "] for f in files), [])[:-1],
+                "; counterexample scenarios in ",
+                Code(ev.scenario_dir + "/"),
+                ".",
+            )
+        )
+    )
+    rows = tuple(
+        (
+            (Code(r.id),),
+            (r.kind,),
+            (config_name(r),),
+            (r.role,),
+            (verdict_badge(r, ev.judgement),),
+            (f"{r.seconds:.2f}",),
+            (Code(note(r)[:160]) if note(r) else "",),
+        )
+        for r in ev.run.results
+    )
+    blocks.append(
+        Section(
+            "all-obligations",
+            "Every obligation",
+            (Table(("id", "kind", "configuration", "role", "verdict", "seconds", "witness / message"), rows, numeric=(5,)),),
+        )
+    )
     return Section("run", "Run", tuple(blocks))

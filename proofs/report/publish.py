@@ -53,8 +53,7 @@ class Staging:
                 return type(x)(fix(v) for v in x)
             return x
 
-        return dataclasses.replace(result, message=fix(result.message), witness=fix(result.witness),
-                                   details=fix(result.details))
+        return dataclasses.replace(result, message=fix(result.message), witness=fix(result.witness), details=fix(result.details))
 
     def publish(self) -> list[Path]:
         """Move every staged entry into the output folder; returns the published paths."""
@@ -87,7 +86,7 @@ def _remove_abandoned(out_dir: Path) -> None:
     """Delete staging folders of runs that were killed (their process no longer exists)."""
     for p in out_dir.glob(f"{_PREFIX}*"):
         try:
-            pid = int(p.name[len(_PREFIX):].split("-")[0])
+            pid = int(p.name[len(_PREFIX) :].split("-")[0])
         except ValueError:
             continue
         if pid != os.getpid() and not _alive(pid):

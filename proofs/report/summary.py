@@ -12,19 +12,17 @@ from proofs.results import KINDS, Result, Verdict
 #: What a verdict of each kind establishes (static prose; the counts beside it are data).
 KIND_MEANING = {
     "symbolic": "sympy derivations of the paper's equations from the geometry and kinematics, compared "
-                "with the printed forms; proved means the identity holds for every value of its symbols "
-                "(within the stated assumptions).",
+    "with the printed forms; proved means the identity holds for every value of its symbols "
+    "(within the stated assumptions).",
     "smt": "z3 over every input of the rule tree (raw sonar readings and goal distance); proved means no "
-           "input violates the property, refuted comes with a realisable sonar vector that replays "
-           "through the executable controller.",
+    "input violates the property, refuted comes with a realisable sonar vector that replays "
+    "through the executable controller.",
     "fuzz": "hypothesis searches of closed-loop episodes in the kinematic simulator with sonar physics; "
-            "not_refuted means no counterexample among the examples tried, which is evidence, not a proof.",
-    "sim": "simulated runs of fixed scenarios such as the paper's experiment; they show one trajectory, "
-           "not all of them.",
+    "not_refuted means no counterexample among the examples tried, which is evidence, not a proof.",
+    "sim": "simulated runs of fixed scenarios such as the paper's experiment; they show one trajectory, not all of them.",
 }
 
-KIND_TITLES = {"symbolic": "symbolic (sympy)", "smt": "SMT (z3)", "fuzz": "falsification (hypothesis)",
-               "sim": "simulation"}
+KIND_TITLES = {"symbolic": "symbolic (sympy)", "smt": "SMT (z3)", "fuzz": "falsification (hypothesis)", "sim": "simulation"}
 
 #: What no obligation of navproof addresses, whatever its verdicts (static prose).
 OUT_OF_SCOPE = (
@@ -43,18 +41,36 @@ def _counts_table(results: Sequence[Result]) -> Table:
     rows = []
     for k in kinds:
         rs = [r for r in results if r.kind == k]
-        rows.append(((KIND_TITLES[k],), *((str(sum(r.verdict is v for r in rs)),) for v in verdicts),
-                     (str(len(rs)),), (str(sum(r.role == "requirement" for r in rs)),)))
-    rows.append(((Strong("all"),), *((Strong(str(sum(r.verdict is v for r in results))),) for v in verdicts),
-                 (Strong(str(len(results))),), (Strong(str(sum(r.role == "requirement" for r in results))),)))
+        rows.append(
+            (
+                (KIND_TITLES[k],),
+                *((str(sum(r.verdict is v for r in rs)),) for v in verdicts),
+                (str(len(rs)),),
+                (str(sum(r.role == "requirement" for r in rs)),),
+            )
+        )
+    rows.append(
+        (
+            (Strong("all"),),
+            *((Strong(str(sum(r.verdict is v for r in results))),) for v in verdicts),
+            (Strong(str(len(results))),),
+            (Strong(str(sum(r.role == "requirement" for r in results))),),
+        )
+    )
     n = len(verdicts)
-    return Table(("kind", *(v.value for v in verdicts), "total", "requirements"), tuple(rows),
-                 caption="Obligations per kind and verdict", numeric=tuple(range(1, n + 3)))
+    return Table(
+        ("kind", *(v.value for v in verdicts), "total", "requirements"),
+        tuple(rows),
+        caption="Obligations per kind and verdict",
+        numeric=tuple(range(1, n + 3)),
+    )
 
 
 def _result_rows(results: Sequence[Result], ev: Evidence) -> tuple[tuple[Text, ...], ...]:
-    return tuple(((Code(r.id),), (config_name(r),), (verdict_badge(r, ev.judgement),), (r.statement,),
-                  (Code(note(r)) if note(r) else "",)) for r in results)
+    return tuple(
+        ((Code(r.id),), (config_name(r),), (verdict_badge(r, ev.judgement),), (r.statement,), (Code(note(r)) if note(r) else "",))
+        for r in results
+    )
 
 
 def _overall(ev: Evidence) -> Note:
@@ -64,19 +80,32 @@ def _overall(ev: Evidence) -> Note:
     audited = [n for n, p in roles.items() if isinstance(p, dict) and p.get("role") == "audit"]
     n_req = sum(r.role == "requirement" for r in ev.run.results)
     if ev.exit_code == 0:
-        head: Text = (Badge("PASS", "pass"), f" All {n_req} requirements hold (required configuration: ",
-                      Strong(", ".join(required) or "-"), ")" +
-                      (f", {len(j.accepted)} of them as accepted findings." if j.accepted else "."))
+        head: Text = (
+            Badge("PASS", "pass"),
+            f" All {n_req} requirements hold (required configuration: ",
+            Strong(", ".join(required) or "-"),
+            ")" + (f", {len(j.accepted)} of them as accepted findings." if j.accepted else "."),
+        )
     else:
         why = []
         if j.failing:
             why.append(f"{len(j.failing)} of {n_req} requirements fail")
         if j.stale:
             why.append(f"{len(j.stale)} acceptance(s) are stale")
-        head = (Badge("FAIL", "fail"), " " + " and ".join(why) + " (required configuration: ",
-                Strong(", ".join(required) or "-"), ").")
-    tail: Text = (f" The paper's configurations ({', '.join(audited)}) are audited beside them: their findings "
-                  "are reported but do not decide the run.",) if audited else ()
+        head = (
+            Badge("FAIL", "fail"),
+            " " + " and ".join(why) + " (required configuration: ",
+            Strong(", ".join(required) or "-"),
+            ").",
+        )
+    tail: Text = (
+        (
+            f" The paper's configurations ({', '.join(audited)}) are audited beside them: their findings "
+            "are reported but do not decide the run.",
+        )
+        if audited
+        else ()
+    )
     return Note(head + tail, "pass" if ev.exit_code == 0 else "fail")
 
 
@@ -85,32 +114,62 @@ def _residual(ev: Evidence) -> list[Block]:
     results = ev.run.results
     blocks: list[Block] = []
     if j.accepted:
-        blocks.append(Table(("obligation", "configuration", "verdict", "reason accepted", "witness"),
-                            tuple(((Code(r.id),), (config_name(r),), (verdict_badge(r, j),), (a.reason,),
-                                   (Code(note(r)),)) for r, a in j.accepted),
-                            caption=f"Accepted findings (from {ev.accept_file})"))
+        blocks.append(
+            Table(
+                ("obligation", "configuration", "verdict", "reason accepted", "witness"),
+                tuple(
+                    ((Code(r.id),), (config_name(r),), (verdict_badge(r, j),), (a.reason,), (Code(note(r)),))
+                    for r, a in j.accepted
+                ),
+                caption=f"Accepted findings (from {ev.accept_file})",
+            )
+        )
     if j.stale:
-        blocks.append(Table(("acceptance", "where", "current verdicts"),
-                            tuple(((Code(a.key),), (a.where,), (", ".join(r.verdict.value for r in rs),))
-                                  for a, rs in j.stale),
-                            caption="Stale acceptances: the finding they accept is no longer reported (fails the run)"))
+        blocks.append(
+            Table(
+                ("acceptance", "where", "current verdicts"),
+                tuple(((Code(a.key),), (a.where,), (", ".join(r.verdict.value for r in rs),)) for a, rs in j.stale),
+                caption="Stale acceptances: the finding they accept is no longer reported (fails the run)",
+            )
+        )
     if j.not_applicable:
-        blocks.append(Para(("Acceptances for obligations this run did not include: ",
-                            *_join([Code(a.key) for a in j.not_applicable]), ".")))
+        blocks.append(
+            Para(("Acceptances for obligations this run did not include: ", *_join([Code(a.key) for a in j.not_applicable]), "."))
+        )
     audits = [r for r in results if r.role == "audit" and r.verdict is Verdict.refuted]
     if audits:
-        blocks.append(Para((f"{len(audits)} refuted audit(s) of the paper's configurations and equations: see ",
-                            Link("Equations and errata", "#equations"), " and ", Link("Supervisor", "#supervisor"),
-                            ".")))
+        blocks.append(
+            Para(
+                (
+                    f"{len(audits)} refuted audit(s) of the paper's configurations and equations: see ",
+                    Link("Equations and errata", "#equations"),
+                    " and ",
+                    Link("Supervisor", "#supervisor"),
+                    ".",
+                )
+            )
+        )
     searched = [r for r in results if r.verdict is Verdict.not_refuted]
     if searched:
-        blocks.append(Para((f"{len(searched)} falsification result(s) are not_refuted: no counterexample was found "
-                            "in the examples tried, which bounds nothing beyond them (see ",
-                            Link("Assumption ledger", "#ledger"), ").")))
+        blocks.append(
+            Para(
+                (
+                    f"{len(searched)} falsification result(s) are not_refuted: no counterexample was found "
+                    "in the examples tried, which bounds nothing beyond them (see ",
+                    Link("Assumption ledger", "#ledger"),
+                    ").",
+                )
+            )
+        )
     open_ = [r for r in results if r.verdict in (Verdict.unknown, Verdict.error)]
     if open_:
-        blocks.append(Table(("obligation", "configuration", "verdict", "statement", "message"),
-                            _result_rows(open_, ev), caption="Undecided obligations (unknown or error)"))
+        blocks.append(
+            Table(
+                ("obligation", "configuration", "verdict", "statement", "message"),
+                _result_rows(open_, ev),
+                caption="Undecided obligations (unknown or error)",
+            )
+        )
     if not blocks:
         blocks.append(Para(("No accepted findings, audit findings or undecided obligations.",)))
     return blocks
@@ -132,15 +191,27 @@ def _coverage(ev: Evidence) -> list[Block]:
         rs = [r for r in results if r.kind == k]
         if rs:
             configs = sorted({config_name(r) for r in rs})
-            covered.append((Strong(f"{KIND_TITLES[k]}: {len(rs)} obligation(s)"), f" over {', '.join(configs)}. ",
-                            KIND_MEANING[k]))
-    missing: list[Text] = [(f"No {KIND_TITLES[k]} obligation ran in this run.",) for k in KINDS
-                           if not any(r.kind == k for r in results)]
+            covered.append(
+                (Strong(f"{KIND_TITLES[k]}: {len(rs)} obligation(s)"), f" over {', '.join(configs)}. ", KIND_MEANING[k])
+            )
+    missing: list[Text] = [
+        (f"No {KIND_TITLES[k]} obligation ran in this run.",) for k in KINDS if not any(r.kind == k for r in results)
+    ]
     if ev.only:
-        missing.append(("Only obligations matching ", *_join([Code(p) for p in ev.only]), " ran (--only).",))
+        missing.append(
+            (
+                "Only obligations matching ",
+                *_join([Code(p) for p in ev.only]),
+                " ran (--only).",
+            )
+        )
     missing.extend((f"Not modelled: {s}.",) for s in OUT_OF_SCOPE)
-    return [Para(("What the evidence covers:",)), Bullets(tuple(covered) or (("nothing: no obligation ran",),)),
-            Para(("What it does not cover:",)), Bullets(tuple(missing))]
+    return [
+        Para(("What the evidence covers:",)),
+        Bullets(tuple(covered) or (("nothing: no obligation ran",),)),
+        Para(("What it does not cover:",)),
+        Bullets(tuple(missing)),
+    ]
 
 
 def summary_section(ev: Evidence, chart: Block | None = None) -> Section:
@@ -151,8 +222,13 @@ def summary_section(ev: Evidence, chart: Block | None = None) -> Section:
         blocks.append(chart)
     failing = ev.judgement.failing
     if failing:
-        blocks.append(Table(("obligation", "configuration", "verdict", "statement", "witness / message"),
-                            _result_rows(failing, ev), caption="Failing requirements"))
+        blocks.append(
+            Table(
+                ("obligation", "configuration", "verdict", "statement", "witness / message"),
+                _result_rows(failing, ev),
+                caption="Failing requirements",
+            )
+        )
     blocks.append(Section("residual-risks", "Residual risks", tuple(_residual(ev))))
     blocks.append(Section("coverage", "What the evidence does and does not cover", tuple(_coverage(ev))))
     return Section("summary", "Summary", tuple(blocks))

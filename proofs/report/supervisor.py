@@ -70,9 +70,14 @@ def _tree_blocks(name: str, tree: Tree, cov_result: Result | None, judgement: Ju
         legend: Text = ("No branch-coverage result for this configuration in this run.",)
     else:
         n_dead = sum(not v for v in cov.values())
-        legend = ("Coverage from ", Code(COVERAGE_ID), " ", verdict_badge(cov_result, judgement),
-                  f": {sum(cov.values())} node(s) reachable (green bar), {n_dead} dead (red), "
-                  f"{sum(1 for p, _ in pseudocode(tree) if p not in cov)} line(s) without a coverage answer.")
+        legend = (
+            "Coverage from ",
+            Code(COVERAGE_ID),
+            " ",
+            verdict_badge(cov_result, judgement),
+            f": {sum(cov.values())} node(s) reachable (green bar), {n_dead} dead (red), "
+            f"{sum(1 for p, _ in pseudocode(tree) if p not in cov)} line(s) without a coverage answer.",
+        )
     blocks.append(Listing(tuple(lines), legend))
     rows = []
     for path, leaf in leaves(tree):
@@ -81,10 +86,22 @@ def _tree_blocks(name: str, tree: Tree, cov_result: Result | None, judgement: Ju
         mark = Badge("reachable", "pass") if reach else Badge("dead", "fail") if reach is False else Badge("-", "neutral")
         w = path_witness(cov_result, path)
         semantics = path_info(cov_result, path).get("semantics")
-        rows.append(((Code(path or "(root)"),), (leaf.state.value,), (mark,), (str(semantics or ""),),
-                     (Code(_witness_text(w)) if w else "",)))
-    blocks.append(Table(("leaf path", "state", "coverage", "semantics", "witness (raw readings and inputs)"), tuple(rows),
-                        caption=f"Leaves of {name}: paths read T/E for the then/else side of each test from the root"))
+        rows.append(
+            (
+                (Code(path or "(root)"),),
+                (leaf.state.value,),
+                (mark,),
+                (str(semantics or ""),),
+                (Code(_witness_text(w)) if w else "",),
+            )
+        )
+    blocks.append(
+        Table(
+            ("leaf path", "state", "coverage", "semantics", "witness (raw readings and inputs)"),
+            tuple(rows),
+            caption=f"Leaves of {name}: paths read T/E for the then/else side of each test from the root",
+        )
+    )
     return blocks
 
 
@@ -105,25 +122,38 @@ def _matrix(results: Sequence[Result], judgement: Judgement) -> list[Block]:
             row.append((verdict_badge(r, judgement),) if r else ("-",))
         row.append((statement,))
         rows.append(tuple(row))
-    blocks: list[Block] = [Table(("property", *variants, "statement"), tuple(rows),
-                                 caption="Verdict matrix: supervisor property x variant (hover a verdict for its witness)")]
+    blocks: list[Block] = [
+        Table(
+            ("property", *variants, "statement"),
+            tuple(rows),
+            caption="Verdict matrix: supervisor property x variant (hover a verdict for its witness)",
+        )
+    ]
     shown = [r for r in results if r.verdict is not Verdict.proved and (r.witness or r.message)]
     if shown:
-        blocks.append(Table(("property", "variant", "verdict", "witness / message"),
-                            tuple(((Code(r.id),), (config_name(r),), (verdict_badge(r, judgement),), (Code(note(r)),))
-                                  for r in shown),
-                            caption="Witnesses: raw sonar readings (Table 1 order) and other inputs, each replayed "
-                                    "through the executable controller"))
+        blocks.append(
+            Table(
+                ("property", "variant", "verdict", "witness / message"),
+                tuple(((Code(r.id),), (config_name(r),), (verdict_badge(r, judgement),), (Code(note(r)),)) for r in shown),
+                caption="Witnesses: raw sonar readings (Table 1 order) and other inputs, each replayed "
+                "through the executable controller",
+            )
+        )
     return blocks
 
 
 def supervisor_section(ev: Evidence) -> Section:
     """Rule trees as pseudocode with coverage, then the property x variant matrix."""
     smt = [r for r in ev.run.results if r.kind == "smt"]
-    blocks: list[Block] = [Para((
-        "Each variant's supervisor is one rule tree, wrapped in the fail-safe guard (any invalid raw reading gives "
-        "Pause); the controller, the z3 model and this listing are all compiled from it. A line's bar shows "
-        "whether z3 found an input that reaches its node.",))]
+    blocks: list[Block] = [
+        Para(
+            (
+                "Each variant's supervisor is one rule tree, wrapped in the fail-safe guard (any invalid raw reading gives "
+                "Pause); the controller, the z3 model and this listing are all compiled from it. A line's bar shows "
+                "whether z3 found an input that reaches its node.",
+            )
+        )
+    ]
     for name, tree in ev.trees.items():
         cov = next((r for r in smt if r.id == COVERAGE_ID and r.variant == name), None)
         blocks.append(Section(f"tree-{name}", f"Rule tree: {name}", tuple(_tree_blocks(name, tree, cov, ev.judgement))))

@@ -24,6 +24,16 @@ def _check(prop: Property, config: Config, budget_s: float) -> Outcome:
 
 def obligations(selected: Sequence[Selected]) -> list[Obligation]:
     """One obligation per applicable catalogue property and selected configuration."""
-    return [Obligation(id=p.id, kind="smt", statement=p.statement, role=sel.role, variant=sel.config.name,
-                       check=partial(_check, p, sel.config), stage="smt")
-            for sel in selected for p in properties_for(sel.config.variant)]
+    return [
+        Obligation(
+            id=p.id,
+            kind="smt",
+            statement=p.statement,
+            role=sel.role,
+            variant=sel.config.name,
+            check=partial(_check, p, sel.config),
+            stage="smt",
+        )
+        for sel in selected
+        for p in properties_for(sel.config.variant)
+    ]

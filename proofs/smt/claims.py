@@ -74,8 +74,7 @@ def reaches(tree: Tree, state: State) -> Question:
     def formula(enc: Encoding) -> z3.BoolRef:
         return z3.And([t.is_state(state) for t in enc.terms(tree)])
 
-    return Question(state.value, formula, lambda w: replay(tree, w).both(lambda s: s is state),
-                    lambda w: _states(tree, w))
+    return Question(state.value, formula, lambda w: replay(tree, w).both(lambda s: s is state), lambda w: _states(tree, w))
 
 
 def takes(tree: Tree, path: str) -> Question:
@@ -175,7 +174,13 @@ def questions(prop: Property, tree: Tree, q: Quantities, n_sensors: int) -> list
             out = []
             for pid in prop.lifts:
                 for qu in questions(BY_ID[pid], tree, q, n_sensors):
-                    out.append(Question(f"{pid}/{qu.label}", qu.formula, qu.shows,
-                                        lambda w, qu=qu, pid=pid: {**qu.describe(w), "property": pid}))
+                    out.append(
+                        Question(
+                            f"{pid}/{qu.label}",
+                            qu.formula,
+                            qu.shows,
+                            lambda w, qu=qu, pid=pid: {**qu.describe(w), "property": pid},
+                        )
+                    )
             return out
     raise AssertionError(prop.kind)

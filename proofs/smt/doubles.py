@@ -68,8 +68,7 @@ def _same(x: z3.FPRef, value: float) -> z3.BoolRef:
 
 def exact_distance(d: z3.FPRef, k: float, c: float, threshold: float) -> z3.FPRef:
     """D_i = min(sqrt((d*d + k) + (2.0*d)*c), R_th) with the controller's operations."""
-    u = z3.fpSqrt(RNE, z3.fpAdd(RNE, z3.fpAdd(RNE, z3.fpMul(RNE, d, d), fp(k)),
-                                z3.fpMul(RNE, z3.fpMul(RNE, fp(2.0), d), fp(c))))
+    u = z3.fpSqrt(RNE, z3.fpAdd(RNE, z3.fpAdd(RNE, z3.fpMul(RNE, d, d), fp(k)), z3.fpMul(RNE, z3.fpMul(RNE, fp(2.0), d), fp(c))))
     return z3.If(z3.fpLT(fp(threshold), u), fp(threshold), u)
 
 
@@ -77,21 +76,25 @@ def exact_distance(d: z3.FPRef, k: float, c: float, threshold: float) -> z3.FPRe
 class Reading:
     """The classes of one raw reading the controller tells apart."""
 
-    in_range: z3.BoolRef   # 0 <= d <= range_max (-0.0 included, as 0.0 <= -0.0 in IEEE)
-    beyond: z3.BoolRef     # range_max < d < inf: valid for the controller, no sonar reads it
+    in_range: z3.BoolRef  # 0 <= d <= range_max (-0.0 included, as 0.0 <= -0.0 in IEEE)
+    beyond: z3.BoolRef  # range_max < d < inf: valid for the controller, no sonar reads it
     nan: z3.BoolRef
     pos_inf: z3.BoolRef
     neg_inf: z3.BoolRef
-    negative: z3.BoolRef   # finite and < 0
+    negative: z3.BoolRef  # finite and < 0
 
     @staticmethod
     def of(d: z3.FPRef, range_max: float) -> Reading:
         """Classify ``d``."""
         zero, top, inf = fp(0.0), fp(range_max), z3.fpPlusInfinity(F64)
-        return Reading(in_range=z3.And(z3.fpLEQ(zero, d), z3.fpLEQ(d, top)),
-                       beyond=z3.And(z3.fpLT(top, d), z3.fpLT(d, inf)),
-                       nan=z3.fpIsNaN(d), pos_inf=d == inf, neg_inf=d == z3.fpMinusInfinity(F64),
-                       negative=z3.And(z3.fpLT(d, zero), z3.Not(z3.fpIsInf(d))))
+        return Reading(
+            in_range=z3.And(z3.fpLEQ(zero, d), z3.fpLEQ(d, top)),
+            beyond=z3.And(z3.fpLT(top, d), z3.fpLT(d, inf)),
+            nan=z3.fpIsNaN(d),
+            pos_inf=d == inf,
+            neg_inf=d == z3.fpMinusInfinity(F64),
+            negative=z3.And(z3.fpLT(d, zero), z3.Not(z3.fpIsInf(d))),
+        )
 
     def domain(self, name: str) -> z3.BoolRef:
         """The readings a domain of ``spec.properties.DOMAINS`` admits."""
@@ -115,13 +118,17 @@ class DoublePoint:
 def _relation(params: Params, i: int, r: Reading, D: z3.FPRef) -> list[z3.BoolRef]:
     """What is known about D_i given the class of reading i (an over-approximation)."""
     rm = params.range_max_m
-    out = [z3.Implies(r.nan, _same(D, distance(params, i, math.nan))),
-           z3.Implies(r.pos_inf, _same(D, distance(params, i, math.inf))),
-           z3.Implies(r.neg_inf, _same(D, distance(params, i, -math.inf)))]
+    out = [
+        z3.Implies(r.nan, _same(D, distance(params, i, math.nan))),
+        z3.Implies(r.pos_inf, _same(D, distance(params, i, math.inf))),
+        z3.Implies(r.neg_inf, _same(D, distance(params, i, -math.inf))),
+    ]
     if monotone(params, i):
         lo, mid, top = (distance(params, i, x) for x in (0.0, rm, MAX_DOUBLE))
-        out += [z3.Implies(r.in_range, z3.And(z3.fpLEQ(fp(lo), D), z3.fpLEQ(D, fp(mid)))),
-                z3.Implies(r.beyond, z3.And(z3.fpLEQ(fp(mid), D), z3.fpLEQ(D, fp(top))))]
+        out += [
+            z3.Implies(r.in_range, z3.And(z3.fpLEQ(fp(lo), D), z3.fpLEQ(D, fp(mid)))),
+            z3.Implies(r.beyond, z3.And(z3.fpLEQ(fp(mid), D), z3.fpLEQ(D, fp(top)))),
+        ]
     return out
 
 
@@ -231,8 +238,11 @@ class DoubleEncoding:
         # NaN can reach a min only through an invalid or (for an odd array) an unbounded D_i;
         # then the scalar and numpy forms may differ, and a witness must hold for both.
         # In the sonar domain every D_i is bounded away from 0 and never NaN (monotone sensors).
-        self._bounded = domain == "sonar" and not exact and all(
-            monotone(params, i) and distance(params, i, 0.0) > 0.0 for i in range(len(params.sensors)))
+        self._bounded = (
+            domain == "sonar"
+            and not exact
+            and all(monotone(params, i) and distance(params, i, 0.0) > 0.0 for i in range(len(params.sensors)))
+        )
         self.flavours = ("python",) if self._bounded else FLAVOURS
 
     @property

@@ -47,8 +47,14 @@ def witness_dict(question: Question, a: Answer) -> dict[str, object]:
 Fallback = Callable[[Question, Answer], Answer]
 
 
-def _universal(prop: Property, tree: Tree, params: Params, deadline: float,
-               encs: Sequence[Encoding] | None = None, fallback: Fallback | None = None) -> Outcome:
+def _universal(
+    prop: Property,
+    tree: Tree,
+    params: Params,
+    deadline: float,
+    encs: Sequence[Encoding] | None = None,
+    fallback: Fallback | None = None,
+) -> Outcome:
     qs = questions(prop, tree, quantities(regions(params)), len(params.sensors))
     encs = list(encs) if encs is not None else encodings(prop, params)
     unknown: list[str] = []
@@ -62,8 +68,11 @@ def _universal(prop: Property, tree: Tree, params: Params, deadline: float,
         if a.status == UNKNOWN:
             unknown.append(f"{qu.label}: {a.note}")
         elif a.status != ABSENT:
-            return Outcome(Verdict.error, message=f"{qu.label}: {a.note}; no witness replays (toolkit bug)",
-                           details={"unreplayed": a.unreplayed.to_dict() if a.unreplayed else None})
+            return Outcome(
+                Verdict.error,
+                message=f"{qu.label}: {a.note}; no witness replays (toolkit bug)",
+                details={"unreplayed": a.unreplayed.to_dict() if a.unreplayed else None},
+            )
     if unknown:
         return Outcome(Verdict.unknown, message="; ".join(unknown))
     sem = " and ".join(_SEMANTICS_TEXT[e.semantics] for e in encs)
@@ -77,8 +86,9 @@ def _reach(prop: Property, tree: Tree, params: Params, deadline: float) -> Outco
     if a.status == FOUND:
         return Outcome(Verdict.proved, witness_dict(qu, a), f"reached in {_SEMANTICS_TEXT[a.semantics]}, replayed")
     if a.status == ABSENT:
-        return Outcome(Verdict.refuted, {"unreachable": prop.state.value},
-                       f"no input reaches {prop.state.value} (unsat in every semantics)")
+        return Outcome(
+            Verdict.refuted, {"unreachable": prop.state.value}, f"no input reaches {prop.state.value} (unsat in every semantics)"
+        )
     if a.status == UNKNOWN:
         return Outcome(Verdict.unknown, message=a.note)
     return Outcome(Verdict.error, message=f"{a.note}; no witness replays (toolkit bug)")

@@ -81,8 +81,11 @@ def _order_lemma(params: Params, lo: float, hi: float) -> bool:
     z = z3.Real("zone")
     s = z3.Solver()
     s.set("timeout", 10_000)
-    s.add(z >= rational(lo), z <= rational(hi),
-          _eq11_square(params, reg.corner_pair[0], z) > _eq11_square(params, reg.edge_pair[0], z))
+    s.add(
+        z >= rational(lo),
+        z <= rational(hi),
+        _eq11_square(params, reg.corner_pair[0], z) > _eq11_square(params, reg.edge_pair[0], z),
+    )
     return s.check() == z3.unsat
 
 
@@ -214,9 +217,14 @@ def mirrored_point(p: RealPoint, params: Params, env: RealParams, tag: str) -> R
             U.append(p.U[j])
             continue
         d, u = z3.Real(f"{tag}d{j}"), z3.Real(f"{tag}U{i}")
-        cons += [d >= 0, d <= rational(params.range_max_m), u >= 0, p.U[j] >= 0,
-                 u * u == d * d + rational(k[i]) + 2 * d * rational(c[i]),
-                 p.U[j] * p.U[j] == d * d + rational(k[j]) + 2 * d * rational(c[j])]
+        cons += [
+            d >= 0,
+            d <= rational(params.range_max_m),
+            u >= 0,
+            p.U[j] >= 0,
+            u * u == d * d + rational(k[i]) + 2 * d * rational(c[i]),
+            p.U[j] * p.U[j] == d * d + rational(k[j]) + 2 * d * rational(c[j]),
+        ]
         U.append(u)
     return RealPoint(tuple(U), tuple(_distance(u, env.threshold) for u in U), p.rho, tuple(cons))
 

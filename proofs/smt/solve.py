@@ -59,8 +59,12 @@ def _ask_one(question: Question, enc: Encoding, deadline: float) -> Answer:
             return Answer(FOUND, w, enc.semantics)
         last = w or last
         if not refine:
-            return Answer(UNREALISABLE, semantics=enc.semantics, unreplayed=last,
-                          note=f"{enc.semantics} model does not replay on the controller")
+            return Answer(
+                UNREALISABLE,
+                semantics=enc.semantics,
+                unreplayed=last,
+                note=f"{enc.semantics} model does not replay on the controller",
+            )
         s.add(*refine)
     return Answer(UNKNOWN, semantics=enc.semantics, note=f"no replaying witness after {MAX_ROUNDS} refinements")
 

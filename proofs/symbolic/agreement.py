@@ -40,6 +40,7 @@ def _lambdify(args: Sequence[sp.Symbol], expr: Any) -> Callable[..., Any]:
     def run(*xs: Any) -> Any:
         with np.errstate(all="ignore"):
             return f(*xs)
+
     return run
 
 
@@ -117,21 +118,31 @@ def _readings(params: Params, rows: int, seed: int) -> np.ndarray:
 
 
 @budgeted
-def check_eq3(dl: Deadline, params: Params, impl: Callable[..., tuple[np.ndarray, np.ndarray]] = G.sonar_points_body
-              ) -> Outcome:
+def check_eq3(dl: Deadline, params: Params, impl: Callable[..., tuple[np.ndarray, np.ndarray]] = G.sonar_points_body) -> Outcome:
     """IMPL-EQ-3: sonar_points_body against Eq. 3."""
     d = _readings(params, 200, 1)
     x, y, delta = _sensor_columns(params)
     spec = _lambdify((E.d, E.x_s, E.y_s, E.delta), E.eq3(E.d, E.x_s, E.y_s, E.delta))
     dl.check()
-    return conclude([compare("sonar_points_body", {"d": d.ravel(), "sensor": np.tile(np.arange(len(x)), len(d))},
-                             tuple(np.ravel(a) for a in impl(d, params)),
-                             tuple(np.ravel(np.broadcast_to(a, d.shape)) for a in spec(d, x, y, delta)))])
+    return conclude(
+        [
+            compare(
+                "sonar_points_body",
+                {"d": d.ravel(), "sensor": np.tile(np.arange(len(x)), len(d))},
+                tuple(np.ravel(a) for a in impl(d, params)),
+                tuple(np.ravel(np.broadcast_to(a, d.shape)) for a in spec(d, x, y, delta)),
+            )
+        ]
+    )
 
 
 @budgeted
-def check_eq5(dl: Deadline, params: Params, impl: Callable[..., np.ndarray] = G.center_distance,
-              impl_clipped: Callable[..., np.ndarray] = G.clipped_distance) -> Outcome:
+def check_eq5(
+    dl: Deadline,
+    params: Params,
+    impl: Callable[..., np.ndarray] = G.center_distance,
+    impl_clipped: Callable[..., np.ndarray] = G.clipped_distance,
+) -> Outcome:
     """IMPL-EQ-5: center_distance against Eq. 5, clipped_distance against min(Eq. 5, R_th)."""
     d = _readings(params, 200, 2)
     x, y, delta = _sensor_columns(params)
@@ -141,9 +152,14 @@ def check_eq5(dl: Deadline, params: Params, impl: Callable[..., np.ndarray] = G.
     clip = _lambdify((E.d, E.x_s, E.y_s, E.delta, rth), sp.Min(D, rth))
     pts = {"d": d.ravel(), "sensor": np.tile(np.arange(len(x)), len(d))}
     dl.check()
-    return conclude([compare("center_distance", pts, np.ravel(impl(d, params)), np.ravel(spec(d, x, y, delta))),
-                     compare("clipped_distance", pts, np.ravel(impl_clipped(d, params)),
-                             np.ravel(clip(d, x, y, delta, params.threshold_m)))])
+    return conclude(
+        [
+            compare("center_distance", pts, np.ravel(impl(d, params)), np.ravel(spec(d, x, y, delta))),
+            compare(
+                "clipped_distance", pts, np.ravel(impl_clipped(d, params)), np.ravel(clip(d, x, y, delta, params.threshold_m))
+            ),
+        ]
+    )
 
 
 def _poses(rows: int, seed: int) -> np.ndarray:
@@ -163,16 +179,25 @@ def check_eq6(dl: Deadline, params: Params, impl: Callable[..., tuple] = G.senso
     P = [pose[:, i : i + 1] for i in range(3)]
     want = tuple(np.ravel(np.broadcast_to(a, (len(pose), len(x)))) for a in spec(*P, x, y, delta))
     got = tuple(np.ravel(a) for a in impl(pose, params))
-    pts = {"X": np.repeat(pose[:, 0], len(x)), "Y": np.repeat(pose[:, 1], len(x)), "theta": np.repeat(pose[:, 2], len(x)),
-           "sensor": np.tile(np.arange(len(x)), len(pose))}
+    pts = {
+        "X": np.repeat(pose[:, 0], len(x)),
+        "Y": np.repeat(pose[:, 1], len(x)),
+        "theta": np.repeat(pose[:, 2], len(x)),
+        "sensor": np.tile(np.arange(len(x)), len(pose)),
+    }
     dl.check()
-    return conclude([compare("sensor_poses_world (position)", pts, got[:2], want[:2]),
-                     compare("sensor_poses_world (angle)", pts, got[2], want[2], angle=True)])
+    return conclude(
+        [
+            compare("sensor_poses_world (position)", pts, got[:2], want[:2]),
+            compare("sensor_poses_world (angle)", pts, got[2], want[2], angle=True),
+        ]
+    )
 
 
 @budgeted
-def check_eq7(dl: Deadline, params: Params, impl: Callable[..., tuple] = G.body_to_world,
-              inverse: Callable[..., tuple] = G.world_to_body) -> Outcome:
+def check_eq7(
+    dl: Deadline, params: Params, impl: Callable[..., tuple] = G.body_to_world, inverse: Callable[..., tuple] = G.world_to_body
+) -> Outcome:
     """IMPL-EQ-7: body_to_world against Eq. 7, and world_to_body as its inverse."""
     pose = _poses(1200, 4)
     b = _rng(5).uniform(-5, 5, (len(pose), 2))
@@ -184,8 +209,7 @@ def check_eq7(dl: Deadline, params: Params, impl: Callable[..., tuple] = G.body_
     back = inverse(pose, *got)
     pts = {"X": pose[:, 0], "Y": pose[:, 1], "theta": pose[:, 2], "x_p": b[:, 0], "y_p": b[:, 1]}
     dl.check()
-    return conclude([compare("body_to_world", pts, got, want),
-                     compare("world_to_body undoes it", pts, back, (b[:, 0], b[:, 1]))])
+    return conclude([compare("body_to_world", pts, got, want), compare("world_to_body undoes it", pts, back, (b[:, 0], b[:, 1]))])
 
 
 @budgeted
@@ -202,10 +226,17 @@ def check_eq8(dl: Deadline, params: Params, impl: Callable[..., tuple] = G.goal_
     pts = {"X": pose[:, 0], "Y": pose[:, 1], "theta": pose[:, 2], "X_F": goal[:, 0], "Y_F": goal[:, 1]}
     in_range = np.all([(a > -math.pi) & (a <= math.pi) for a in got[1:]])
     dl.check()
-    return conclude([compare("goal_polar rho", pts, got[0], want[0]),
-                     compare("goal_polar gamma, xi", pts, got[1:], want[1:], angle=True),
-                     ("gamma and xi lie in (-pi, pi]", Verdict.proved if in_range else Verdict.refuted,
-                      None if in_range else {"points": float(len(pose))})])
+    return conclude(
+        [
+            compare("goal_polar rho", pts, got[0], want[0]),
+            compare("goal_polar gamma, xi", pts, got[1:], want[1:], angle=True),
+            (
+                "gamma and xi lie in (-pi, pi]",
+                Verdict.proved if in_range else Verdict.refuted,
+                None if in_range else {"points": float(len(pose))},
+            ),
+        ]
+    )
 
 
 @budgeted
@@ -222,16 +253,21 @@ def check_eq9(dl: Deadline, params: Params, impl: Callable[..., Any] = NR.region
     cols = [D[:, i] for i in range(n)]
     pts = {f"D{i}": D[:, i] for i in range(n)}
     dl.check()
-    return conclude([compare(f"region_minima {name}", pts, getattr(got, attr), spec[key](*cols))
-                     for name, attr, key in (("D^L", "DL", "L"), ("D^C", "DC", "C"), ("D^R", "DR", "R"),
-                                             ("D_min", "Dmin", "min"))])
+    return conclude(
+        [
+            compare(f"region_minima {name}", pts, getattr(got, attr), spec[key](*cols))
+            for name, attr, key in (("D^L", "DL", "L"), ("D^C", "DC", "C"), ("D^R", "DR", "R"), ("D_min", "Dmin", "min"))
+        ]
+    )
 
 
 def _rect_params(params: Params) -> list[Params]:
     """Parameter sets varying R and D_s, including R + D_s at a sensor's y (d-bar = 0)."""
     rng = _rng(9)
-    out = [params.replace(robot_radius_m=float(r), security_distance_m=float(s))
-           for r, s in zip(rng.uniform(0.05, 1.5, MIN_POINTS), rng.uniform(0.0, 0.5, MIN_POINTS))]
+    out = [
+        params.replace(robot_radius_m=float(r), security_distance_m=float(s))
+        for r, s in zip(rng.uniform(0.05, 1.5, MIN_POINTS), rng.uniform(0.0, 0.5, MIN_POINTS))
+    ]
     ys = sorted({abs(s.y_m) for s in params.sensors.sonars if abs(s.y_m) >= 0.01})
     out += [params.replace(robot_radius_m=y, security_distance_m=0.0) for y in ys] + [params]
     return out
@@ -239,8 +275,10 @@ def _rect_params(params: Params) -> list[Params]:
 
 def _rect_spec() -> tuple[Callable[..., Any], Callable[..., Any]]:
     dbar = E.eq10(E.R, E.D_s, E.y_s, E.delta)
-    return (_lambdify((E.R, E.D_s, E.y_s, E.delta), dbar),
-            _lambdify((E.R, E.D_s, E.x_s, E.y_s, E.delta), E.eq11(dbar, E.x_s, E.y_s, E.delta)))
+    return (
+        _lambdify((E.R, E.D_s, E.y_s, E.delta), dbar),
+        _lambdify((E.R, E.D_s, E.x_s, E.y_s, E.delta), E.eq11(dbar, E.x_s, E.y_s, E.delta)),
+    )
 
 
 def _rect_rows(params: Params, impl: Callable[[Params], Any]) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:
@@ -251,8 +289,14 @@ def _rect_rows(params: Params, impl: Callable[[Params], Any]) -> tuple[dict[str,
     dbar, op = _rect_spec()
     R = np.array([p.robot_radius_m for p in ps])
     Ds = np.array([p.security_distance_m for p in ps])
-    want = np.column_stack([dbar(R, Ds, s1.y_m, s1.delta_rad), dbar(R, Ds, s2.y_m, s2.delta_rad),
-                            op(R, Ds, s1.x_m, s1.y_m, s1.delta_rad), op(R, Ds, s2.x_m, s2.y_m, s2.delta_rad)])
+    want = np.column_stack(
+        [
+            dbar(R, Ds, s1.y_m, s1.delta_rad),
+            dbar(R, Ds, s2.y_m, s2.delta_rad),
+            op(R, Ds, s1.x_m, s1.y_m, s1.delta_rad),
+            op(R, Ds, s2.x_m, s2.y_m, s2.delta_rad),
+        ]
+    )
     return {"R": R, "D_s": Ds}, got, want
 
 
@@ -297,8 +341,12 @@ def _plane(seed: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 @budgeted
-def check_eq13(dl: Deadline, params: Params, impl: Callable[..., np.ndarray] = NV.arc_radius,
-               impl_curvature: Callable[..., np.ndarray] = NV.arc_curvature) -> Outcome:
+def check_eq13(
+    dl: Deadline,
+    params: Params,
+    impl: Callable[..., np.ndarray] = NV.arc_radius,
+    impl_curvature: Callable[..., np.ndarray] = NV.arc_curvature,
+) -> Outcome:
     """IMPL-EQ-13: arc_radius against Eq. 13 (inf on the x-axis) and arc_curvature against 1/r
     (0 on the x-axis and at the origin)."""
     x, y = _plane(11)
@@ -307,8 +355,12 @@ def check_eq13(dl: Deadline, params: Params, impl: Callable[..., np.ndarray] = N
     curvature = _lambdify((E.x_k, E.y_k), E.arc_curvature(E.x_k, E.y_k))
     pts = {"x_k": x, "y_k": y}
     dl.check()
-    return conclude([compare("arc_radius", pts, impl(x, y), radius(x, y)),
-                     compare("arc_curvature", pts, impl_curvature(x, y), curvature(x, y))])
+    return conclude(
+        [
+            compare("arc_radius", pts, impl(x, y), radius(x, y)),
+            compare("arc_curvature", pts, impl_curvature(x, y), curvature(x, y)),
+        ]
+    )
 
 
 @budgeted
@@ -342,8 +394,9 @@ def _headings(params: Params, seed: int) -> np.ndarray:
 
 
 @budgeted
-def check_eq16(dl: Deadline, params: Params, impl: Callable[..., tuple] = NV.eq16,
-               impl_law: Callable[..., tuple] = NV.law_eq16) -> Outcome:
+def check_eq16(
+    dl: Deadline, params: Params, impl: Callable[..., tuple] = NV.eq16, impl_law: Callable[..., tuple] = NV.law_eq16
+) -> Outcome:
     """IMPL-EQ-16: eq16 against Eq. 16 (sets read as unions) at every branch boundary, and
     law_eq16 against Eq. 14 (navproof's reading) -> Eq. 15 -> Eq. 16."""
     phi = _headings(params, 14)
@@ -358,11 +411,18 @@ def check_eq16(dl: Deadline, params: Params, impl: Callable[..., tuple] = NV.eq1
     d = np.resize(_distances(params, 17), len(x))
     vm, wm = params.v_max_mps, params.omega_max_radps
     dl.check()
-    return conclude([
-        compare("eq16", {"phi_d": phi, "mu": mu}, impl(phi, mu, params), spec(phi, mu, vm, wm)),
-        # The composition Eq. 14 -> 15 -> 16, evaluated stage by stage.
-        compare("law_eq16", {"x_k": x, "y_k": y, "d_obs": d}, impl_law(x, y, d, params),
-                spec(heading(x, y), speed(d, params.dmin_bar_m), vm, wm))])
+    return conclude(
+        [
+            compare("eq16", {"phi_d": phi, "mu": mu}, impl(phi, mu, params), spec(phi, mu, vm, wm)),
+            # The composition Eq. 14 -> 15 -> 16, evaluated stage by stage.
+            compare(
+                "law_eq16",
+                {"x_k": x, "y_k": y, "d_obs": d},
+                impl_law(x, y, d, params),
+                spec(heading(x, y), speed(d, params.dmin_bar_m), vm, wm),
+            ),
+        ]
+    )
 
 
 @budgeted
@@ -380,8 +440,16 @@ def check_arc(dl: Deadline, params: Params, impl: Callable[..., tuple] = NV.law_
     v, w = E.arc_law(E.x_k, E.y_k, E.eq15(E.d_obs, E.dmin_bar), E.v_max, E.omega_max)
     spec = _lambdify((E.x_k, E.y_k, E.d_obs, E.v_max, E.omega_max, E.dmin_bar), (v, w))
     dl.check()
-    return conclude([compare("law_arc", {"x_k": x, "y_k": y, "d_obs": d}, impl(x, y, d, params),
-                             spec(x, y, d, params.v_max_mps, params.omega_max_radps, params.dmin_bar_m))])
+    return conclude(
+        [
+            compare(
+                "law_arc",
+                {"x_k": x, "y_k": y, "d_obs": d},
+                impl(x, y, d, params),
+                spec(x, y, d, params.v_max_mps, params.omega_max_radps, params.dmin_bar_m),
+            )
+        ]
+    )
 
 
 CHECKS: dict[str, tuple[str, Callable[..., Outcome]]] = {
@@ -403,8 +471,9 @@ CHECKS: dict[str, tuple[str, Callable[..., Outcome]]] = {
 
 
 @budgeted
-def _at_all(dl: Deadline, check: Callable[..., Outcome], params_list: Sequence[tuple[str, Params]],
-            equation: str, what: str) -> Outcome:
+def _at_all(
+    dl: Deadline, check: Callable[..., Outcome], params_list: Sequence[tuple[str, Params]], equation: str, what: str
+) -> Outcome:
     """One check at every selected configuration's parameters (distinct ones once)."""
     steps: list[Step] = []
     for names, p in params_list:
@@ -416,10 +485,13 @@ def _at_all(dl: Deadline, check: Callable[..., Outcome], params_list: Sequence[t
     erratum = None
     if bad is not None:
         # Not the paper's erratum but navproof's: the implementation departs from the equation.
-        erratum = Erratum(equation=f"{equation} (implementation)", printed=what,
-                          finding=f"{what} gives {bad.get('impl_0')} where the sympy form gives {bad.get('spec_0')}",
-                          witness={k: v for k, v in bad.items() if isinstance(v, (int, float))},
-                          corrected=f"make {what} agree with spec.equations at the witness").as_dict()
+        erratum = Erratum(
+            equation=f"{equation} (implementation)",
+            printed=what,
+            finding=f"{what} gives {bad.get('impl_0')} where the sympy form gives {bad.get('spec_0')}",
+            witness={k: v for k, v in bad.items() if isinstance(v, (int, float))},
+            corrected=f"make {what} agree with spec.equations at the witness",
+        ).as_dict()
     return conclude(steps, erratum=erratum)
 
 
@@ -432,10 +504,19 @@ def requirements(params_by_config: Mapping[str, Params]) -> list[Obligation]:
     for name, p in params_by_config.items():
         groups.setdefault(p, []).append(name)
     params_list = [("/".join(names), p) for p, names in groups.items()]
-    return [Obligation(i, "symbolic", f"{what} agrees with the sympy form of "
-                                      f"{'the arc law' if i == 'IMPL-ARC' else 'Eq. ' + i.split('-')[-1]} on at least "
-                                      f"{MIN_POINTS} points including every branch boundary.",
-                       "requirement", None, partial(_at_all, check=check, params_list=params_list,
-                                                    equation=i.removeprefix("IMPL-").replace("EQ-", "Eq. "), what=what),
-                       stage="implementation")
-            for i, (what, check) in CHECKS.items()]
+    return [
+        Obligation(
+            i,
+            "symbolic",
+            f"{what} agrees with the sympy form of "
+            f"{'the arc law' if i == 'IMPL-ARC' else 'Eq. ' + i.split('-')[-1]} on at least "
+            f"{MIN_POINTS} points including every branch boundary.",
+            "requirement",
+            None,
+            partial(
+                _at_all, check=check, params_list=params_list, equation=i.removeprefix("IMPL-").replace("EQ-", "Eq. "), what=what
+            ),
+            stage="implementation",
+        )
+        for i, (what, check) in CHECKS.items()
+    ]

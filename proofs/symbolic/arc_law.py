@@ -33,14 +33,26 @@ def pieces(k: sp.Expr = k0, command: Law = E.arc_command) -> list[Piece]:
     """The arc law on its six pieces, for kappa_0 = k."""
     out = []
     for sigma, way in ((1, "forward"), (-1, "backward")):
-        for part, regime, b in (("unit", "|kappa| <= kappa_0", 0), ("above", "kappa > kappa_0", 1),
-                                ("below", "kappa < -kappa_0", 1)):
+        for part, regime, b in (
+            ("unit", "|kappa| <= kappa_0", 0),
+            ("above", "kappa > kappa_0", 1),
+            ("below", "kappa < -kappa_0", 1),
+        ):
             u = _u[part]
             v, w = command(k * u, sigma, _mu, E.v_max, k * E.v_max)
             vb = v.args[b].expr if isinstance(v, sp.Piecewise) else v
             wb = vb * k * u if isinstance(v, sp.Piecewise) else w
-            out.append(Piece(f"{way}, {regime}", b, u, _domains[part], u, sp.simplify(vb / (_mu * E.v_max)),
-                             sp.simplify(wb / (_mu * k * E.v_max))))
+            out.append(
+                Piece(
+                    f"{way}, {regime}",
+                    b,
+                    u,
+                    _domains[part],
+                    u,
+                    sp.simplify(vb / (_mu * E.v_max)),
+                    sp.simplify(wb / (_mu * k * E.v_max)),
+                )
+            )
     return out
 
 
@@ -56,19 +68,31 @@ def check_partition(dl: Deadline, k: sp.Expr = k0, command: Law = E.arc_command)
         dom = _domains[part]
         wants = part == "unit"
         verdict, at = never(sp.Not(cond) if wants else cond, u, dom, dl)
-        steps.append((f"speed-limited branch {'holds' if wants else 'fails'} on {dom}", verdict,
-                      None if at is None else {"u": at}))
+        steps.append(
+            (f"speed-limited branch {'holds' if wants else 'fails'} on {dom}", verdict, None if at is None else {"u": at})
+        )
     doms = list(_domains.values())
-    steps.append(("regime intervals cover the reals", Verdict.proved if sp.Union(*doms) == sp.S.Reals else Verdict.refuted,
-                  None if sp.Union(*doms) == sp.S.Reals else {"gap": 0.0}))
-    disjoint = all(sp.Intersection(a, b) is sp.S.EmptySet for i, a in enumerate(doms) for b in doms[i + 1:])
-    steps.append(("regime intervals are disjoint", Verdict.proved if disjoint else Verdict.refuted,
-                  None if disjoint else {"overlap": 1.0}))
+    steps.append(
+        (
+            "regime intervals cover the reals",
+            Verdict.proved if sp.Union(*doms) == sp.S.Reals else Verdict.refuted,
+            None if sp.Union(*doms) == sp.S.Reals else {"gap": 0.0},
+        )
+    )
+    disjoint = all(sp.Intersection(a, b) is sp.S.EmptySet for i, a in enumerate(doms) for b in doms[i + 1 :])
+    steps.append(
+        ("regime intervals are disjoint", Verdict.proved if disjoint else Verdict.refuted, None if disjoint else {"overlap": 1.0})
+    )
     x = sp.Symbol("x_k", real=True)
     ahead = sp.solveset(x >= 0, x, sp.S.Reals)
     split = sp.Union(ahead, sp.Complement(sp.S.Reals, ahead)) == sp.S.Reals
-    steps.append(("forward (x_k >= 0) and backward (x_k < 0) cover the reals", Verdict.proved if split else Verdict.refuted,
-                  None if split else {"x_k": 0.0}))
+    steps.append(
+        (
+            "forward (x_k >= 0) and backward (x_k < 0) cover the reals",
+            Verdict.proved if split else Verdict.refuted,
+            None if split else {"x_k": 0.0},
+        )
+    )
     return conclude(steps, details={"origin": "its own case: (v, omega) = (0, 0)"})
 
 
@@ -105,8 +129,11 @@ def _regimes(law: Law, x: sp.Expr, y: sp.Expr) -> list[tuple[sp.Expr, sp.Expr]]:
 def _sign_steps(name: str, want: sp.Expr, got: sp.Expr, dl: Deadline) -> Step:
     same = sp.simplify(want - got) == 0
     decided = want.is_number and got.is_number
-    return (name, Verdict.proved if same else Verdict.refuted if decided else Verdict.unknown,
-            None if same or not decided else {"want_sign": float(want), "got_sign": float(got)})
+    return (
+        name,
+        Verdict.proved if same else Verdict.refuted if decided else Verdict.unknown,
+        None if same or not decided else {"want_sign": float(want), "got_sign": float(got)},
+    )
 
 
 @budgeted
@@ -118,13 +145,18 @@ def check_direction(dl: Deadline, law: Law = E.arc_law) -> Outcome:
         for n, (v, w) in enumerate(_regimes(law, x, y)):
             dl.check()
             ahead = sp.sign(sp.simplify(v * x))
-            steps.append((f"{case}, regime {n + 1}: v x_k >= 0", Verdict.proved if ahead in (0, 1) else
-                          Verdict.refuted if ahead == -1 else Verdict.unknown,
-                          {"x_k": float(sp.sign(x)), "y_k": float(sp.sign(y))} if ahead == -1 else None))
+            steps.append(
+                (
+                    f"{case}, regime {n + 1}: v x_k >= 0",
+                    Verdict.proved if ahead in (0, 1) else Verdict.refuted if ahead == -1 else Verdict.unknown,
+                    {"x_k": float(sp.sign(x)), "y_k": float(sp.sign(y))} if ahead == -1 else None,
+                )
+            )
             travel = sp.pi if sp.sign(v) == -1 else 0
             want = sp.sign(sp.simplify(sp.sin(sp.atan2(y, x) - travel)))
-            steps.append(_sign_steps(f"{case}, regime {n + 1}: omega turns toward the bearing", want,
-                                     sp.sign(sp.simplify(w)), dl))
+            steps.append(
+                _sign_steps(f"{case}, regime {n + 1}: omega turns toward the bearing", want, sp.sign(sp.simplify(w)), dl)
+            )
     return conclude(steps)
 
 
@@ -143,9 +175,13 @@ def check_arc(dl: Deadline, law: Law = E.arc_law) -> Outcome:
             dl.check()
             steps.append((f"{case}, regime {n + 1}: on the circle", *identity(w * (x**2 + y**2), 2 * v * y, dl)))
             reach = sp.sign(sp.simplify(v * x)) if x != 0 else sp.sign(sp.simplify(v)) ** 2
-            steps.append((f"{case}, regime {n + 1}: reached within half a turn",
-                          Verdict.proved if reach == 1 else Verdict.refuted if reach.is_number else Verdict.unknown,
-                          {"x_k": float(sp.sign(x)), "y_k": float(sp.sign(y))} if reach.is_number and reach != 1 else None))
+            steps.append(
+                (
+                    f"{case}, regime {n + 1}: reached within half a turn",
+                    Verdict.proved if reach == 1 else Verdict.refuted if reach.is_number else Verdict.unknown,
+                    {"x_k": float(sp.sign(x)), "y_k": float(sp.sign(y))} if reach.is_number and reach != 1 else None,
+                )
+            )
     return conclude(steps)
 
 
@@ -154,14 +190,19 @@ def _policy_avoids_lateral_line(params: Params, policy_name: str) -> Step:
     that no rounding puts a steering point on the jump at x_k = 0 (decided exactly)."""
     pol = policy(policy_name)
     margin = exact(max(params.sector_tol_rad, 1e-9))
-    angles = [pol.steering_angle(s, xi, params) for s in (State.Forward, State.TurnLeft, State.TurnRight, State.Backward)
-              for xi in (-10.0, 0.0, 10.0)]
+    angles = [
+        pol.steering_angle(s, xi, params)
+        for s in (State.Forward, State.TurnLeft, State.TurnRight, State.Backward)
+        for xi in (-10.0, 0.0, 10.0)
+    ]
     # Forward's bearing is clamped to [-w/2, w/2], so its extremes (xi = +-10) bound all of them.
     near = [a for a in angles if a is not None and bool(abs(abs(exact(a)) - sp.pi / 2) < margin)]
     ok = not near
-    return (f"{policy_name} policy keeps its bearings {float(margin):g} rad off x_k = 0",
-            Verdict.proved if ok else Verdict.refuted,
-            None if ok else {"bearing_rad": float(near[0]), "sector_width_rad": params.sector_width_rad})
+    return (
+        f"{policy_name} policy keeps its bearings {float(margin):g} rad off x_k = 0",
+        Verdict.proved if ok else Verdict.refuted,
+        None if ok else {"bearing_rad": float(near[0]), "sector_width_rad": params.sector_width_rad},
+    )
 
 
 @budgeted
@@ -171,32 +212,52 @@ def check_continuity(dl: Deadline, k: sp.Expr = k0, params: Params = CORRECTED, 
     P = {p.label: p for p in pieces(k)}
     steps = [continuous_inside(p, dl) for p in P.values()]
     for way in ("forward", "backward"):
-        steps.append(meet(f"{way}: at kappa = kappa_0", [(P[f"{way}, |kappa| <= kappa_0"], 1, "-"),
-                                                          (P[f"{way}, kappa > kappa_0"], 1, "+")], dl))
-        steps.append(meet(f"{way}: at kappa = -kappa_0", [(P[f"{way}, |kappa| <= kappa_0"], -1, "+"),
-                                                           (P[f"{way}, kappa < -kappa_0"], -1, "-")], dl))
+        steps.append(
+            meet(
+                f"{way}: at kappa = kappa_0",
+                [(P[f"{way}, |kappa| <= kappa_0"], 1, "-"), (P[f"{way}, kappa > kappa_0"], 1, "+")],
+                dl,
+            )
+        )
+        steps.append(
+            meet(
+                f"{way}: at kappa = -kappa_0",
+                [(P[f"{way}, |kappa| <= kappa_0"], -1, "+"), (P[f"{way}, kappa < -kappa_0"], -1, "-")],
+                dl,
+            )
+        )
     steps.append(_policy_avoids_lateral_line(params, policy_name))
     n = {E.v_max: exact(params.v_max_mps), E.omega_max: exact(params.omega_max_radps)}
     ahead = [value(e.subs(n), {}) for e in E.arc_law(sp.Integer(0), sp.Integer(1), 1, E.v_max, E.omega_max)]
     behind = [value(e.subs(n), {}) for e in E.arc_law(-sp.Rational(1, 10**9), sp.Integer(1), 1, E.v_max, E.omega_max)]
-    return conclude(steps, details={"jump_at_x_k_0": {"x_k": 0.0, "y_k": 1.0, "v_mps": float(ahead[0]),
-                                                       "omega_radps": float(ahead[1]), "v_just_behind_mps": float(behind[0]),
-                                                       "omega_just_behind_radps": float(behind[1])}})
+    return conclude(
+        steps,
+        details={
+            "jump_at_x_k_0": {
+                "x_k": 0.0,
+                "y_k": 1.0,
+                "v_mps": float(ahead[0]),
+                "omega_radps": float(ahead[1]),
+                "v_just_behind_mps": float(behind[0]),
+                "omega_just_behind_radps": float(behind[1]),
+            }
+        },
+    )
 
 
 STATEMENTS = {
     "ARC-PARTITION": "navproof's arc law (nav_impl.velocity.law_arc) splits its inputs into forward/backward "
-                     "(sign of x_k) and speed-/turn-limited (|kappa| vs omega_max/v_max) cases that cover the plane "
-                     "without overlap{where}.",
+    "(sign of x_k) and speed-/turn-limited (|kappa| vs omega_max/v_max) cases that cover the plane "
+    "without overlap{where}.",
     "ARC-BOUNDS": "navproof's arc law keeps |v| <= v_max and |omega| <= omega_max in every case (EQ-16-BOUNDS for the "
-                  "arc law){where}.",
+    "arc law){where}.",
     "ARC-DIRECTION": "navproof's arc law moves toward its steering point (v x_k >= 0) and turns its direction of travel "
-                     "toward the point's bearing (EQ-16-DIRECTION for the arc law){where}.",
+    "toward the point's bearing (EQ-16-DIRECTION for the arc law){where}.",
     "ARC-CONTINUITY": "navproof's arc law is continuous in (x_k, y_k) across its speed/turn switch and the x-axis, "
-                      "jumping only on the line x_k = 0, from which the configuration's direction policy keeps its "
-                      "steering bearings away (EQ-16-CONTINUITY for the arc law){where}.",
+    "jumping only on the line x_k = 0, from which the configuration's direction policy keeps its "
+    "steering bearings away (EQ-16-CONTINUITY for the arc law){where}.",
     "ARC-ARC": "navproof's arc law's constant command drives the circle of Eq. 13 through (x_k, y_k) and reaches the "
-               "point within half a turn (EQ-16-ARC for the arc law){where}.",
+    "point within half a turn (EQ-16-ARC for the arc law){where}.",
 }
 
 
@@ -205,10 +266,14 @@ def requirements(sel: Selected) -> list[Obligation]:
     p = sel.config.params
     k = exact(p.omega_max_radps) / exact(p.v_max_mps)
     checks: dict[str, Callable[[float], Outcome]] = {
-        "ARC-PARTITION": partial(check_partition, k=k), "ARC-BOUNDS": partial(check_bounds, k=k),
+        "ARC-PARTITION": partial(check_partition, k=k),
+        "ARC-BOUNDS": partial(check_bounds, k=k),
         "ARC-DIRECTION": check_direction,
         "ARC-CONTINUITY": partial(check_continuity, k=k, params=p, policy_name=sel.config.policy),
-        "ARC-ARC": check_arc}
+        "ARC-ARC": check_arc,
+    }
     where = f" (for all parameters; checked at {sel.config.name}'s)"
-    return [Obligation(i, "symbolic", STATEMENTS[i].format(where=where), sel.role, sel.config.name, checks[i],
-                       stage="velocity law") for i in checks]
+    return [
+        Obligation(i, "symbolic", STATEMENTS[i].format(where=where), sel.role, sel.config.name, checks[i], stage="velocity law")
+        for i in checks
+    ]

@@ -50,13 +50,23 @@ def check_footprint(dl: Deadline, params: Params, paper: bool = True) -> Outcome
     (a, h), reach = farthest_corner(params)
     R, Ds = exact(params.robot_radius_m), exact(params.security_distance_m)
     inside = bool(reach <= R)
-    witness = {"corner_x_m": float(a), "corner_y_m": float(h), "corner_distance_m": float(value(reach, {})),
-               "R_m": params.robot_radius_m, "zone_m": float(R + Ds),
-               "zone_margin_m": float(value(R + Ds - reach, {}))}
-    steps = [_farthest_is_a_corner(dl),
-             ("the farthest corner is within R", Verdict.proved if inside else Verdict.refuted, None if inside else witness),
-             ("the security zone R + D_s covers the footprint", Verdict.proved if bool(reach <= R + Ds) else Verdict.refuted,
-              None if bool(reach <= R + Ds) else witness)]
+    witness = {
+        "corner_x_m": float(a),
+        "corner_y_m": float(h),
+        "corner_distance_m": float(value(reach, {})),
+        "R_m": params.robot_radius_m,
+        "zone_m": float(R + Ds),
+        "zone_margin_m": float(value(R + Ds - reach, {})),
+    }
+    steps = [
+        _farthest_is_a_corner(dl),
+        ("the farthest corner is within R", Verdict.proved if inside else Verdict.refuted, None if inside else witness),
+        (
+            "the security zone R + D_s covers the footprint",
+            Verdict.proved if bool(reach <= R + Ds) else Verdict.refuted,
+            None if bool(reach <= R + Ds) else witness,
+        ),
+    ]
     diagonal = 2 * sp.sqrt((exact(params.length_m) / 2) ** 2 + (exact(params.width_m) / 2) ** 2)
     erratum = None
     if not inside:
@@ -64,15 +74,22 @@ def check_footprint(dl: Deadline, params: Params, paper: bool = True) -> Outcome
             equation="Sec. 3.1 (R)" if paper else "parameters (R)",
             printed=f"R = {params.robot_radius_m:g} m, the radius of the minimum circle that contains the robot",
             finding=f"the {params.length_m:g} x {params.width_m:g} m footprint's corner ({float(a):g}, {float(h):g}) lies "
-                    f"{float(value(reach, {})):.4f} m from the centre, {float(value(reach - R, {})):.4f} m outside R; no "
-                    f"circle of radius R holds it (diagonal {float(value(diagonal, {})):.4f} m > 2R); the security "
-                    f"zone R + D_s still covers it, by {witness['zone_margin_m']:.4f} m",
+            f"{float(value(reach, {})):.4f} m from the centre, {float(value(reach - R, {})):.4f} m outside R; no "
+            f"circle of radius R holds it (diagonal {float(value(diagonal, {})):.4f} m > 2R); the security "
+            f"zone R + D_s still covers it, by {witness['zone_margin_m']:.4f} m",
             witness=witness,
             corrected=f"R >= sqrt((l_1/2 + |offset|)^2 + (l_2/2)^2) = {float(value(reach, {})):.4f} m "
-                      "(navproof's corrected configuration: R = 0.30 m)").as_dict()
-    return conclude(steps, erratum=erratum, details={"margin_m": float(value(R - reach, {})),
-                                                     "zone_margin_m": witness["zone_margin_m"],
-                                                     "half_diagonal_m": float(value(diagonal / 2, {}))})
+            "(navproof's corrected configuration: R = 0.30 m)",
+        ).as_dict()
+    return conclude(
+        steps,
+        erratum=erratum,
+        details={
+            "margin_m": float(value(R - reach, {})),
+            "zone_margin_m": witness["zone_margin_m"],
+            "half_diagonal_m": float(value(diagonal / 2, {})),
+        },
+    )
 
 
 def swept_distance_sq(a: sp.Expr, h: sp.Expr, s: sp.Expr, phi: sp.Expr) -> sp.Expr:
@@ -86,13 +103,16 @@ def _derivation(dl: Deadline) -> list[Step]:
     cx, cy, th = path(v, w, t)
     px, py = cx + sp.cos(th) * a - sp.sin(th) * h, cy + sp.sin(th) * a + sp.cos(th) * h
     steps = path_solves_eq2(dl)
-    steps.append(("|p(t)|^2 of a body point under a constant command",
-                  *identity(px**2 + py**2, swept_distance_sq(a, h, v * t, w * t), dl)))
+    steps.append(
+        ("|p(t)|^2 of a body point under a constant command", *identity(px**2 + py**2, swept_distance_sq(a, h, v * t, w * t), dl))
+    )
     # L1: 1 - cos(phi) <= phi^2/2 and L2: |sin(phi)| <= |phi|. Both sides agree at 0 with their first
     # derivatives, and the second derivatives (1 - cos, 1 + cos) are never negative; both are even.
-    for name, e in (("lemma L1: (phi^2/2 - 1 + cos(phi))'' = 1 - cos(phi) >= 0", _phi**2 / 2 - 1 + sp.cos(_phi)),
-                    ("lemma L2: (phi - sin(phi))' = 1 - cos(phi) >= 0", _phi - sp.sin(_phi)),
-                    ("lemma L2: (phi + sin(phi))' = 1 + cos(phi) >= 0", _phi + sp.sin(_phi))):
+    for name, e in (
+        ("lemma L1: (phi^2/2 - 1 + cos(phi))'' = 1 - cos(phi) >= 0", _phi**2 / 2 - 1 + sp.cos(_phi)),
+        ("lemma L2: (phi - sin(phi))' = 1 - cos(phi) >= 0", _phi - sp.sin(_phi)),
+        ("lemma L2: (phi + sin(phi))' = 1 + cos(phi) >= 0", _phi + sp.sin(_phi)),
+    ):
         dl.check()
         order = 2 if "''" in name else 1
         at0 = all(sp.diff(e, _phi, n).subs(_phi, 0) == 0 for n in range(order))
@@ -124,9 +144,19 @@ def worst_swept(params: Params, v_max: sp.Expr | None = None) -> tuple[sp.Expr, 
                 if best is None or d > best[0]:
                     cx, cy, th = path(s / T, phi / T, T)
                     px, py = cx + sp.cos(th) * a - sp.sin(th) * h, cy + sp.sin(th) * a + sp.cos(th) * h
-                    best = (d, {"v_mps": float(s / T), "omega_radps": float(phi / T), "t_s": float(T),
-                                "corner_x_m": float(a), "corner_y_m": float(h), "reached_x_m": float(value(px, {})),
-                                "reached_y_m": float(value(py, {})), "reach_m": float(d)})
+                    best = (
+                        d,
+                        {
+                            "v_mps": float(s / T),
+                            "omega_radps": float(phi / T),
+                            "t_s": float(T),
+                            "corner_x_m": float(a),
+                            "corner_y_m": float(h),
+                            "reached_x_m": float(value(px, {})),
+                            "reached_y_m": float(value(py, {})),
+                            "reach_m": float(d),
+                        },
+                    )
     assert best is not None
     return best
 
@@ -138,19 +168,23 @@ def check_step(dl: Deadline, params: Params, paper: bool = True) -> Outcome:
     zone = exact(params.robot_radius_m) + exact(params.security_distance_m)
     bound = reach_bound_sq(params)
     holds = bool(bound < zone**2)
-    steps.append(("bound: rho^2 + S^2 + 2 S (|a| + |h| Phi/2) < (R + D_s)^2", Verdict.proved if holds else Verdict.unknown,
-                  None))
+    steps.append(("bound: rho^2 + S^2 + 2 S (|a| + |h| Phi/2) < (R + D_s)^2", Verdict.proved if holds else Verdict.unknown, None))
     worst, motion = worst_swept(params)
     details: dict[str, object] = {
-        "reach_bound_m": float(value(sp.sqrt(bound), {})), "zone_m": float(zone), "worst_tested_motion": motion,
+        "reach_bound_m": float(value(sp.sqrt(bound), {})),
+        "zone_m": float(zone),
+        "worst_tested_motion": motion,
         "margin_m": float(value(zone - sp.sqrt(bound), {})),
         "condition": "sqrt(rho^2 + (v_max T)^2 + 2 v_max T (|a| + |h| omega_max T / 2)) < R + D_s, (a, h) the farthest corner",
     }
     _, rho = farthest_corner(params)
     T = exact(params.period_s)
     disc = rho + exact(params.v_max_mps) * T
-    details["disc_condition"] = {"rho_plus_vT_m": float(value(disc, {})), "holds": bool(disc < zone),
-                                 "note": "rho + v_max T < R + D_s needs no omega bound (any turning within the period)"}
+    details["disc_condition"] = {
+        "rho_plus_vT_m": float(value(disc, {})),
+        "holds": bool(disc < zone),
+        "note": "rho + v_max T < R + D_s needs no omega bound (any turning within the period)",
+    }
     S = sp.Symbol("S", positive=True)
     (a, h), _ = farthest_corner(params)
     Phi = exact(params.omega_max_radps) * T
@@ -163,25 +197,33 @@ def check_step(dl: Deadline, params: Params, paper: bool = True) -> Outcome:
     if paper:
         alt = exact(params.omega_max_radps)  # the OCR line reads "v_max = 0.523 rad/s, respectively"
         alt_reach, alt_motion = worst_swept(params, alt)
-        witness = {"v_max_mps": params.v_max_mps, "reach_bound_m": details["reach_bound_m"], "zone_m": float(zone),
-                   "v_max_limit_mps": v_limit, "v_max_alt_mps": float(alt), "reach_at_alt_m": float(alt_reach)}
+        witness = {
+            "v_max_mps": params.v_max_mps,
+            "reach_bound_m": details["reach_bound_m"],
+            "zone_m": float(zone),
+            "v_max_limit_mps": v_limit,
+            "v_max_alt_mps": float(alt),
+            "reach_at_alt_m": float(alt_reach),
+        }
         verdict_word = "holds" if holds else "fails"
         erratum = Erratum(
-            equation="Sec. 4.1 (v_max)", printed="The maximum translational and rotational velocities were set to "
-                                                 "v_max = 0.523 rad/s, respectively",
+            equation="Sec. 4.1 (v_max)",
+            printed="The maximum translational and rotational velocities were set to v_max = 0.523 rad/s, respectively",
             finding=f"v_max is lost from the text; one period {verdict_word} at navproof's reading v_max = "
-                    f"{params.v_max_mps:g} m/s (reach {details['reach_bound_m']:.4f} m vs R + D_s = {float(zone):g} m) "
-                    f"and holds for every v_max <= {v_limit:.4f} m/s, but at v_max = {float(alt):g} m/s (the other "
-                    f"reading) a corner reaches {float(alt_reach):.4f} m",
+            f"{params.v_max_mps:g} m/s (reach {details['reach_bound_m']:.4f} m vs R + D_s = {float(zone):g} m) "
+            f"and holds for every v_max <= {v_limit:.4f} m/s, but at v_max = {float(alt):g} m/s (the other "
+            f"reading) a corner reaches {float(alt_reach):.4f} m",
             witness=witness,
-            corrected=f"state v_max <= {v_limit:.4f} m/s, or enlarge D_s so that the condition holds").as_dict()
+            corrected=f"state v_max <= {v_limit:.4f} m/s, or enlarge D_s so that the condition holds",
+        ).as_dict()
     elif any(v is Verdict.refuted for _, v, _ in steps):
         erratum = Erratum(
-            equation="parameters (v_max, period, R, D_s)", printed=f"v_max = {params.v_max_mps:g} m/s, T = "
-                                                                   f"{params.period_s:g} s, R + D_s = {float(zone):g} m",
+            equation="parameters (v_max, period, R, D_s)",
+            printed=f"v_max = {params.v_max_mps:g} m/s, T = {params.period_s:g} s, R + D_s = {float(zone):g} m",
             finding=f"a corner of the footprint reaches {motion['reach_m']:.4f} m within one period",
             witness={**motion, "zone_m": float(zone)},
-            corrected=f"v_max <= {v_limit:.4f} m/s at these R, D_s and footprint").as_dict()
+            corrected=f"v_max <= {v_limit:.4f} m/s at these R, D_s and footprint",
+        ).as_dict()
     return conclude(steps, details=details, erratum=erratum)
 
 
@@ -194,11 +236,17 @@ def requirements(sel: Selected) -> list[Obligation]:
 
     where = f" at {sel.config.name}'s parameters"
     return [
-        ob("GEOM-FOOTPRINT", "The circle of radius R about the robot's centre encloses its l_1 x l_2 footprint (and the "
-                             f"security zone R + D_s covers it){where}.",
-           lambda b: check_footprint(b, params=p, paper=paper)),
-        ob("STEP-CLEARANCE", "One control period of constant (v, omega) within |v| <= v_max, |omega| <= omega_max, "
-                             "starting with every detected echo point at least R + D_s from the centre, cannot bring "
-                             f"any point of the translating and rotating footprint onto an echo point{where}.",
-           lambda b: check_step(b, params=p, paper=paper)),
+        ob(
+            "GEOM-FOOTPRINT",
+            "The circle of radius R about the robot's centre encloses its l_1 x l_2 footprint (and the "
+            f"security zone R + D_s covers it){where}.",
+            lambda b: check_footprint(b, params=p, paper=paper),
+        ),
+        ob(
+            "STEP-CLEARANCE",
+            "One control period of constant (v, omega) within |v| <= v_max, |omega| <= omega_max, "
+            "starting with every detected echo point at least R + D_s from the centre, cannot bring "
+            f"any point of the translating and rotating footprint onto an echo point{where}.",
+            lambda b: check_step(b, params=p, paper=paper),
+        ),
     ]

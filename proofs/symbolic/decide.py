@@ -68,12 +68,14 @@ def exact(x: float | int) -> sp.Rational:
 
 def _sqrt_factored(e: sp.Expr) -> sp.Expr:
     # sqrt(x^4 + 2x^2y^2 + y^4) only collapses to x^2 + y^2 once its radicand is factored.
-    return e.replace(lambda a: isinstance(a, sp.Pow) and a.exp.is_Rational and a.exp.q == 2,
-                     lambda a: sp.Pow(sp.factor(a.base), a.exp))
+    return e.replace(
+        lambda a: isinstance(a, sp.Pow) and a.exp.is_Rational and a.exp.q == 2, lambda a: sp.Pow(sp.factor(a.base), a.exp)
+    )
 
 
 def _pythagoras(e: sp.Expr) -> sp.Expr:
     """Replace sin(a)^n (n >= 2) by (1 - cos(a)^2) sin(a)^(n-2) until no such power is left."""
+
     def is_sin_power(t: sp.Basic) -> bool:
         return t.is_Pow and isinstance(t.base, sp.sin) and t.exp.is_Integer and t.exp >= 2
 
@@ -86,9 +88,11 @@ def is_zero(expr: sp.Expr, deadline: Deadline) -> bool:
     """Whether sympy reduces ``expr`` to exactly 0 (cheap rewrites first, simplify last)."""
     expr = sp.sympify(expr)
     steps: tuple[Callable[[sp.Expr], sp.Expr], ...] = (
-        sp.expand, lambda e: sp.expand(sp.expand_trig(e)),
+        sp.expand,
+        lambda e: sp.expand(sp.expand_trig(e)),
         lambda e: _pythagoras(sp.expand(sp.numer(sp.together(sp.expand_trig(e))))),
-        sp.trigsimp, lambda e: sp.simplify(_sqrt_factored(sp.simplify(e))),
+        sp.trigsimp,
+        lambda e: sp.simplify(_sqrt_factored(sp.simplify(e))),
     )
     for step in steps:
         deadline.check()
@@ -107,8 +111,9 @@ def is_number(v: sp.Expr) -> bool:
     return bool(v.is_real) and v.is_finite is not False and v not in (sp.nan, sp.zoo, sp.oo, -sp.oo)
 
 
-def nonzero_at(expr: sp.Expr, points: Iterable[Mapping[sp.Symbol, sp.Expr]],
-               deadline: Deadline) -> dict[sp.Symbol, sp.Expr] | None:
+def nonzero_at(
+    expr: sp.Expr, points: Iterable[Mapping[sp.Symbol, sp.Expr]], deadline: Deadline
+) -> dict[sp.Symbol, sp.Expr] | None:
     """The first point where ``expr`` is defined and clearly nonzero, else None."""
     for point in points:
         deadline.check()
@@ -164,8 +169,13 @@ def _plain(v: Any) -> Any:
     return f if math.isfinite(f) else repr(f)
 
 
-def identity(lhs: sp.Expr, rhs: sp.Expr, deadline: Deadline, symbols: Sequence[sp.Symbol] | None = None,
-             points: Iterable[Mapping[sp.Symbol, sp.Expr]] | None = None) -> tuple[Verdict, dict[sp.Symbol, sp.Expr] | None]:
+def identity(
+    lhs: sp.Expr,
+    rhs: sp.Expr,
+    deadline: Deadline,
+    symbols: Sequence[sp.Symbol] | None = None,
+    points: Iterable[Mapping[sp.Symbol, sp.Expr]] | None = None,
+) -> tuple[Verdict, dict[sp.Symbol, sp.Expr] | None]:
     """Decide lhs == rhs: proved if the difference simplifies to 0, refuted at a sample point
     where it is clearly nonzero, unknown otherwise."""
     diff = sp.sympify(lhs) - sp.sympify(rhs)
@@ -243,8 +253,14 @@ def combine(verdicts: Iterable[Verdict]) -> Verdict:
 Step = tuple[str, Verdict, "Mapping[Any, Any] | None"]
 
 
-def conclude(steps: Sequence[Step], *, message: str = "", details: Mapping[str, Any] | None = None,
-             erratum: Mapping[str, Any] | None = None, witness: Mapping[Any, Any] | None = None) -> Outcome:
+def conclude(
+    steps: Sequence[Step],
+    *,
+    message: str = "",
+    details: Mapping[str, Any] | None = None,
+    erratum: Mapping[str, Any] | None = None,
+    witness: Mapping[Any, Any] | None = None,
+) -> Outcome:
     """An Outcome from named steps: their conjunction, the first refuting step's witness, every
     step listed in ``details["steps"]`` and the erratum (if any) in ``details["erratum"]``."""
     verdict = combine(v for _, v, _ in steps)
@@ -263,11 +279,17 @@ def conclude(steps: Sequence[Step], *, message: str = "", details: Mapping[str, 
 def settle(expr: sp.Basic) -> sp.Basic:
     """Decide every relational in ``expr`` that sympy's assumptions can decide (by the sign of
     rhs - lhs), so that Piecewise branches whose conditions follow from assumptions collapse."""
+
     def decide(rel: sp.Basic) -> sp.Basic:
         gap = sp.simplify(rel.rhs - rel.lhs)
-        sign = {sp.LessThan: gap.is_nonnegative, sp.StrictLessThan: gap.is_positive,
-                sp.GreaterThan: gap.is_nonpositive, sp.StrictGreaterThan: gap.is_negative,
-                sp.Equality: gap.is_zero, sp.Unequality: gap.is_nonzero}.get(type(rel))
+        sign = {
+            sp.LessThan: gap.is_nonnegative,
+            sp.StrictLessThan: gap.is_positive,
+            sp.GreaterThan: gap.is_nonpositive,
+            sp.StrictGreaterThan: gap.is_negative,
+            sp.Equality: gap.is_zero,
+            sp.Unequality: gap.is_nonzero,
+        }.get(type(rel))
         return rel if sign is None else sp.true if sign else sp.false
 
     rels = (sp.LessThan, sp.StrictLessThan, sp.GreaterThan, sp.StrictGreaterThan, sp.Equality, sp.Unequality)

@@ -107,14 +107,23 @@ def _partition_steps(k: sp.Expr, sets_fn: SetsFn, dl: Deadline, tag: str) -> lis
     steps: list[Step] = []
     for i, s in enumerate([*sets, rest], start=1):
         empty = s is sp.S.EmptySet
-        steps.append((f"{tag}: branch {i} set is non-empty", Verdict.refuted if empty else Verdict.proved,
-                      {"branch": i, "phi_0_rad": float(p0)} if empty else None))
+        steps.append(
+            (
+                f"{tag}: branch {i} set is non-empty",
+                Verdict.refuted if empty else Verdict.proved,
+                {"branch": i, "phi_0_rad": float(p0)} if empty else None,
+            )
+        )
     for i in range(3):
         for j in range(i + 1, 3):
             common = sp.Intersection(sets[i], sets[j])
-            steps.append((f"{tag}: branches {i + 1} and {j + 1} are disjoint",
-                          Verdict.proved if common is sp.S.EmptySet else Verdict.refuted,
-                          None if common is sp.S.EmptySet else {"branch_a": i + 1, "branch_b": j + 1}))
+            steps.append(
+                (
+                    f"{tag}: branches {i + 1} and {j + 1} are disjoint",
+                    Verdict.proved if common is sp.S.EmptySet else Verdict.refuted,
+                    None if common is sp.S.EmptySet else {"branch_a": i + 1, "branch_b": j + 1},
+                )
+            )
     return steps
 
 
@@ -128,8 +137,13 @@ def _pieces_cover(k: sp.Expr, dl: Deadline) -> list[Step]:
     for b in range(4):
         got = sp.Union(*[p.target.subs(k, rep) if not k.is_number else p.target for p in ps if p.branch == b])
         same = sp.Complement(got, sets[b]) is sp.S.EmptySet and sp.Complement(sets[b], got) is sp.S.EmptySet
-        steps.append((f"branch {b + 1}'s pieces make up its set", Verdict.proved if same else Verdict.refuted,
-                      None if same else {"branch": b + 1}))
+        steps.append(
+            (
+                f"branch {b + 1}'s pieces make up its set",
+                Verdict.proved if same else Verdict.refuted,
+                None if same else {"branch": b + 1},
+            )
+        )
     return steps
 
 
@@ -148,6 +162,7 @@ def _law_at(params: Params, sets_fn: SetsFn) -> Callable[[sp.Expr], tuple[sp.Exp
         with mpmath.workdps(DIGITS):
             a, b = f(mpmath.mpf(str(sp.N(phi, DIGITS))))
         return sp.Float(a, DIGITS), sp.Float(b, DIGITS)
+
     return at
 
 
@@ -159,11 +174,21 @@ def _command(phi: sp.Expr, params: Params, sets_fn: SetsFn) -> tuple[sp.Expr, sp
 def _printed_witness(kind: str, params: Params) -> dict[str, float]:
     """Where the printed intersections break a property, at ``params`` (mu = 1)."""
     p0 = E.eq12(exact(params.omega_max_radps), exact(params.v_max_mps))
-    phi = {"bounds": sp.pi - sp.Rational(1, 100), "direction": (p0 + sp.pi / 2) / 2,
-           "partition": (p0 + sp.pi / 2) / 2, "continuity": p0}[kind]
+    phi = {
+        "bounds": sp.pi - sp.Rational(1, 100),
+        "direction": (p0 + sp.pi / 2) / 2,
+        "partition": (p0 + sp.pi / 2) / 2,
+        "continuity": p0,
+    }[kind]
     v, w = _command(phi, params, E.eq16_sets)
-    out = {"phi_d_rad": float(value(phi, {})), "phi_0_rad": float(value(p0, {})), "v_mps": float(v), "omega_radps": float(w),
-           "v_max_mps": params.v_max_mps, "omega_max_radps": params.omega_max_radps}
+    out = {
+        "phi_d_rad": float(value(phi, {})),
+        "phi_0_rad": float(value(p0, {})),
+        "v_mps": float(v),
+        "omega_radps": float(w),
+        "v_max_mps": params.v_max_mps,
+        "omega_max_radps": params.omega_max_radps,
+    }
     if kind == "continuity":
         below, _ = _command(phi - sp.Rational(1, 10**9), params, E.eq16_sets)
         above, _ = _command(phi + sp.Rational(1, 10**9), params, E.eq16_sets)
@@ -177,41 +202,56 @@ def _reading_erratum(kind: str, params: Params, holds: str) -> dict:
     printed = "; ".join(form(s) for s in E.eq16_sets(p0)[1:])
     consequence = {
         "partition": "branches 2 and 3 are empty, so every heading outside [-phi_0, phi_0] takes the 'otherwise' "
-                     "(backward) branch",
+        "(backward) branch",
         "bounds": "the 'otherwise' branch then covers phi_d -> +-pi, where v = -mu omega_max |cot(sgn(phi_d) pi - phi_d)| "
-                  "is unbounded",
+        "is unbounded",
         "direction": "forward headings in (phi_0, pi/2] take the 'otherwise' branch and drive backward",
         "continuity": "v jumps from mu v_max to -mu v_max at phi_d = phi_0",
     }[kind]
-    return Erratum(equation="16", printed=printed,
-                   finding=f"the branch sets are printed as intersections, which are empty: {consequence}; {holds}",
-                   witness=_printed_witness(kind, params),
-                   corrected="; ".join(form(s) for s in E.eq16_sets_union(p0)[1:])).as_dict()
+    return Erratum(
+        equation="16",
+        printed=printed,
+        finding=f"the branch sets are printed as intersections, which are empty: {consequence}; {holds}",
+        witness=_printed_witness(kind, params),
+        corrected="; ".join(form(s) for s in E.eq16_sets_union(p0)[1:]),
+    ).as_dict()
 
 
 @budgeted
-def check_partition(dl: Deadline, k: sp.Expr = k0, params: Params = PAPER, printed: SetsFn = E.eq16_sets,
-                    as_printed: bool = True, errata: bool = True) -> Outcome:
+def check_partition(
+    dl: Deadline,
+    k: sp.Expr = k0,
+    params: Params = PAPER,
+    printed: SetsFn = E.eq16_sets,
+    as_printed: bool = True,
+    errata: bool = True,
+) -> Outcome:
     """EQ-16-PARTITION: the branch sets cover [-pi, pi] without overlap, each non-empty; judged as
     printed (``as_printed``) or as meant, with the other reading in the details."""
     meant = _ordering(k, dl) + _partition_steps(k, E.eq16_sets_union, dl, "as meant") + _pieces_cover(k, dl)
     printed_steps = _partition_steps(k, printed, dl, "as printed")
     bad = any(v is not Verdict.proved for _, v, _ in printed_steps)
-    erratum = (_reading_erratum("partition", params, "read as unions, the four sets partition [-pi, pi]")
-               if bad and errata else None)
+    erratum = (
+        _reading_erratum("partition", params, "read as unions, the four sets partition [-pi, pi]") if bad and errata else None
+    )
     if as_printed:
         steps, other = printed_steps, meant
         witness = _printed_witness("partition", params) if bad else None
     else:
         steps, other, witness = meant, printed_steps, None
     label = "as meant" if as_printed else "as printed"
-    return conclude(steps, witness=witness if any(v is Verdict.refuted for _, v, _ in steps) else None,
-                    details={label: [{"step": n, "verdict": v.value} for n, v, _ in other]}, erratum=erratum)
+    return conclude(
+        steps,
+        witness=witness if any(v is Verdict.refuted for _, v, _ in steps) else None,
+        details={label: [{"step": n, "verdict": v.value} for n, v, _ in other]},
+        erratum=erratum,
+    )
 
 
 @budgeted
-def check_bounds(dl: Deadline, k: sp.Expr = k0, params: Params = PAPER, law: Sequence[Piece] | None = None,
-                 errata: bool = True) -> Outcome:
+def check_bounds(
+    dl: Deadline, k: sp.Expr = k0, params: Params = PAPER, law: Sequence[Piece] | None = None, errata: bool = True
+) -> Outcome:
     """EQ-16-BOUNDS: |v| <= mu v_max and |omega| <= mu omega_max on every piece, and mu in [0, 1];
     with ``errata``, what the printed intersections would do instead is attached."""
     ps = pieces(k) if law is None else law
@@ -219,8 +259,11 @@ def check_bounds(dl: Deadline, k: sp.Expr = k0, params: Params = PAPER, law: Seq
     steps += [s for s in mu_steps(dl) if "[0, 1]" in s[0]]
     steps += saturation_steps(ps, k, dl)
     ok = all(v is Verdict.proved for _, v, _ in steps)
-    return conclude(steps, witness=_piece_witness(steps, ps, params),
-                    erratum=_reading_erratum("bounds", params, "read as unions, the bounds hold") if ok and errata else None)
+    return conclude(
+        steps,
+        witness=_piece_witness(steps, ps, params),
+        erratum=_reading_erratum("bounds", params, "read as unions, the bounds hold") if ok and errata else None,
+    )
 
 
 def _smaller(a: sp.Expr, b: sp.Expr, var: sp.Symbol, domain: sp.Set, dl: Deadline) -> sp.Expr | None:
@@ -271,8 +314,11 @@ def _numbers_at(piece: Piece, point: dict, params: Params) -> dict[str, float]:
     k = exact(params.omega_max_radps) / exact(params.v_max_mps)
     sub = {**point, k0: k}
     phi = value(piece.at.subs(sub), {})
-    return {"phi_d_rad": float(phi), "v_mps": float(value(piece.V.subs(sub), {}) * exact(params.v_max_mps)),
-            "omega_radps": float(value(piece.W.subs(sub), {}) * exact(params.omega_max_radps))}
+    return {
+        "phi_d_rad": float(phi),
+        "v_mps": float(value(piece.V.subs(sub), {}) * exact(params.v_max_mps)),
+        "omega_radps": float(value(piece.W.subs(sub), {}) * exact(params.omega_max_radps)),
+    }
 
 
 def _sample(piece: Piece) -> dict[sp.Symbol, sp.Expr]:
@@ -281,8 +327,11 @@ def _sample(piece: Piece) -> dict[sp.Symbol, sp.Expr]:
         return {}
     d = piece.domain
     lo, hi = d.inf, d.sup
-    guess = sp.Rational(1, 2) if (lo == 0 and hi == 1) else (lo + 1 if hi is sp.oo else hi - 1 if lo is -sp.oo
-                                                             else (lo + hi) / 2 + sp.Rational(1, 3))
+    guess = (
+        sp.Rational(1, 2)
+        if (lo == 0 and hi == 1)
+        else (lo + 1 if hi is sp.oo else hi - 1 if lo is -sp.oo else (lo + hi) / 2 + sp.Rational(1, 3))
+    )
     return {piece.var: guess}
 
 
@@ -296,8 +345,13 @@ def direction_steps(ps: Sequence[Piece], dl: Deadline, heading: bool = False) ->
         ahead = sp.sign(sp.simplify(p.V * sp.cos(p.at)))
         ok = ahead in (0, 1)
         behind = not ok and sp.simplify(ahead.subs(_sample(p))) == -1
-        steps.append((f"{p.label}: v cos(phi_d) >= 0", Verdict.proved if ok else
-                      (Verdict.refuted if behind else Verdict.unknown), _sample(p) if behind else None))
+        steps.append(
+            (
+                f"{p.label}: v cos(phi_d) >= 0",
+                Verdict.proved if ok else (Verdict.refuted if behind else Verdict.unknown),
+                _sample(p) if behind else None,
+            )
+        )
         sv = sp.sign(sp.simplify(p.V))
         travel = 0 if (heading or sv in (0, 1)) else sp.pi
         want = sp.sign(sp.simplify(sp.sin(p.at - travel)))
@@ -306,8 +360,13 @@ def direction_steps(ps: Sequence[Piece], dl: Deadline, heading: bool = False) ->
         at = _sample(p)
         # Not the same sign function: refuted if the signs differ at a point inside the piece.
         differ = not same and sp.simplify((want - got).subs(at)) != 0
-        steps.append((f"{p.label}: omega turns toward phi_d", Verdict.proved if same else
-                      (Verdict.refuted if differ else Verdict.unknown), None if same else at))
+        steps.append(
+            (
+                f"{p.label}: omega turns toward phi_d",
+                Verdict.proved if same else (Verdict.refuted if differ else Verdict.unknown),
+                None if same else at,
+            )
+        )
     return steps
 
 
@@ -328,21 +387,28 @@ def check_direction(dl: Deadline, k: sp.Expr = k0, params: Params = PAPER, law: 
     erratum = None
     if witness is not None:
         erratum = Erratum(
-            equation="16", printed="branches 3-4: omega = mu v_max tan(sgn(phi_d) pi - phi_d), mu omega_max sgn(phi_d)",
+            equation="16",
+            printed="branches 3-4: omega = mu v_max tan(sgn(phi_d) pi - phi_d), mu omega_max sgn(phi_d)",
             finding="on the backward branches omega turns the heading toward phi_d, so the direction of travel "
-                    "(heading + pi) turns away from it: read as the 'moving direction' of Sec. 3, the robot backs off "
-                    f"along a curve bending away from phi_d (a K-turn); as a heading the sign is right "
-                    f"({'proved' if heading_ok else 'not proved'} on every piece)",
+            "(heading + pi) turns away from it: read as the 'moving direction' of Sec. 3, the robot backs off "
+            f"along a curve bending away from phi_d (a K-turn); as a heading the sign is right "
+            f"({'proved' if heading_ok else 'not proved'} on every piece)",
             witness=witness,
             corrected="backward branches: omega = -mu v_max tan(sgn(phi_d) pi - phi_d) and -mu omega_max sgn(phi_d) "
-                      "(or drive the circle: navproof's arc law)").as_dict()
-    return conclude(steps, witness=witness, erratum=erratum,
-                    details={"heading_reading": [{"step": n, "verdict": v.value} for n, v, _ in heading]})
+            "(or drive the circle: navproof's arc law)",
+        ).as_dict()
+    return conclude(
+        steps,
+        witness=witness,
+        erratum=erratum,
+        details={"heading_reading": [{"step": n, "verdict": v.value} for n, v, _ in heading]},
+    )
 
 
 @budgeted
-def check_continuity(dl: Deadline, k: sp.Expr = k0, params: Params = PAPER, errata: bool = True,
-                     law: Sequence[Piece] | None = None) -> Outcome:
+def check_continuity(
+    dl: Deadline, k: sp.Expr = k0, params: Params = PAPER, errata: bool = True, law: Sequence[Piece] | None = None
+) -> Outcome:
     """EQ-16-CONTINUITY: (v, omega) is continuous in phi_d at +-phi_0, +-pi/2, +-(pi - phi_0) and
     across +-pi (the same heading), and inside every piece."""
     P = _by_label(pieces(k) if law is None else law)
@@ -350,20 +416,42 @@ def check_continuity(dl: Deadline, k: sp.Expr = k0, params: Params = PAPER, erra
     steps = [continuous_inside(p, dl) for p in P.values()]
     steps += [
         meet("at phi_0", [(b1, 1, "-"), (P["branch 2 (phi_0, pi/2)"], 1, "+")], dl),
-        meet("at pi/2", [(P["branch 2 (phi_0, pi/2)"], sp.oo, "-"), (P["branch 2 at pi/2"], pi / 2, ""),
-                         (P["branch 4 (pi/2, pi - phi_0)"], sp.oo, "-")], dl),
+        meet(
+            "at pi/2",
+            [
+                (P["branch 2 (phi_0, pi/2)"], sp.oo, "-"),
+                (P["branch 2 at pi/2"], pi / 2, ""),
+                (P["branch 4 (pi/2, pi - phi_0)"], sp.oo, "-"),
+            ],
+            dl,
+        ),
         meet("at pi - phi_0", [(P["branch 4 (pi/2, pi - phi_0)"], 1, "+"), (P["branch 3 [pi - phi_0, pi)"], 1, "-")], dl),
-        meet("across pi = -pi", [(P["branch 3 [pi - phi_0, pi)"], 0, "+"), (P["branch 3 at pi"], pi, ""),
-                                 (P["branch 3 at -pi"], -pi, ""), (P["branch 3 (-pi, -pi + phi_0]"], 0, "+")], dl),
-        meet("at -pi + phi_0", [(P["branch 3 (-pi, -pi + phi_0]"], 1, "-"),
-                                (P["branch 4 (-pi + phi_0, -pi/2)"], 1, "+")], dl),
-        meet("at -pi/2", [(P["branch 4 (-pi + phi_0, -pi/2)"], sp.oo, "-"), (P["branch 2 at -pi/2"], -pi / 2, ""),
-                          (P["branch 2 (-pi/2, -phi_0)"], -sp.oo, "+")], dl),
+        meet(
+            "across pi = -pi",
+            [
+                (P["branch 3 [pi - phi_0, pi)"], 0, "+"),
+                (P["branch 3 at pi"], pi, ""),
+                (P["branch 3 at -pi"], -pi, ""),
+                (P["branch 3 (-pi, -pi + phi_0]"], 0, "+"),
+            ],
+            dl,
+        ),
+        meet("at -pi + phi_0", [(P["branch 3 (-pi, -pi + phi_0]"], 1, "-"), (P["branch 4 (-pi + phi_0, -pi/2)"], 1, "+")], dl),
+        meet(
+            "at -pi/2",
+            [
+                (P["branch 4 (-pi + phi_0, -pi/2)"], sp.oo, "-"),
+                (P["branch 2 at -pi/2"], -pi / 2, ""),
+                (P["branch 2 (-pi/2, -phi_0)"], -sp.oo, "+"),
+            ],
+            dl,
+        ),
         meet("at -phi_0", [(P["branch 2 (-pi/2, -phi_0)"], -1, "-"), (b1, -1, "+")], dl),
     ]
     ok = all(v is Verdict.proved for _, v, _ in steps)
-    return conclude(steps, erratum=_reading_erratum("continuity", params, "read as unions, it is continuous")
-                    if ok and errata else None)
+    return conclude(
+        steps, erratum=_reading_erratum("continuity", params, "read as unions, it is continuous") if ok and errata else None
+    )
 
 
 def arc_candidates() -> list[tuple[sp.Expr, sp.Expr]]:
@@ -372,8 +460,9 @@ def arc_candidates() -> list[tuple[sp.Expr, sp.Expr]]:
     return [(sp.Rational(1, 2), sp.sqrt(3) / 2), *[(x, y) for x in grid for y in grid]]
 
 
-def arc_mismatch(x: sp.Expr, y: sp.Expr, params: Params,
-                 heading: Callable[[sp.Expr, sp.Expr], sp.Expr] = E.eq14) -> dict[str, float] | None:
+def arc_mismatch(
+    x: sp.Expr, y: sp.Expr, params: Params, heading: Callable[[sp.Expr, sp.Expr], sp.Expr] = E.eq14
+) -> dict[str, float] | None:
     """Numbers showing Eq. 14-16's command at (x_k, y_k) is not on the circle of Eq. 13 through it,
     or None if it is: constant (v, omega) passes (x_k, y_k) iff omega (x_k^2 + y_k^2) = 2 v y_k."""
     phi = value(heading(x, y), {})
@@ -382,9 +471,15 @@ def arc_mismatch(x: sp.Expr, y: sp.Expr, params: Params,
     if abs(gap) < sp.Float("1e-20"):
         return None
     r = value(E.eq13(x, y), {})
-    return {"x_k": float(value(x, {})), "y_k": float(value(y, {})), "phi_d_rad": float(value(phi, {})),
-            "v_mps": float(v), "omega_radps": float(w), "r_eq13_m": float(r),
-            "r_commanded_m": float(v / w) if w != 0 else "inf"}
+    return {
+        "x_k": float(value(x, {})),
+        "y_k": float(value(y, {})),
+        "phi_d_rad": float(value(phi, {})),
+        "v_mps": float(v),
+        "omega_radps": float(w),
+        "r_eq13_m": float(r),
+        "r_commanded_m": float(v / w) if w != 0 else "inf",
+    }
 
 
 @budgeted
@@ -401,8 +496,13 @@ def check_arc(dl: Deadline, params: Params = PAPER, heading: Callable[[sp.Expr, 
         miss = arc_mismatch(px, py, params, heading)
         if miss is not None:
             found.append(miss)
-    steps.append(("every tested point is on the commanded circle", Verdict.refuted if found else Verdict.proved,
-                  found[0] if found else None))
+    steps.append(
+        (
+            "every tested point is on the commanded circle",
+            Verdict.refuted if found else Verdict.proved,
+            found[0] if found else None,
+        )
+    )
     p0 = float(value(E.eq12(exact(params.omega_max_radps), exact(params.v_max_mps)), {}))
     first = [f for f in found if abs(f["phi_d_rad"]) <= p0]
     one = Verdict.proved if is_zero(ratio, dl) else Verdict.refuted if first else Verdict.unknown
@@ -411,41 +511,47 @@ def check_arc(dl: Deadline, params: Params = PAPER, heading: Callable[[sp.Expr, 
     if found:
         w = found[0]
         erratum = Erratum(
-            equation="16 with 13-14", printed="(v, omega) = (mu v_max, mu v_max tan(phi_d)), ... with phi_d of Eq. 14",
+            equation="16 with 13-14",
+            printed="(v, omega) = (mu v_max, mu v_max tan(phi_d)), ... with phi_d of Eq. 14",
             finding=f"omega / v = tan(phi_d) is not the circle's curvature 1/r = 2 y_k/(x_k^2 + y_k^2) (it has no "
-                    f"length unit), and phi_d of Eq. 14 is the arrival heading, twice the bearing, which Eq. 16 treats "
-                    f"as a direction of travel: the point ({w['x_k']:.3g}, {w['y_k']:.3g}) gets phi_d = "
-                    f"{w['phi_d_rad']:.4g} rad and (v, omega) = ({w['v_mps']:.3g}, {w['omega_radps']:.3g}), a circle of "
-                    f"radius {w['r_commanded_m'] if isinstance(w['r_commanded_m'], str) else round(w['r_commanded_m'], 3)}"
-                    f" m instead of {w['r_eq13_m']:.3g} m; {len(found)} of {len(arc_candidates())} test points miss",
-            witness=w, corrected="(v, omega) = sigma s (1, kappa), kappa = 2 y_k/(x_k^2 + y_k^2), "
-                                 "s = mu min(v_max, omega_max/|kappa|), sigma = +1 if x_k >= 0 else -1 (navproof's arc law)"
+            f"length unit), and phi_d of Eq. 14 is the arrival heading, twice the bearing, which Eq. 16 treats "
+            f"as a direction of travel: the point ({w['x_k']:.3g}, {w['y_k']:.3g}) gets phi_d = "
+            f"{w['phi_d_rad']:.4g} rad and (v, omega) = ({w['v_mps']:.3g}, {w['omega_radps']:.3g}), a circle of "
+            f"radius {w['r_commanded_m'] if isinstance(w['r_commanded_m'], str) else round(w['r_commanded_m'], 3)}"
+            f" m instead of {w['r_eq13_m']:.3g} m; {len(found)} of {len(arc_candidates())} test points miss",
+            witness=w,
+            corrected="(v, omega) = sigma s (1, kappa), kappa = 2 y_k/(x_k^2 + y_k^2), "
+            "s = mu min(v_max, omega_max/|kappa|), sigma = +1 if x_k >= 0 else -1 (navproof's arc law)",
         ).as_dict()
-    return conclude(steps, erratum=erratum, details={"misses": found[:8], "tested": len(arc_candidates()),
-                                                     "branch_1_gap": sp.sstr(ratio)})
+    return conclude(
+        steps, erratum=erratum, details={"misses": found[:8], "tested": len(arc_candidates()), "branch_1_gap": sp.sstr(ratio)}
+    )
 
 
 STATEMENTS = {
     "EQ-16-PARTITION": "Eq. 16's branch sets{reading} cover [-pi, pi] without overlap and none is empty{where}.",
     "EQ-16-BOUNDS": "Eq. 16{meant} keeps |v| <= v_max and |omega| <= omega_max on every branch (each branch being the "
-                    "largest command along omega = v tan(phi_d) within them){where}.",
+    "largest command along omega = v tan(phi_d) within them){where}.",
     "EQ-16-DIRECTION": "Eq. 16's command{meant} moves toward phi_d (v cos phi_d >= 0) and turns its direction of "
-                       "travel toward phi_d{where}.",
+    "travel toward phi_d{where}.",
     "EQ-16-CONTINUITY": "Eq. 16's (v, omega){meant} is continuous in phi_d at +-phi_0, +-pi/2, +-(pi - phi_0) and "
-                        "across +-pi{where}.",
-    "EQ-16-ARC": "The (v, omega) of Eq. 16, with phi_d from Eq. 13-14, drives the circle of Eq. 13 through "
-                 "(x_k, y_k){where}.",
+    "across +-pi{where}.",
+    "EQ-16-ARC": "The (v, omega) of Eq. 16, with phi_d from Eq. 13-14, drives the circle of Eq. 13 through (x_k, y_k){where}.",
 }
 
 
 def audits() -> list[Obligation]:
     """Eq. 16 audited for every omega_max, v_max > 0 (witnesses at the paper's values)."""
     where = " (for all omega_max, v_max > 0)"
-    checks = {"EQ-16-PARTITION": partial(check_partition, as_printed=True), "EQ-16-BOUNDS": check_bounds,
-              "EQ-16-DIRECTION": check_direction, "EQ-16-CONTINUITY": check_continuity, "EQ-16-ARC": check_arc}
+    checks = {
+        "EQ-16-PARTITION": partial(check_partition, as_printed=True),
+        "EQ-16-BOUNDS": check_bounds,
+        "EQ-16-DIRECTION": check_direction,
+        "EQ-16-CONTINUITY": check_continuity,
+        "EQ-16-ARC": check_arc,
+    }
     words = {"reading": " as printed", "meant": " (as meant: intersections read as unions)", "where": where}
-    return [Obligation(i, "symbolic", STATEMENTS[i].format(**words), "audit", None, checks[i], stage="equations")
-            for i in checks]
+    return [Obligation(i, "symbolic", STATEMENTS[i].format(**words), "audit", None, checks[i], stage="equations") for i in checks]
 
 
 def requirements(sel: Selected) -> list[Obligation]:
@@ -454,13 +560,15 @@ def requirements(sel: Selected) -> list[Obligation]:
     k = exact(p.omega_max_radps) / exact(p.v_max_mps)
     where = f" at {sel.config.name}'s parameters"
     # The reading (unions) is part of these statements, so only refutations carry errata here.
-    checks = {"EQ-16-PARTITION": partial(check_partition, k=k, params=p, as_printed=False, errata=False),
-              "EQ-16-BOUNDS": partial(check_bounds, k=k, params=p, errata=False),
-              "EQ-16-DIRECTION": partial(check_direction, k=k, params=p),
-              "EQ-16-CONTINUITY": partial(check_continuity, k=k, params=p, errata=False),
-              "EQ-16-ARC": partial(check_arc, params=p)}
+    checks = {
+        "EQ-16-PARTITION": partial(check_partition, k=k, params=p, as_printed=False, errata=False),
+        "EQ-16-BOUNDS": partial(check_bounds, k=k, params=p, errata=False),
+        "EQ-16-DIRECTION": partial(check_direction, k=k, params=p),
+        "EQ-16-CONTINUITY": partial(check_continuity, k=k, params=p, errata=False),
+        "EQ-16-ARC": partial(check_arc, params=p),
+    }
     words = {"reading": " (read as unions)", "meant": " (read as unions)", "where": where}
-    return [Obligation(i, "symbolic", STATEMENTS[i].format(**words), sel.role, sel.config.name, checks[i],
-                       stage="velocity law") for i in checks]
-
-
+    return [
+        Obligation(i, "symbolic", STATEMENTS[i].format(**words), sel.role, sel.config.name, checks[i], stage="velocity law")
+        for i in checks
+    ]

@@ -31,8 +31,13 @@ class Erratum:
 
     def as_dict(self) -> dict[str, Any]:
         """The record as plain data, for ``Outcome.details["erratum"]``."""
-        return {"equation": self.equation, "printed": self.printed, "finding": self.finding,
-                "witness": dict(self.witness), "corrected": self.corrected}
+        return {
+            "equation": self.equation,
+            "printed": self.printed,
+            "finding": self.finding,
+            "witness": dict(self.witness),
+            "corrected": self.corrected,
+        }
 
 
 def _numeric(v: Any) -> bool:

@@ -30,9 +30,9 @@ class Piece:
     branch: int
     var: sp.Symbol | None
     domain: sp.Set
-    at: sp.Expr          # the law's input as a function of var (a heading phi_d, or u = kappa / kappa_0)
-    V: sp.Expr           # v / (mu v_max)
-    W: sp.Expr           # omega / (mu omega_max)
+    at: sp.Expr  # the law's input as a function of var (a heading phi_d, or u = kappa / kappa_0)
+    V: sp.Expr  # v / (mu v_max)
+    W: sp.Expr  # omega / (mu omega_max)
     target: sp.Set | None = None  # the input set the piece stands for (None: not a set of headings)
 
     def limit(self, end: sp.Expr, side: str) -> tuple[sp.Expr, sp.Expr]:
@@ -74,8 +74,12 @@ def covers(piece: Piece, k: sp.Expr, dl: Deadline) -> Step:
     if not rising:
         ends, opens = ends[::-1], opens[::-1]
     t = piece.target
-    same = (is_zero(use_lemma(ends[0] - t.inf, k), dl) and is_zero(use_lemma(ends[1] - t.sup, k), dl)
-            and bool(opens[0]) == bool(t.left_open) and bool(opens[1]) == bool(t.right_open))
+    same = (
+        is_zero(use_lemma(ends[0] - t.inf, k), dl)
+        and is_zero(use_lemma(ends[1] - t.sup, k), dl)
+        and bool(opens[0]) == bool(t.left_open)
+        and bool(opens[1]) == bool(t.right_open)
+    )
     return (name, Verdict.proved if same else Verdict.refuted, None if same else {"lower_end": ends[0], "upper_end": ends[1]})
 
 
@@ -85,8 +89,7 @@ def within_unit(piece: Piece, dl: Deadline) -> list[Step]:
     for name, e in (("|v| <= mu v_max", piece.V), ("|omega| <= mu omega_max", piece.W)):
         if piece.var is None:
             ok = bool(sp.Abs(e) <= 1)
-            steps.append((f"{piece.label}: {name}", Verdict.proved if ok else Verdict.refuted,
-                          None if ok else {"value": e}))
+            steps.append((f"{piece.label}: {name}", Verdict.proved if ok else Verdict.refuted, None if ok else {"value": e}))
         else:
             verdict, at = never(sp.Abs(e) > 1, piece.var, piece.domain, dl)
             steps.append((f"{piece.label}: {name}", verdict, None if at is None else {str(piece.var): at}))
@@ -103,8 +106,9 @@ def continuous_inside(piece: Piece, dl: Deadline) -> Step:
     return (name, Verdict.proved if ok else Verdict.unknown, None)
 
 
-def meet(name: str, sides: Sequence[tuple[Piece, sp.Expr, str]], dl: Deadline,
-         witness: Mapping[str, object] | None = None) -> Step:
+def meet(
+    name: str, sides: Sequence[tuple[Piece, sp.Expr, str]], dl: Deadline, witness: Mapping[str, object] | None = None
+) -> Step:
     """The pieces meeting at one boundary agree there: all their one-sided limits are equal."""
     values = [p.limit(end, side) for p, end, side in sides]
     first = values[0]

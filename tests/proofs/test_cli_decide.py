@@ -44,13 +44,16 @@ def test_text_output(capsys: pytest.CaptureFixture[str]) -> None:
     assert "state     Forward" in text and "command" in text
 
 
-@pytest.mark.parametrize("argv", [
-    ["--ranges", "1,2,3"],
-    ["--ranges", "1,2,3,4,5,6,7,x"],
-    ["--variant", "bogus", "--ranges", FREE],
-    ["--ranges", FREE, "--goal", "1"],
-    ["--ranges", FREE, "--pose", "0,0,0"],
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["--ranges", "1,2,3"],
+        ["--ranges", "1,2,3,4,5,6,7,x"],
+        ["--variant", "bogus", "--ranges", FREE],
+        ["--ranges", FREE, "--goal", "1"],
+        ["--ranges", FREE, "--pose", "0,0,0"],
+    ],
+)
 def test_bad_input_is_one_line_exit_2(capsys: pytest.CaptureFixture[str], argv: list[str]) -> None:
     """Wrong counts, non-numbers and unknown variants: exit 2 and exactly one line on stderr."""
     assert main(["decide", *argv]) == 2

@@ -16,8 +16,21 @@ KEYS = {"outcome", "time_s", "final_pose", "min_clearance_m"}
 def test_fuzz_writes_the_prove_schema(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A small campaign writes results with kind fuzz, a search verdict and the example count; exit 0 or 1."""
     out = tmp_path / "r.json"
-    code = main(["fuzz", "--examples", "3", "--only", "SIM-NO-DEADLOCK-RAY", "--save", str(tmp_path / "cx"),
-                 "--json", str(out), "--junit", str(tmp_path / "r.xml")])
+    code = main(
+        [
+            "fuzz",
+            "--examples",
+            "3",
+            "--only",
+            "SIM-NO-DEADLOCK-RAY",
+            "--save",
+            str(tmp_path / "cx"),
+            "--json",
+            str(out),
+            "--junit",
+            str(tmp_path / "r.xml"),
+        ]
+    )
     doc = json.loads(out.read_text())
     [ob] = doc["obligations"]
     assert code in (0, 1) and {"navproof_version", "params", "environment"} <= set(doc)
@@ -27,8 +40,9 @@ def test_fuzz_writes_the_prove_schema(tmp_path: Path, capsys: pytest.CaptureFixt
     assert "SIM-NO-DEADLOCK-RAY" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize("argv", [["fuzz", "--examples", "0"], ["fuzz", "--sensor", "lidar"],
-                                  ["fuzz", "--only", "NOTHING*"], ["fuzz", "--seed", "-3"]])
+@pytest.mark.parametrize(
+    "argv", [["fuzz", "--examples", "0"], ["fuzz", "--sensor", "lidar"], ["fuzz", "--only", "NOTHING*"], ["fuzz", "--seed", "-3"]]
+)
 def test_fuzz_usage_errors(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
     """Bad arguments exit 2 with one line on stderr."""
     assert main(argv) == 2
@@ -79,11 +93,14 @@ def test_replay_detects_a_changed_expectation(tmp_path: Path, capsys: pytest.Cap
     assert "NOT reproduced" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize(("text", "field"), [
-    ("{broken", "not valid JSON"),
-    ('{"format": "navproof-scenario", "format_version": 7}', "format_version=7"),
-    ('{"format": "navproof-scenario", "format_version": 1, "goal": [1, 1], "world": {"obstacles": []}}', "start=None"),
-])
+@pytest.mark.parametrize(
+    ("text", "field"),
+    [
+        ("{broken", "not valid JSON"),
+        ('{"format": "navproof-scenario", "format_version": 7}', "format_version=7"),
+        ('{"format": "navproof-scenario", "format_version": 1, "goal": [1, 1], "world": {"obstacles": []}}', "start=None"),
+    ],
+)
 def test_replay_bad_file_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str], text: str, field: str) -> None:
     """A malformed, incomplete or incompatible scenario exits 2 with one line naming the field."""
     path = tmp_path / "bad.json"

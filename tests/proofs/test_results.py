@@ -31,8 +31,9 @@ def test_non_finite_witness_values_are_valid_json() -> None:
     assert json.loads(text)["obligations"][0]["witness"]["ranges"][1] == "nan"
 
 
-@pytest.mark.parametrize(("verdict", "code"), [(Verdict.proved, 0), (Verdict.refuted, 1), (Verdict.unknown, 1),
-                                               (Verdict.error, 1)])
+@pytest.mark.parametrize(
+    ("verdict", "code"), [(Verdict.proved, 0), (Verdict.refuted, 1), (Verdict.unknown, 1), (Verdict.error, 1)]
+)
 def test_requirement_verdict_sets_exit_code(verdict: Verdict, code: int) -> None:
     """Only a proved requirement lets the run exit 0; unknown is never a pass."""
     assert RunResults((_r(verdict),), {}, "x").exit_code == code

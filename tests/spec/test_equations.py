@@ -59,8 +59,7 @@ def test_corrected_heading_equals_eq14_off_the_axis(x: float, y: float) -> None:
 def test_navproof_reading_of_eq14_on_the_axis() -> None:
     """On the x-axis navproof's Eq. 14 is 0 ahead and at the origin, pi straight behind."""
     f = E.eq14_navproof
-    assert (f(sp.Integer(2), sp.Integer(0)), f(sp.Integer(-2), sp.Integer(0)), f(sp.Integer(0), sp.Integer(0))) == (
-        0, sp.pi, 0)
+    assert (f(sp.Integer(2), sp.Integer(0)), f(sp.Integer(-2), sp.Integer(0)), f(sp.Integer(0), sp.Integer(0))) == (0, sp.pi, 0)
 
 
 def test_arc_law_stops_at_the_origin() -> None:

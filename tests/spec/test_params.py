@@ -60,9 +60,10 @@ def test_missing_file_is_one_error(tmp_path: Path) -> None:
 
 def test_sensor_table_loads(tmp_path: Path) -> None:
     """A [[sensors]] array replaces the array, and its size is not fixed at eight."""
-    rows = "".join(f"[[sensors]]\nx_m = 0.1\ny_m = {y}\nheight_m = 0.2\ndelta_rad = {a}\n"
-                   for y, a in [(0.1, 1.5), (0.08, 0.9), (0.05, 0.52), (0.0, 0.0), (-0.05, -0.52),
-                                (-0.08, -0.9), (-0.1, -1.5)])
+    rows = "".join(
+        f"[[sensors]]\nx_m = 0.1\ny_m = {y}\nheight_m = 0.2\ndelta_rad = {a}\n"
+        for y, a in [(0.1, 1.5), (0.08, 0.9), (0.05, 0.52), (0.0, 0.0), (-0.05, -0.52), (-0.08, -0.9), (-0.1, -1.5)]
+    )
     got = load_params(_write(tmp_path, rows))
     assert len(got.sensors) == 7
 

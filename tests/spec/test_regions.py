@@ -59,8 +59,11 @@ def test_regions_cover_every_sensor_in_sector_order() -> None:
     """Every sensor lies in some region, and each region's sensors lie within its 60 degree sector."""
     reg = regions(PAPER)
     assert set(reg.left) | set(reg.centre) | set(reg.right) == set(range(len(PAPER.sensors)))
-    for idx, (lo, hi) in [(reg.left, (math.pi / 6, math.pi / 2)), (reg.centre, (-math.pi / 6, math.pi / 6)),
-                          (reg.right, (-math.pi / 2, -math.pi / 6))]:
+    for idx, (lo, hi) in [
+        (reg.left, (math.pi / 6, math.pi / 2)),
+        (reg.centre, (-math.pi / 6, math.pi / 6)),
+        (reg.right, (-math.pi / 2, -math.pi / 6)),
+    ]:
         for i in idx:
             assert lo - 1e-3 <= PAPER.sensors[i].delta_rad <= hi + 1e-3
 

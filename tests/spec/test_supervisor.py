@@ -27,8 +27,7 @@ D_OF = np.vectorize(lambda d, k, c, r: min(math.sqrt(d * d + k + 2.0 * d * c), r
 def test_pause_inside_security_zone(variant: str, data: list[float]) -> None:
     """Whenever some D_i < R + D_s, every variant answers Pause (never Forward, never a turn)."""
     c = compiled(variant, PAPER)
-    D = [min(math.sqrt(d * d + s.eq5_k_m2 + 2 * d * s.eq5_c_m), PAPER.threshold_m)
-         for d, s in zip(data, PAPER.sensors.sonars)]
+    D = [min(math.sqrt(d * d + s.eq5_k_m2 + 2 * d * s.eq5_c_m), PAPER.threshold_m) for d, s in zip(data, PAPER.sensors.sonars)]
     if min(D) < PAPER.robot_radius_m + PAPER.security_distance_m:
         assert c.state(data) is State.Pause
 

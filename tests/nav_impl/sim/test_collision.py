@@ -82,8 +82,7 @@ def test_clear_motion_is_certified() -> None:
 
 
 @settings(max_examples=60)
-@given(v=st.floats(-3.0, 3.0), w=st.floats(-6.0, 6.0), px=st.floats(-1.0, 1.0), py=st.floats(-1.0, 1.0),
-       r=st.floats(0.001, 0.05))
+@given(v=st.floats(-3.0, 3.0), w=st.floats(-6.0, 6.0), px=st.floats(-1.0, 1.0), py=st.floats(-1.0, 1.0), r=st.floats(0.001, 0.05))
 def test_swept_check_finds_what_dense_sampling_finds(v: float, w: float, px: float, py: float, r: float) -> None:
     """Whenever 1000 samples of the motion touch a pole, the swept check reports a contact no later."""
     world = World((Circle(px, py, r),))
@@ -92,8 +91,9 @@ def test_swept_check_finds_what_dense_sampling_finds(v: float, w: float, px: flo
         return
     end = arc_pose((0.0, 0.0, 0.0), v, w, 0.1)
     hit = first_contact(world, FP, (0.0, 0.0, 0.0), v, w, 0.1, c0, clearance(world, FP, end)[0], TOL)
-    touched = [k * 0.1 / 1000 for k in range(1001)
-               if clearance(world, FP, arc_pose((0.0, 0.0, 0.0), v, w, k * 0.1 / 1000))[0] <= 0.0]
+    touched = [
+        k * 0.1 / 1000 for k in range(1001) if clearance(world, FP, arc_pose((0.0, 0.0, 0.0), v, w, k * 0.1 / 1000))[0] <= 0.0
+    ]
     if touched:
         assert hit is not None and hit.time_s <= touched[0] + 1e-9
     if hit is not None:

@@ -53,8 +53,10 @@ def test_matches_fine_numerical_integration(th: float, v: float, w: float) -> No
     x, y, h = 0.0, 0.0, th
     dt = t / n
     for _ in range(n):
+
         def f(hh: float) -> tuple[float, float, float]:
             return v * math.cos(hh), v * math.sin(hh), w
+
         k1 = f(h)
         k2 = f(h + dt / 2 * k1[2])
         k3 = f(h + dt / 2 * k2[2])

@@ -9,8 +9,14 @@ from nav_impl.sim.world import Segment, World
 
 
 def _wall_with_gap(gap: float) -> World:
-    return World((Segment(1.0, -3.0, 1.0, -gap / 2), Segment(1.0, gap / 2, 1.0, 3.0),
-                  Segment(-1.0, 3.0, 3.0, 3.0), Segment(-1.0, -3.0, 3.0, -3.0)))
+    return World(
+        (
+            Segment(1.0, -3.0, 1.0, -gap / 2),
+            Segment(1.0, gap / 2, 1.0, 3.0),
+            Segment(-1.0, 3.0, 3.0, 3.0),
+            Segment(-1.0, -3.0, 3.0, -3.0),
+        )
+    )
 
 
 @pytest.mark.parametrize(("gap", "expected"), [(1.2, True), (0.7, False)])

@@ -12,8 +12,13 @@ from nav_impl.sim.sonar import sonar_model
 from nav_impl.sim.world import Circle, Segment, World, box
 from spec.errors import InputError, VersionError
 
-BASE = {"format": "navproof-scenario", "format_version": 1, "start": [0.0, 0.0, 0.0], "goal": [2.0, 0.0],
-        "world": {"obstacles": [{"type": "circle", "x_m": 1.0, "y_m": 0.5, "radius_m": 0.1}]}}
+BASE = {
+    "format": "navproof-scenario",
+    "format_version": 1,
+    "start": [0.0, 0.0, 0.0],
+    "goal": [2.0, 0.0],
+    "world": {"obstacles": [{"type": "circle", "x_m": 1.0, "y_m": 0.5, "radius_m": 0.1}]},
+}
 
 
 def _with(**changes: object) -> dict:
@@ -24,8 +29,13 @@ def _with(**changes: object) -> dict:
 
 def test_round_trip_is_exact() -> None:
     """A scenario written and read back has the same world, floats and run digest."""
-    sc = Scenario(World((Circle(1.1, 0.3333333333333333, 0.1), Segment(0.0, -1.0, 3.0, -1.1), box(2.0, 0.7, 0.1, 0.2, 0.3))),
-                  (0.0, 0.1, 0.2), (2.5, 0.1), sonar=sonar_model("cone", noise_std_m=0.01), seed=5)
+    sc = Scenario(
+        World((Circle(1.1, 0.3333333333333333, 0.1), Segment(0.0, -1.0, 3.0, -1.1), box(2.0, 0.7, 0.1, 0.2, 0.3))),
+        (0.0, 0.1, 0.2),
+        (2.5, 0.1),
+        sonar=sonar_model("cone", noise_std_m=0.01),
+        seed=5,
+    )
     ep = sc.run()
     back = loads_scenario(sc.with_expected(ep).dumps("0.1.0"))
     assert back.world == sc.world and back.params == sc.params and back.sonar == sc.sonar
@@ -44,26 +54,31 @@ def test_variant_override_takes_that_configuration() -> None:
     assert (sc.variant, sc.law, sc.params.robot_radius_m) == ("printed", "eq16", 0.22)
 
 
-@pytest.mark.parametrize(("doc", "field"), [
-    (_with(format_version=2), "format_version"),
-    (_with(format="other"), "format"),
-    ({k: v for k, v in BASE.items() if k != "start"}, "start"),
-    (_with(goal=[1.0]), "goal"),
-    (_with(world={"obstacles": [{"type": "circle", "x_m": 1.0, "y_m": 0.5, "radius_m": -1}]}),
-     r"world.obstacles\[0\].radius_m"),
-    (_with(world={"obstacles": [{"type": "blob"}]}), r"world.obstacles\[0\].type"),
-    (_with(world={"obstacles": [{"type": "segment", "a": [0, 1], "b": [0, "x"]}]}), r"world.obstacles\[0\].b\[1\]"),
-    (_with(world={}), "world.obstacles"),
-    (_with(variant="fast"), "variant"),
-    (_with(params={"robot_radius_m": -2}), "params.robot_radius_m"),
-    (_with(sonar={"model": "lidar"}), "sonar.model"),
-    (_with(sonar={"model": "cone", "aperture_rad": -1}), "sonar.aperture_rad"),
-    (_with(limits={"stall_s": "long"}), "limits.stall_s"),
-    (_with(seed=-1), "seed"),
-    (_with(extra=1), "extra"),
-    (_with(start=[1.0, 0.5, 0.0]), "start"),
-    (_with(expected={"outcome": "won"}), "expected.outcome"),
-])
+@pytest.mark.parametrize(
+    ("doc", "field"),
+    [
+        (_with(format_version=2), "format_version"),
+        (_with(format="other"), "format"),
+        ({k: v for k, v in BASE.items() if k != "start"}, "start"),
+        (_with(goal=[1.0]), "goal"),
+        (
+            _with(world={"obstacles": [{"type": "circle", "x_m": 1.0, "y_m": 0.5, "radius_m": -1}]}),
+            r"world.obstacles\[0\].radius_m",
+        ),
+        (_with(world={"obstacles": [{"type": "blob"}]}), r"world.obstacles\[0\].type"),
+        (_with(world={"obstacles": [{"type": "segment", "a": [0, 1], "b": [0, "x"]}]}), r"world.obstacles\[0\].b\[1\]"),
+        (_with(world={}), "world.obstacles"),
+        (_with(variant="fast"), "variant"),
+        (_with(params={"robot_radius_m": -2}), "params.robot_radius_m"),
+        (_with(sonar={"model": "lidar"}), "sonar.model"),
+        (_with(sonar={"model": "cone", "aperture_rad": -1}), "sonar.aperture_rad"),
+        (_with(limits={"stall_s": "long"}), "limits.stall_s"),
+        (_with(seed=-1), "seed"),
+        (_with(extra=1), "extra"),
+        (_with(start=[1.0, 0.5, 0.0]), "start"),
+        (_with(expected={"outcome": "won"}), "expected.outcome"),
+    ],
+)
 def test_bad_documents_name_the_field(doc: dict, field: str) -> None:
     """Every defect is one InputError (VersionError for format_version) whose message starts at the field."""
     with pytest.raises((InputError, VersionError), match=f"^{field}") as err:

@@ -57,8 +57,9 @@ def test_cone_reads_the_nearest_point_in_its_beam() -> None:
         delta = TABLE_1[i].delta_rad
         edge = 0.0 if abs(delta) <= half else abs(delta) - half
         expected = _wall_reading(i, edge)
-        assert math.isclose(d[i], min(expected, PAPER.range_max_m) if expected <= PAPER.range_max_m
-                            else PAPER.range_max_m, rel_tol=1e-12)
+        assert math.isclose(
+            d[i], min(expected, PAPER.range_max_m) if expected <= PAPER.range_max_m else PAPER.range_max_m, rel_tol=1e-12
+        )
 
 
 def test_cone_is_the_limit_of_dense_rays() -> None:
@@ -77,8 +78,9 @@ def test_cone_is_the_limit_of_dense_rays() -> None:
         exact = scan(world, ORIGIN, PAPER, m, None)
         for i, sonar in enumerate(TABLE_1.sonars):
             angles = sonar.delta_rad + np.linspace(-half, half, 2001)
-            hits = world.ray_cast(np.tile([sonar.x_m, sonar.y_m], (len(angles), 1)),
-                                  np.stack([np.cos(angles), np.sin(angles)], axis=1)).distance_m
+            hits = world.ray_cast(
+                np.tile([sonar.x_m, sonar.y_m], (len(angles), 1)), np.stack([np.cos(angles), np.sin(angles)], axis=1)
+            ).distance_m
             sampled = min(float(hits.min()), PAPER.range_max_m)
             assert exact[i] <= sampled + 1e-9 and sampled - exact[i] <= 0.01
 
@@ -134,8 +136,9 @@ def test_noise_is_determined_by_the_seed() -> None:
     assert (a == b).all() and not (a == c).all() and ((a >= 0) & (a <= PAPER.range_max_m)).all()
 
 
-@pytest.mark.parametrize("overrides", [{"aperture_rad": 4.0}, {"aperture_rad": -0.1}, {"dropout_prob": 1.5},
-                                       {"noise_std_m": "x"}, {"bogus": 1}])
+@pytest.mark.parametrize(
+    "overrides", [{"aperture_rad": 4.0}, {"aperture_rad": -0.1}, {"dropout_prob": 1.5}, {"noise_std_m": "x"}, {"bogus": 1}]
+)
 def test_bad_model_fields_are_rejected(overrides: dict) -> None:
     """A model field out of range, of the wrong type or unknown is an InputError naming it."""
     from spec.errors import InputError

@@ -19,8 +19,9 @@ CORRECTED = CONFIGS["corrected"]
 
 def test_thin_poles_refute_no_collision(tmp_path: Path) -> None:
     """With the ray model, thin poles give a collision; the shrunk scenario is saved and replays bit for bit."""
-    out = run_campaign("SIM-NO-COLLISION", CORRECTED, "ray", examples=20, seed=0, budget_s=120, save_dir=str(tmp_path),
-                       families=("poles",))
+    out = run_campaign(
+        "SIM-NO-COLLISION", CORRECTED, "ray", examples=20, seed=0, budget_s=120, save_dir=str(tmp_path), families=("poles",)
+    )
     assert out.verdict is Verdict.refuted and out.witness is not None and out.details["replayed"]
     sc = load_scenario(tmp_path / out.witness["scenario"])
     ep = sc.run()
@@ -37,8 +38,9 @@ def test_a_search_that_finds_nothing_is_not_refuted() -> None:
 
 def test_counterexample_without_save_dir_is_embedded() -> None:
     """Without a save folder the scenario document travels in the details, and still replays."""
-    out = run_campaign("SIM-NO-COLLISION", CORRECTED, "ray", examples=20, seed=0, budget_s=120, save_dir=None,
-                       families=("poles",))
+    out = run_campaign(
+        "SIM-NO-COLLISION", CORRECTED, "ray", examples=20, seed=0, budget_s=120, save_dir=None, families=("poles",)
+    )
     assert out.verdict is Verdict.refuted and out.details["replayed"]
     assert out.details["scenario_document"]["expected"]["outcome"] == "collision"
 
@@ -47,8 +49,7 @@ def test_obligations_per_configuration_and_sensor() -> None:
     """Two campaigns per (configuration, sonar model), kind fuzz, roles from the selection."""
     obs = obligations(select("all"), examples=5, seed=0, sensors=["ray", "cone"], save_dir=None)
     assert len(obs) == 3 * 2 * 2 and {o.kind for o in obs} == {"fuzz"}
-    assert {o.id for o in obs} == {"SIM-NO-COLLISION-RAY", "SIM-NO-DEADLOCK-RAY", "SIM-NO-COLLISION-CONE",
-                                   "SIM-NO-DEADLOCK-CONE"}
+    assert {o.id for o in obs} == {"SIM-NO-COLLISION-RAY", "SIM-NO-DEADLOCK-RAY", "SIM-NO-COLLISION-CONE", "SIM-NO-DEADLOCK-CONE"}
     assert {(o.variant, o.role) for o in obs} == {("corrected", "requirement"), ("printed", "audit"), ("prose", "audit")}
 
 
@@ -64,8 +65,7 @@ def test_paper_experiment_details() -> None:
     """The paper run reports time, final pose and clearance beside the paper's numbers, JSON-ready and small."""
     [ob] = paper_obligations(select("corrected"))
     out = ob.check(60.0)
-    r = Result(ob.id, ob.kind, ob.variant, ob.role, out.verdict, 0.0, ob.statement, out.witness, out.message,
-               out.details)
+    r = Result(ob.id, ob.kind, ob.variant, ob.role, out.verdict, 0.0, ob.statement, out.witness, out.message, out.details)
     d = r.to_json()["details"]
     assert {"time_s", "final_pose", "min_clearance_m", "paper_time_s", "paper_final_pose", "series"} <= set(d)
     assert d["paper_time_s"] == 72.0 and d["paper_final_pose"] == [5.466, 3.496, 3.066]

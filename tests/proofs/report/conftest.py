@@ -18,9 +18,18 @@ from spec.supervisor import supervisor_tree
 BUDGET = Budget("fast", proof_timeout_s=5.0, search_timeout_s=5.0, examples=3, seed=0, sensors=("ray",), jobs=1)
 
 
-def result(id_: str = "SUP-PAUSE-ZONE", verdict: Verdict = Verdict.proved, *, kind: str = "smt",
-           variant: str | None = "corrected", role: str = "requirement", statement: str = "a claim",
-           witness: Mapping[str, Any] | None = None, message: str = "", details: Mapping[str, Any] | None = None) -> Result:
+def result(
+    id_: str = "SUP-PAUSE-ZONE",
+    verdict: Verdict = Verdict.proved,
+    *,
+    kind: str = "smt",
+    variant: str | None = "corrected",
+    role: str = "requirement",
+    statement: str = "a claim",
+    witness: Mapping[str, Any] | None = None,
+    message: str = "",
+    details: Mapping[str, Any] | None = None,
+) -> Result:
     """A Result built by hand, for tests of rendering and judging only."""
     if verdict is Verdict.refuted and witness is None:
         witness = {"ranges": [0.1] * 8}
@@ -33,18 +42,23 @@ def evidence(results: list[Result], acceptances: tuple[Acceptance, ...] = ()) ->
 
     sel = select("all")
     run = RunResults(tuple(results), params_document(sel), "0.1.0", environment())
-    return Evidence(run=run, judgement=judge(run.results, acceptances), acceptances=acceptances,
-                    accept_file="accept.toml" if acceptances else None,
-                    trees={s.config.name: supervisor_tree(s.config.variant, s.config.params) for s in sel},
-                    budget=BUDGET, selection="all", only=(), command="navproof check --fast",
-                    started_utc="2026-01-01 00:00:00 UTC", wall_seconds=1.0)
-
-
+    return Evidence(
+        run=run,
+        judgement=judge(run.results, acceptances),
+        acceptances=acceptances,
+        accept_file="accept.toml" if acceptances else None,
+        trees={s.config.name: supervisor_tree(s.config.variant, s.config.params) for s in sel},
+        budget=BUDGET,
+        selection="all",
+        only=(),
+        command="navproof check --fast",
+        started_utc="2026-01-01 00:00:00 UTC",
+        wall_seconds=1.0,
+    )
 
 
 #: A small real check: a few obligations of every kind, chosen to be quick.
-REAL_ONLY = ("EQ-10", "EQ-12", "EQ-14", "SUP-BRANCH-COVERAGE", "SUP-REACH-*", "SIM-NO-DEADLOCK-RAY",
-             "SIM-PAPER-EXPERIMENT")
+REAL_ONLY = ("EQ-10", "EQ-12", "EQ-14", "SUP-BRANCH-COVERAGE", "SUP-REACH-*", "SIM-NO-DEADLOCK-RAY", "SIM-PAPER-EXPERIMENT")
 
 
 @pytest.fixture(scope="session")

@@ -64,16 +64,19 @@ def test_file_round_trip(tmp_path: Path) -> None:
     assert (a.id, a.variant, a.reason) == ("SIM-NO-DEADLOCK-CONE", "corrected", "by design")
 
 
-@pytest.mark.parametrize("data", [
-    {"accept": [{"id": "X", "variant": "corrected"}]},
-    {"accept": [{"id": "X", "variant": "corrected", "reason": "  "}]},
-    {"accept": [{"id": "X", "variant": "corrected", "reason": "r", "colour": "red"}]},
-    {"accept": [{"id": "X", "variant": "bogus", "reason": "r"}]},
-    {"accept": [{"id": "X", "variant": "corrected", "reason": 3}]},
-    {"accept": [{"id": "X", "variant": "corrected", "reason": "r"}, {"id": "X", "variant": "corrected", "reason": "s"}]},
-    {"accept": {"id": "X"}},
-    {"accepted": []},
-])
+@pytest.mark.parametrize(
+    "data",
+    [
+        {"accept": [{"id": "X", "variant": "corrected"}]},
+        {"accept": [{"id": "X", "variant": "corrected", "reason": "  "}]},
+        {"accept": [{"id": "X", "variant": "corrected", "reason": "r", "colour": "red"}]},
+        {"accept": [{"id": "X", "variant": "bogus", "reason": "r"}]},
+        {"accept": [{"id": "X", "variant": "corrected", "reason": 3}]},
+        {"accept": [{"id": "X", "variant": "corrected", "reason": "r"}, {"id": "X", "variant": "corrected", "reason": "s"}]},
+        {"accept": {"id": "X"}},
+        {"accepted": []},
+    ],
+)
 def test_malformed_entries_are_input_errors(data: dict) -> None:
     """Missing or empty reasons, unknown keys, bad variants, duplicates and wrong shapes are rejected."""
     with pytest.raises(InputError):

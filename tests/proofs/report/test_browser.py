@@ -20,9 +20,18 @@ import numpy as np
 import pytest
 
 CHROMIUM = "/usr/bin/chromium"
-FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         "--host-resolver-rules=MAP * ~NOTFOUND", "--proxy-server=127.0.0.1:9")
+FLAGS = (
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--host-resolver-rules=MAP * ~NOTFOUND",
+    "--proxy-server=127.0.0.1:9",
+)
 BADGE_GREEN, BADGE_RED = (0x1A, 0x7F, 0x37), (0xCF, 0x22, 0x2E)
 PLOT_BLUE = (0x1F, 0x77, 0xB4)  # proofs.svg's first palette colour: paths and series, never the page's CSS
 
@@ -38,15 +47,18 @@ def _chromium() -> str:
 
 def _browse(tmp: Path, url: str, *extra: str) -> subprocess.CompletedProcess[str]:
     profile = tmp / f"profile-{len(list(tmp.iterdir()))}"
-    return subprocess.run([_chromium(), *FLAGS, f"--user-data-dir={profile}", *extra, url],
-                          capture_output=True, text=True, timeout=120, check=False)
+    return subprocess.run(
+        [_chromium(), *FLAGS, f"--user-data-dir={profile}", *extra, url], capture_output=True, text=True, timeout=120, check=False
+    )
 
 
 def _framed(tmp: Path, url: str, anchor: str) -> str:
     """A page showing ``url`` scrolled to ``#anchor`` (headless screenshots ignore a top-level fragment)."""
     frame = tmp / f"frame-{anchor}.html"
-    frame.write_text('<!DOCTYPE html><html><body style="margin:0">'
-                     f'<iframe src="{url}#{anchor}" style="border:0;width:1400px;height:1000px"></iframe></body></html>')
+    frame.write_text(
+        '<!DOCTYPE html><html><body style="margin:0">'
+        f'<iframe src="{url}#{anchor}" style="border:0;width:1400px;height:1000px"></iframe></body></html>'
+    )
     return frame.as_uri()
 
 
@@ -65,8 +77,8 @@ def decode_png(data: bytes) -> np.ndarray:
     assert data[:8] == b"\x89PNG\r\n\x1a\n"
     pos, idat, width, height, ch = 8, b"", 0, 0, 0
     while pos < len(data):
-        (length,), kind = struct.unpack(">I", data[pos:pos + 4]), data[pos + 4:pos + 8]
-        body = data[pos + 8:pos + 8 + length]
+        (length,), kind = struct.unpack(">I", data[pos : pos + 4]), data[pos + 4 : pos + 8]
+        body = data[pos + 8 : pos + 8 + length]
         if kind == b"IHDR":
             width, height, depth, colour = struct.unpack(">IIBB", body[:10])
             assert depth == 8 and colour in (2, 6), (depth, colour)

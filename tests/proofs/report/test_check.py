@@ -56,13 +56,16 @@ def test_counterexamples_are_published_and_named(real_run) -> None:  # noqa: ANN
     assert all((out / "scenarios" / f).is_file() and f"scenarios/{f}" in html for f in files)
 
 
-@pytest.mark.parametrize("argv", [
-    ["--jobs", "0"],
-    ["--variant", "bogus"],
-    ["--only", "NO-SUCH-OBLIGATION"],
-    ["--params", "/nonexistent.toml"],
-    ["--accept", "/nonexistent.toml"],
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["--jobs", "0"],
+        ["--variant", "bogus"],
+        ["--only", "NO-SUCH-OBLIGATION"],
+        ["--params", "/nonexistent.toml"],
+        ["--accept", "/nonexistent.toml"],
+    ],
+)
 def test_bad_input_is_one_line_exit_2(capsys: pytest.CaptureFixture[str], tmp_path: Path, argv: list[str]) -> None:
     """Usage and input errors exit 2 with exactly one line on stderr."""
     assert main(["check", "--fast", "--out", str(tmp_path), *argv]) == 2
@@ -119,9 +122,12 @@ def test_terminated_run_keeps_previous_report_and_stops(tmp_path: Path) -> None:
     import time
 
     (tmp_path / "report.html").write_text("previous")
-    proc = subprocess.Popen([sys.executable, "-m", "proofs.cli", "check", "--fast", "--out", str(tmp_path),
-                             "--only", "SIM-NO-COLLISION-*"], start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "proofs.cli", "check", "--fast", "--out", str(tmp_path), "--only", "SIM-NO-COLLISION-*"],
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     try:
         for _ in range(600):  # wait until the run is under way: its staging folder exists
             if any(p.name.startswith(".navproof-staging-") for p in tmp_path.iterdir()):

@@ -17,6 +17,7 @@ def _slow_first(i: int):  # noqa: ANN202
     def check(budget_s: float) -> Outcome:
         time.sleep(0.3 if i == 0 else 0.0)
         return Outcome(Verdict.proved, message=str(i))
+
     return check
 
 

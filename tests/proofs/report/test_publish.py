@@ -67,8 +67,15 @@ def test_relocate_points_results_at_the_published_folder(tmp_path: Path) -> None
 
     staging = Staging(tmp_path)
     staged = str(staging.path / "scenarios" / "x.json")
-    r = staging.relocate(result("SIM-NO-COLLISION-RAY", Verdict.refuted, kind="fuzz", message=f"saved to {staged}",
-                                details={"scenario_file": staged, "nested": [staged]}))
+    r = staging.relocate(
+        result(
+            "SIM-NO-COLLISION-RAY",
+            Verdict.refuted,
+            kind="fuzz",
+            message=f"saved to {staged}",
+            details={"scenario_file": staged, "nested": [staged]},
+        )
+    )
     staging.discard()
     final = str(tmp_path / "scenarios" / "x.json")
     assert r.message == f"saved to {final}" and r.details == {"scenario_file": final, "nested": [final]}

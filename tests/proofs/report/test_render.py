@@ -15,8 +15,13 @@ from tests.proofs.report.conftest import evidence, result
 
 SECTIONS = ("summary", "ledger", "equations", "supervisor", "falsification", "experiment", "run")
 
-ERRATUM = {"equation": "Eq. 10", "printed": "(R + D_s - y_1)/sin(delta_1)", "finding": "holds only for y_1 < R",
-           "witness": {"y_1": 0.3}, "corrected": "d_1 = (R + D_s - y_1)/sin(delta_1)"}
+ERRATUM = {
+    "equation": "Eq. 10",
+    "printed": "(R + D_s - y_1)/sin(delta_1)",
+    "finding": "holds only for y_1 < R",
+    "witness": {"y_1": 0.3},
+    "corrected": "d_1 = (R + D_s - y_1)/sin(delta_1)",
+}
 
 
 def _results() -> list:

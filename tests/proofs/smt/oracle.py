@@ -35,10 +35,19 @@ def _view(params: Params, ranges: Sequence[float]) -> dict[str, Any]:
     D = [eq5(d, k[i], c[i], params.threshold_m) if 0.0 <= d < math.inf else math.nan for i, d in enumerate(ranges)]
     reg, v = regions(params), param_values(params)
     m = lambda idx: min(D[i] for i in idx)  # noqa: E731
-    return {"D": D, "DL": m(reg.left), "DC": m(reg.centre), "DR": m(reg.right), "Dmin": min(D),
-            "corners": min(D[reg.corner_pair[0]], D[reg.corner_pair[1]]), "op1": v["op1_m"], "op2": v["op2_m"],
-            "zone": params.robot_radius_m + params.security_distance_m, "tol": params.goal_tol_m,
-            "invalid": any(not (0.0 <= d < math.inf) for d in ranges)}
+    return {
+        "D": D,
+        "DL": m(reg.left),
+        "DC": m(reg.centre),
+        "DR": m(reg.right),
+        "Dmin": min(D),
+        "corners": min(D[reg.corner_pair[0]], D[reg.corner_pair[1]]),
+        "op1": v["op1_m"],
+        "op2": v["op2_m"],
+        "zone": params.robot_radius_m + params.security_distance_m,
+        "tol": params.goal_tol_m,
+        "invalid": any(not (0.0 <= d < math.inf) for d in ranges),
+    }
 
 
 def _violated(pid: str, s: State, q: Mapping[str, Any], rho: float) -> bool:
@@ -56,8 +65,9 @@ def _violated(pid: str, s: State, q: Mapping[str, Any], rho: float) -> bool:
         case "SUP-FORWARD-CLEAR":
             return s is State.Forward and not free
         case "SUP-NO-TURN-INTO-BLOCKED":
-            return ((s is State.TurnLeft and q["DL"] < q["op1"] <= q["DR"])
-                    or (s is State.TurnRight and q["DR"] < q["op1"] <= q["DL"]))
+            return (s is State.TurnLeft and q["DL"] < q["op1"] <= q["DR"]) or (
+                s is State.TurnRight and q["DR"] < q["op1"] <= q["DL"]
+            )
         case "SUP-TURN-OPEN-SIDE":
             return (s is State.TurnLeft and q["DL"] < q["op1"]) or (s is State.TurnRight and q["DR"] < q["op1"])
         case "SUP-BACKWARD-BLOCKED":

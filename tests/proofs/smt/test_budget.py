@@ -40,5 +40,8 @@ def test_paper_variants_are_audits_beside_corrected(tmp_path: Path, capsys) -> N
     code, obs = _run(tmp_path, "--variant", "all", "--only", "SUP-MIRROR")
     text = capsys.readouterr().out
     assert code == 0 and {(o["variant"], o["role"], o["verdict"]) for o in obs} == {
-        ("printed", "audit", "refuted"), ("prose", "audit", "refuted"), ("corrected", "requirement", "proved")}
+        ("printed", "audit", "refuted"),
+        ("prose", "audit", "refuted"),
+        ("corrected", "requirement", "proved"),
+    }
     assert "verdict matrix" in text and all(isinstance(x, float) for o in obs if o["witness"] for x in o["witness"]["ranges"])

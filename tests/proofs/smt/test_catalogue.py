@@ -6,9 +6,18 @@ from spec.params import _RANGES
 from spec.properties import BY_ID, CATALOGUE, PARAMETRIC_BOX, properties_for
 from spec.supervisor import VARIANTS
 
-REQUIRED = {"SUP-PAUSE-ZONE", "SUP-PAUSE-GOAL", "SUP-TOTAL", "SUP-BRANCH-COVERAGE", "SUP-FORWARD-CLEAR",
-            "SUP-NO-TURN-INTO-BLOCKED", "SUP-MIRROR", "SUP-PARAMETRIC", "SUP-FLOAT-NAN",
-            *(f"SUP-REACH-{s}" for s in ("PAUSE", "FORWARD", "TURNLEFT", "TURNRIGHT", "BACKWARD"))}
+REQUIRED = {
+    "SUP-PAUSE-ZONE",
+    "SUP-PAUSE-GOAL",
+    "SUP-TOTAL",
+    "SUP-BRANCH-COVERAGE",
+    "SUP-FORWARD-CLEAR",
+    "SUP-NO-TURN-INTO-BLOCKED",
+    "SUP-MIRROR",
+    "SUP-PARAMETRIC",
+    "SUP-FLOAT-NAN",
+    *(f"SUP-REACH-{s}" for s in ("PAUSE", "FORWARD", "TURNLEFT", "TURNRIGHT", "BACKWARD")),
+}
 
 
 def test_ids_are_unique_and_complete() -> None:

@@ -35,9 +35,14 @@ BREAKS = {
     "SUP-FLOAT-NAN": ("bypass-branch", "", "else kept"),
     "SUP-INVALID-PAUSE": ("bypass-branch", "", "else kept"),
     "SUP-INVALID-GOAL": ("drop-term", "E", "drop (!(rho > rho_tol))"),
-    **{f"SUP-REACH-{s.value.upper()}": ("remove-state", "", f"every {s.value} leaf -> "
-                                         f"{'Backward' if s is State.Pause else 'Pause'}")
-       for s in (State.Pause, State.Forward, State.TurnLeft, State.TurnRight, State.Backward)},
+    **{
+        f"SUP-REACH-{s.value.upper()}": (
+            "remove-state",
+            "",
+            f"every {s.value} leaf -> {'Backward' if s is State.Pause else 'Pause'}",
+        )
+        for s in (State.Pause, State.Forward, State.TurnLeft, State.TurnRight, State.Backward)
+    },
 }
 
 

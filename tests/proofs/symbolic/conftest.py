@@ -30,4 +30,5 @@ def outcome(catalogue: list[Obligation]) -> Callable[[str, str | None], Outcome]
         if (id_, variant) not in cache:
             cache[(id_, variant)] = by_key[(id_, variant)].check(BUDGET_S)
         return cache[(id_, variant)]
+
     return get

@@ -47,6 +47,7 @@ def test_scaled_distance_is_refuted() -> None:
 
 def test_swapped_sonar_axes_are_refuted() -> None:
     """sonar_points_body with cos and sin swapped is refuted."""
+
     def swapped(d: np.ndarray, p: object) -> tuple[np.ndarray, np.ndarray]:
         x, y = G.sonar_points_body(d, p)
         return y, x

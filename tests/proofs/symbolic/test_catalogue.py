@@ -11,8 +11,26 @@ from proofs.obligation import Obligation
 from proofs.symbolic import obligations
 from spec.configs import select
 
-PAPER_AUDITS = {"EQ-3", "EQ-4", "EQ-5", "EQ-6", "EQ-7", "EQ-8", "EQ-9", "EQ-10", "EQ-11", "EQ-12", "EQ-13", "EQ-14",
-                "EQ-15", "EQ-16-PARTITION", "EQ-16-BOUNDS", "EQ-16-DIRECTION", "EQ-16-CONTINUITY", "EQ-16-ARC"}
+PAPER_AUDITS = {
+    "EQ-3",
+    "EQ-4",
+    "EQ-5",
+    "EQ-6",
+    "EQ-7",
+    "EQ-8",
+    "EQ-9",
+    "EQ-10",
+    "EQ-11",
+    "EQ-12",
+    "EQ-13",
+    "EQ-14",
+    "EQ-15",
+    "EQ-16-PARTITION",
+    "EQ-16-BOUNDS",
+    "EQ-16-DIRECTION",
+    "EQ-16-CONTINUITY",
+    "EQ-16-ARC",
+}
 
 
 def test_every_paper_audit_is_present_once(catalogue: list[Obligation]) -> None:
@@ -40,8 +58,15 @@ def test_each_configuration_gets_the_obligations_of_its_law(catalogue: list[Obli
     for v in ("printed", "prose"):
         assert {"EQ-16-BOUNDS", "EQ-16-ARC", "GEOM-FOOTPRINT", "STEP-CLEARANCE"} <= ids[v]
         assert not any(i.startswith("ARC-") for i in ids[v])
-    assert {"ARC-PARTITION", "ARC-BOUNDS", "ARC-DIRECTION", "ARC-CONTINUITY", "ARC-ARC", "GEOM-FOOTPRINT",
-            "STEP-CLEARANCE"} == ids["corrected"]
+    assert {
+        "ARC-PARTITION",
+        "ARC-BOUNDS",
+        "ARC-DIRECTION",
+        "ARC-CONTINUITY",
+        "ARC-ARC",
+        "GEOM-FOOTPRINT",
+        "STEP-CLEARANCE",
+    } == ids["corrected"]
 
 
 def test_ids_are_unique_per_configuration(catalogue: list[Obligation]) -> None:

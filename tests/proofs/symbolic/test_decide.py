@@ -35,6 +35,7 @@ def test_never_refutes_with_a_violating_point() -> None:
 
 def test_a_spent_budget_gives_unknown() -> None:
     """A budgeted check whose budget is already spent reports unknown, never a pass."""
+
     @budgeted
     def check(dl: Deadline) -> Outcome:
         dl.check()

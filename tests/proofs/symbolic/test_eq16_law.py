@@ -22,8 +22,10 @@ def test_printed_sets_leave_branches_2_and_3_empty(outcome: Callable[..., Outcom
     """As printed, EQ-16-PARTITION is refuted because branches 2 and 3 are empty."""
     out = outcome("EQ-16-PARTITION")
     failed = {s["step"] for s in out.details["steps"] if s["verdict"] == "refuted"}
-    assert out.verdict is Verdict.refuted and failed == {"as printed: branch 2 set is non-empty",
-                                                          "as printed: branch 3 set is non-empty"}
+    assert out.verdict is Verdict.refuted and failed == {
+        "as printed: branch 2 set is non-empty",
+        "as printed: branch 3 set is non-empty",
+    }
 
 
 def test_sets_read_as_unions_partition_the_headings() -> None:
@@ -33,6 +35,7 @@ def test_sets_read_as_unions_partition_the_headings() -> None:
 
 def test_overlapping_sets_are_refuted() -> None:
     """A branch 2 of [-pi/2, pi/2] overlaps branch 1 and is refuted by the same check."""
+
     def overlapping(p0: sp.Expr) -> tuple[sp.Set, sp.Set, sp.Set]:
         a, _, c = E.eq16_sets_union(p0)
         return a, sp.Interval(-sp.pi / 2, sp.pi / 2), c

@@ -57,6 +57,7 @@ def test_eq14_limit_on_the_axis_is_zero_behind_too(outcome: Callable[..., Outcom
 
 def test_eq14_with_a_wrong_sign_is_refuted_off_the_axis() -> None:
     """atan2(x_k, r + y_k) fails the y_k > 0 steps."""
+
     def wrong(x: sp.Expr, y: sp.Expr) -> sp.Expr:
         r = (x**2 + y**2) / (2 * y)
         return sp.Piecewise((sp.atan2(x, r + y), y >= 0), (-sp.atan2(x, y - r), True))

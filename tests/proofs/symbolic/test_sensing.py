@@ -19,18 +19,28 @@ def test_section_2_equations_are_proved(outcome: Callable[..., Outcome], id_: st
 
 
 WRONG: dict[str, tuple[Callable[..., Outcome], dict]] = {
-    "Eq. 3 with sin and cos swapped": (sensing.check_eq3, {
-        "printed": lambda d, x, y, a: (x + d * sp.sin(a), y + d * sp.cos(a))}),
+    "Eq. 3 with sin and cos swapped": (sensing.check_eq3, {"printed": lambda d, x, y, a: (x + d * sp.sin(a), y + d * sp.cos(a))}),
     "Eq. 4 missing the y term": (sensing.check_eq4, {"printed": lambda xp, yp: xp**2}),
-    "Eq. 5 with a minus sign": (sensing.check_eq5, {
-        "printed": lambda d, x, y, a: sp.sqrt(d**2 + x**2 + y**2 - 2 * d * (x * sp.cos(a) + y * sp.sin(a)))}),
-    "Eq. 6 with the rotation transposed": (sensing.check_eq6, {
-        "printed": lambda X, Y, t, x, y, a: sp.Matrix([X + x * sp.cos(t) + y * sp.sin(t),
-                                                       Y - x * sp.sin(t) + y * sp.cos(t), t + a])}),
-    "Eq. 7 with the rotation transposed": (sensing.check_eq7, {
-        "printed": lambda X, Y, t, xp, yp: (X + xp * sp.cos(t) + yp * sp.sin(t), Y - xp * sp.sin(t) + yp * sp.cos(t))}),
-    "Eq. 8 with atan2's arguments swapped": (sensing.check_eq8, {
-        "printed": lambda X, Y, XF, YF: (sp.sqrt((XF - X) ** 2 + (YF - Y) ** 2), sp.atan2(XF - X, YF - Y))}),
+    "Eq. 5 with a minus sign": (
+        sensing.check_eq5,
+        {"printed": lambda d, x, y, a: sp.sqrt(d**2 + x**2 + y**2 - 2 * d * (x * sp.cos(a) + y * sp.sin(a)))},
+    ),
+    "Eq. 6 with the rotation transposed": (
+        sensing.check_eq6,
+        {
+            "printed": lambda X, Y, t, x, y, a: sp.Matrix(
+                [X + x * sp.cos(t) + y * sp.sin(t), Y - x * sp.sin(t) + y * sp.cos(t), t + a]
+            )
+        },
+    ),
+    "Eq. 7 with the rotation transposed": (
+        sensing.check_eq7,
+        {"printed": lambda X, Y, t, xp, yp: (X + xp * sp.cos(t) + yp * sp.sin(t), Y - xp * sp.sin(t) + yp * sp.cos(t))},
+    ),
+    "Eq. 8 with atan2's arguments swapped": (
+        sensing.check_eq8,
+        {"printed": lambda X, Y, XF, YF: (sp.sqrt((XF - X) ** 2 + (YF - Y) ** 2), sp.atan2(XF - X, YF - Y))},
+    ),
     "xi = gamma + theta": (sensing.check_eq8, {"printed_xi": lambda g, t: g + t}),
 }
 
