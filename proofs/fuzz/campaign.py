@@ -29,9 +29,9 @@ from nav_impl.sim.reachability import reachable
 from nav_impl.sim.scenario import Scenario, loads_scenario
 from nav_impl.sim.sonar import sonar_model
 from proofs import __version__
-from proofs.atomic import write_text_atomic
 from proofs.fuzz.worlds import FAMILIES, FuzzCase, fuzz_cases
 from proofs.obligation import Outcome
+from proofs.render.atomic import write_text_atomic
 from proofs.results import Verdict
 from spec.configs import Config
 

@@ -10,7 +10,7 @@ from nav_impl.sim.kinematics import wrap
 from nav_impl.sim.scenario import Scenario
 from nav_impl.sim.sonar import echo_points
 from nav_impl.sim.world import Circle, Polygon, Segment, World
-from proofs.svg import Axes, figure
+from proofs.render.svg import Axes, figure
 
 _MAX_ECHOES = 1500
 

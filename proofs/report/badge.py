@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from proofs.acceptance import Judgement
 from proofs.report.document import Badge
 from proofs.results import Result, Verdict
+from proofs.run.acceptance import Judgement
 
 
 def tone(result: Result, judgement: Judgement) -> str:

@@ -1,7 +1,7 @@
 """The report as a small document tree, built once and rendered to both HTML and Markdown.
 
 Text is always plain text (renderers escape it); only ``Math.mathml`` and ``Figure.svg`` carry
-markup, and both are produced by navproof's own code (sympy's MathML printer, proofs.svg).
+markup, and both are produced by navproof's own code (sympy's MathML printer, proofs.render.svg).
 """
 
 from __future__ import annotations

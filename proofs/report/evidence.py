@@ -8,8 +8,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from proofs.acceptance import Acceptance, Judgement
 from proofs.results import RunResults
+from proofs.run.acceptance import Acceptance, Judgement
 from spec.rules import Tree
 
 

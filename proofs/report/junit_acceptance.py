@@ -1,4 +1,4 @@
-"""JUnit XML for a check: proofs.junit's document, with acceptances applied.
+"""JUnit XML for a check: proofs.render.junit's document, with acceptances applied.
 
 An accepted finding becomes a skipped test case (its reason as the message) instead of a failure,
 and every stale acceptance a failing case of its own, so a CI dashboard agrees with the exit code.
@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
-from proofs.acceptance import Judgement
-from proofs.junit import junit_xml
+from proofs.render.junit import junit_xml
 from proofs.results import Result
+from proofs.run.acceptance import Judgement
 
 
 def check_junit_xml(results: tuple[Result, ...], judgement: Judgement) -> str:

@@ -1,4 +1,4 @@
-"""The report's figures, drawn with proofs.svg.
+"""The report's figures, drawn with proofs.render.svg.
 
 Episode plots are the simulator's own Fig. 7-like figure (proofs.fuzz.figure) of a replay: a
 counterexample's saved scenario file, or the paper's scenario under the configuration that ran.
@@ -15,11 +15,11 @@ from typing import Any
 from nav_impl.sim.scenario import load_scenario
 from proofs.fuzz.figure import episode_figure
 from proofs.fuzz.paper import paper_scenario
+from proofs.render.svg import Axes, figure
 from proofs.report.badge import config_name
 from proofs.report.document import Figure, Note
 from proofs.report.falsification import scenario_of, sonar_of
 from proofs.results import KINDS, Result, Verdict
-from proofs.svg import Axes, figure
 
 #: Verdict colours, matching the badges of the HTML page.
 VERDICT_COLOURS = {

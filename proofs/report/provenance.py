@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from proofs.progress import clock
+from proofs.render.progress import clock
 from proofs.report.badge import config_name, note, verdict_badge
 from proofs.report.document import Block, Code, Link, Para, Section, Table
 from proofs.report.evidence import Evidence

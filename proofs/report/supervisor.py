@@ -5,11 +5,11 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from proofs.acceptance import Judgement
 from proofs.report.badge import config_name, note, verdict_badge
 from proofs.report.document import Badge, Block, Code, Listing, Para, Section, Table, Text
 from proofs.report.evidence import Evidence
 from proofs.results import Result, Verdict
+from proofs.run.acceptance import Judgement
 from spec.rules import Leaf, Tree, leaves, pseudocode, subtree
 
 COVERAGE_ID = "SUP-BRANCH-COVERAGE"

@@ -7,9 +7,9 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from proofs.junit import junit_xml
+from proofs.render.junit import junit_xml
+from proofs.render.table import results_table, verdict_matrix
 from proofs.results import Result, RunResults, Verdict
-from proofs.table import results_table, verdict_matrix
 from spec.errors import InputError
 
 

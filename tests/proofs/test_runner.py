@@ -6,7 +6,7 @@ import time
 
 from proofs.obligation import Obligation, Outcome
 from proofs.results import Verdict
-from proofs.runner import run_all, run_one
+from proofs.run.runner import run_all, run_one
 
 
 def _ob(check, kind: str = "smt") -> Obligation:  # noqa: ANN001

@@ -1,11 +1,11 @@
-"""proofs.svg: well-formed standalone SVG, NaN gaps, equal aspect, nice ticks."""
+"""proofs.render.svg: well-formed standalone SVG, NaN gaps, equal aspect, nice ticks."""
 
 from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
 
-from proofs.svg import Axes, figure, line_plot, nice_ticks
+from proofs.render.svg import Axes, figure, line_plot, nice_ticks
 
 NS = "{http://www.w3.org/2000/svg}"
 

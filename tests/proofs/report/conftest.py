@@ -9,9 +9,9 @@ from typing import Any
 
 import pytest
 
-from proofs.acceptance import Acceptance, judge
 from proofs.report.evidence import Budget, Evidence
 from proofs.results import Result, RunResults, Verdict
+from proofs.run.acceptance import Acceptance, judge
 from spec.configs import select
 from spec.supervisor import supervisor_tree
 
@@ -38,7 +38,7 @@ def result(
 
 def evidence(results: list[Result], acceptances: tuple[Acceptance, ...] = ()) -> Evidence:
     """Evidence around hand-built results, with the real trees and parameters of every configuration."""
-    from proofs.cmd_prove import environment, params_document
+    from proofs.cli.prove import environment, params_document
 
     sel = select("all")
     run = RunResults(tuple(results), params_document(sel), "0.1.0", environment())
@@ -64,7 +64,7 @@ REAL_ONLY = ("EQ-10", "EQ-12", "EQ-14", "SUP-BRANCH-COVERAGE", "SUP-REACH-*", "S
 @pytest.fixture(scope="session")
 def real_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Evidence, Path]:
     """One small real ``navproof check`` (every configuration, a few obligations), and its report folder."""
-    from proofs.cmd_check import execute
+    from proofs.cli.check import execute
 
     out = tmp_path_factory.mktemp("report")
     budget = Budget("fast", proof_timeout_s=60.0, search_timeout_s=60.0, examples=3, seed=0, sensors=("ray",), jobs=2)

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from proofs.acceptance import Acceptance, acceptances_from_dict, judge, load_acceptances
 from proofs.results import Verdict
+from proofs.run.acceptance import Acceptance, acceptances_from_dict, judge, load_acceptances
 from spec.errors import InputError
 from tests.proofs.report.conftest import result
 

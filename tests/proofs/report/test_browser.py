@@ -33,7 +33,7 @@ FLAGS = (
     "--proxy-server=127.0.0.1:9",
 )
 BADGE_GREEN, BADGE_RED = (0x1A, 0x7F, 0x37), (0xCF, 0x22, 0x2E)
-PLOT_BLUE = (0x1F, 0x77, 0xB4)  # proofs.svg's first palette colour: paths and series, never the page's CSS
+PLOT_BLUE = (0x1F, 0x77, 0xB4)  # proofs.render.svg's first palette colour: paths and series, never the page's CSS
 
 
 def _chromium() -> str:

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
-from proofs.acceptance import Acceptance, judge
 from proofs.report.junit_acceptance import check_junit_xml
 from proofs.results import Verdict
+from proofs.run.acceptance import Acceptance, judge
 from tests.proofs.report.conftest import result
 
 

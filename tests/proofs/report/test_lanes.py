@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import time
 
-from proofs.lanes import run_lanes
 from proofs.obligation import Obligation, Outcome
 from proofs.results import Verdict
+from proofs.run.lanes import run_lanes
 
 
 def _ob(i: int, check) -> Obligation:  # noqa: ANN001

@@ -7,7 +7,7 @@ import io
 import pytest
 
 from proofs.obligation import Obligation, Outcome
-from proofs.progress import Progress, clock, is_rich
+from proofs.render.progress import Progress, clock, is_rich
 from proofs.results import Verdict
 from tests.proofs.report.conftest import result
 
@@ -54,9 +54,9 @@ def test_clock_format() -> None:
 
 def test_plain_heartbeat_names_what_is_still_running(monkeypatch: pytest.MonkeyPatch) -> None:
     """Off a terminal, a tick after a quiet minute prints which obligations are still running."""
-    import proofs.progress
+    import proofs.render.progress
 
-    monkeypatch.setattr(proofs.progress, "HEARTBEAT_S", 0.0)
+    monkeypatch.setattr(proofs.render.progress, "HEARTBEAT_S", 0.0)
     stream = io.StringIO()
     p = Progress(stream, 1)
     p.started(OB)

@@ -21,17 +21,17 @@ from pathlib import Path
 from typing import TextIO
 
 from proofs import __version__
-from proofs.acceptance import DEFAULT_FILE, Acceptance, judge, load_acceptances
-from proofs.catalogue import proof_obligations
-from proofs.cmd_prove import environment, params_document, selection
-from proofs.lanes import run_lanes
+from proofs.cli.prove import environment, params_document, selection
 from proofs.obligation import Obligation, select_obligations
-from proofs.progress import Progress, clock
+from proofs.render.progress import Progress, clock
+from proofs.render.table import summary_line
 from proofs.report import write_report
 from proofs.report.evidence import Budget, Evidence
 from proofs.report.publish import Staging
 from proofs.results import KINDS, RunResults
-from proofs.table import summary_line
+from proofs.run.acceptance import DEFAULT_FILE, Acceptance, judge, load_acceptances
+from proofs.run.catalogue import proof_obligations
+from proofs.run.lanes import run_lanes
 from spec.configs import SELECTIONS, Selected
 from spec.errors import InputError
 from spec.supervisor import supervisor_tree

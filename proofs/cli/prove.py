@@ -7,13 +7,13 @@ import platform
 import sys
 
 from proofs import __version__
-from proofs.atomic import write_text_atomic
-from proofs.catalogue import proof_obligations
-from proofs.junit import junit_xml
 from proofs.obligation import select_obligations
+from proofs.render.atomic import write_text_atomic
+from proofs.render.junit import junit_xml
+from proofs.render.table import results_table, summary_line, verdict_matrix
 from proofs.results import Result, RunResults
-from proofs.runner import run_all
-from proofs.table import results_table, summary_line, verdict_matrix
+from proofs.run.catalogue import proof_obligations
+from proofs.run.runner import run_all
 from spec.configs import SELECTIONS, Selected, select
 from spec.errors import InputError
 from spec.params import load_params

@@ -29,12 +29,12 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     """The top-level parser with every subcommand registered."""
-    from proofs import cmd_check, cmd_decide, cmd_fuzz, cmd_prove, cmd_replay, cmd_simulate
+    from proofs.cli import check, decide, fuzz, prove, replay, simulate
 
     parser = _Parser(prog="navproof", description="Verification toolkit for the region-partition sonar controller.")
     parser.add_argument("--version", action="version", version=f"navproof {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for module in (cmd_decide, cmd_prove, cmd_check, cmd_fuzz, cmd_replay, cmd_simulate):
+    for module in (decide, prove, check, fuzz, replay, simulate):
         module.register(sub)
     return parser
 
@@ -59,7 +59,3 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 1
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

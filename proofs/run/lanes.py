@@ -1,7 +1,7 @@
 """Run obligations on parallel worker lanes, so a run uses every core it is given.
 
 Each lane is a forked process that claims the next obligation from a shared counter and runs it
-through ``proofs.runner.run_one`` (which forks once more, so budgets and crash isolation are the
+through ``proofs.run.runner.run_one`` (which forks once more, so budgets and crash isolation are the
 runner's). Lanes are forked from the single-threaded main process, never from a thread, so no
 lock can be inherited held. Results come back in obligation order whatever the lanes' timing.
 """
@@ -16,7 +16,7 @@ from multiprocessing.connection import Connection, wait
 
 from proofs.obligation import Obligation
 from proofs.results import Result, Verdict
-from proofs.runner import run_one
+from proofs.run.runner import run_one
 
 Budget = Callable[[Obligation], float]
 Started = Callable[[Obligation], None]

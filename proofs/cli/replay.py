@@ -11,9 +11,9 @@ import argparse
 import json
 
 from nav_impl.sim.scenario import load_scenario
-from proofs.atomic import write_text_atomic
-from proofs.cmd_simulate import episode_json, episode_text
+from proofs.cli.simulate import episode_json, episode_text
 from proofs.fuzz.figure import episode_figure
+from proofs.render.atomic import write_text_atomic
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -7,7 +7,7 @@ import json
 import math
 
 from nav_impl.controller import Controller, Decision
-from proofs.cli_args import finite_list, float_list, params_arg
+from proofs.cli.args import finite_list, float_list, params_arg
 from proofs.results import _jsonable
 from spec.configs import CONFIGS
 

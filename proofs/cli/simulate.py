@@ -13,9 +13,9 @@ from typing import Any
 from nav_impl.sim.episode import Episode
 from nav_impl.sim.scenario import Scenario, load_scenario
 from nav_impl.sim.sonar import SONAR_MODELS
-from proofs.atomic import write_text_atomic
 from proofs.fuzz.figure import episode_figure
 from proofs.fuzz.paper import PAPER_FINAL_POSE, PAPER_TIME_S, comparison, paper_scenario
+from proofs.render.atomic import write_text_atomic
 from proofs.results import _jsonable
 from spec.configs import CONFIGS
 

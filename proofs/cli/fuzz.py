@@ -14,12 +14,12 @@ from typing import TextIO
 
 from nav_impl.sim.sonar import SONAR_MODELS
 from proofs import __version__
-from proofs.cmd_prove import environment, params_document, selection, write_outputs
+from proofs.cli.prove import environment, params_document, selection, write_outputs
 from proofs.fuzz import obligations, paper_obligations
 from proofs.obligation import Obligation, select_obligations
+from proofs.render.table import results_table, summary_line, verdict_matrix
 from proofs.results import Result, RunResults
-from proofs.runner import run_all
-from proofs.table import results_table, summary_line, verdict_matrix
+from proofs.run.runner import run_all
 from spec.configs import SELECTIONS
 from spec.errors import InputError
 

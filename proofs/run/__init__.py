@@ -1,0 +1,1 @@
+"""Running obligations: the catalogue, selection, worker lanes, budgets and accepted findings."""
