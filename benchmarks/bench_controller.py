@@ -15,7 +15,7 @@ from nav_impl.controller import compiled
 from spec.configs import CONFIGS
 
 
-def _rate(fn, n: int, repeat: int = 3) -> float:  # noqa: ANN001
+def _rate(fn, n: int, repeat: int = 3) -> float:
     best = float("inf")
     for _ in range(repeat):
         t0 = time.perf_counter()

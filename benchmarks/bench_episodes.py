@@ -24,7 +24,7 @@ from proofs.fuzz.worlds import FuzzCase, fuzz_cases
 from spec.configs import CONFIGS
 
 
-def _cases(params, n: int) -> list[FuzzCase]:  # noqa: ANN001
+def _cases(params, n: int) -> list[FuzzCase]:
     out: list[FuzzCase] = []
 
     @settings(max_examples=n, database=None, deadline=None, phases=(Phase.generate,), suppress_health_check=list(HealthCheck))

@@ -58,7 +58,7 @@ class Grid:
         self.strides = [math.prod(self.radices[j + 1 :]) for j in range(n)]
         self.rhos = np.array([0.0, params.goal_tol_m, 2.0, math.inf])
 
-    def chunks(self, size: int):  # noqa: ANN201 - a generator of (d, rho) arrays
+    def chunks(self, size: int):
         """(d[B, N], rho[B]) for consecutive index ranges."""
         for start in range(0, self.size, size):
             idx = np.arange(start, min(start + size, self.size), dtype=np.int64)

@@ -227,7 +227,7 @@ def compile_tree(tree: Tree, params: Params) -> CompiledTree:
     gen = _ScalarGen(tree, params, values)
     src = gen.source()
     namespace: dict[str, object] = {"_sqrt": _safe_sqrt, "_INF": math.inf}
-    exec(compile(src, "<navproof-supervisor>", "exec"), namespace)  # noqa: S102 - our own generated code
+    exec(compile(src, "<navproof-supervisor>", "exec"), namespace)
     lv = leaves(tree)
     return CompiledTree(
         tree=tree,

@@ -77,15 +77,15 @@ def quantities(reg: Regions) -> Quantities:
     )
 
 
-def _lt(a, b) -> Cmp:  # noqa: ANN001 - tiny local sugar over Cmp
+def _lt(a, b) -> Cmp:
     return Cmp("<", a, b)
 
 
-def _gt(a, b) -> Cmp:  # noqa: ANN001
+def _gt(a, b) -> Cmp:
     return Cmp(">", a, b)
 
 
-def _ge(a, b) -> Cmp:  # noqa: ANN001
+def _ge(a, b) -> Cmp:
     return Cmp(">=", a, b)
 
 

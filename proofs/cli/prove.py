@@ -87,8 +87,8 @@ def write_outputs(run: RunResults, json_file: str | None, junit_file: str | None
         write_text_atomic(junit_file, junit_xml(run.results))
 
 
-def _progress(stream):  # noqa: ANN001, ANN202
-    def show(ob, i, n, result: Result | None) -> None:  # noqa: ANN001
+def _progress(stream):
+    def show(ob, i, n, result: Result | None) -> None:
         if result is None and stream.isatty():
             stream.write(f"\r[{i + 1}/{n}] {ob.id} ({ob.variant or 'paper'}) ...".ljust(70))
             stream.flush()

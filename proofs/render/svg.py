@@ -270,7 +270,7 @@ class Axes:
         out.append("</g>")
         return "\n".join(out)
 
-    def _draw(self, m: _Mark, X, Y, scale: float, left: float, pw: float) -> list[str]:  # noqa: ANN001
+    def _draw(self, m: _Mark, X, Y, scale: float, left: float, pw: float) -> list[str]:
         st = m.style
         if m.kind == "line":
             runs, cur = [], []

@@ -33,7 +33,7 @@ def _mathml_expr(text: str) -> str | None:
         # Piecewise only becomes a case list when evaluated; the text is sympy's own form anyway.
         expr = parse_expr(text, local_dict=names, evaluate="Piecewise(" in text)
         out = _piecewise(expr) if isinstance(expr, sp.Piecewise) else mathml(expr, printer="presentation")
-    except Exception:  # noqa: BLE001 - any formula sympy cannot read is shown as text instead
+    except Exception:
         return None
     # sympy leaves the relation operators < and > unescaped inside <mo>.
     out = out.replace("<mo><</mo>", "<mo>&lt;</mo>").replace("<mo>></mo>", "<mo>&gt;</mo>")

@@ -30,7 +30,7 @@ def _stop(*_: object) -> None:
     os._exit(143)
 
 
-def _lane(obligations: Sequence[Obligation], budget: Budget, counter, conn: Connection) -> None:  # noqa: ANN001
+def _lane(obligations: Sequence[Obligation], budget: Budget, counter, conn: Connection) -> None:
     # A check may swallow SystemExit (hypothesis runs user code), so a stop must not rely on
     # exceptions: the handler, inherited by the lane's check processes too, kills and exits.
     signal.signal(signal.SIGTERM, _stop)

@@ -28,7 +28,7 @@ def _child(ob: Obligation, budget_s: float, conn: Connection) -> None:
         outcome = ob.check(budget_s)
         assert isinstance(outcome, Outcome), type(outcome)
         conn.send(("ok", outcome))
-    except BaseException as exc:  # noqa: BLE001 - any failure of a check is an `error` verdict
+    except BaseException as exc:
         tb = traceback.format_exc(limit=4).strip().splitlines()
         conn.send(("error", f"{type(exc).__name__}: {exc} [{tb[-3].strip() if len(tb) > 2 else ''}]"))
     finally:
@@ -41,7 +41,7 @@ def run_one(ob: Obligation, budget_s: float, isolate: bool = True) -> Result:
     if not isolate:
         try:
             outcome = ob.check(budget_s)
-        except Exception as exc:  # noqa: BLE001
+        except Exception as exc:
             outcome = Outcome(Verdict.error, message=f"{type(exc).__name__}: {exc}")
         return _result(ob, outcome, time.perf_counter() - t0)
     ctx = mp.get_context("fork")

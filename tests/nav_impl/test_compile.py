@@ -19,7 +19,7 @@ IDS = [f"{v}-{'paper' if p is PAPER else 'corrected'}" for v, p in CASES]
 
 
 @pytest.mark.parametrize(("variant", "params"), CASES, ids=IDS)
-def test_forms_agree_on_a_large_random_batch(variant: str, params) -> None:  # noqa: ANN001
+def test_forms_agree_on_a_large_random_batch(variant: str, params) -> None:
     """On 20,000 vectors (40% of readings on or one ulp around a threshold) both forms pick the same leaf."""
     c = compiled(variant, params)
     d = random_batch(params, 20_000, seed=7)
@@ -31,14 +31,14 @@ def test_forms_agree_on_a_large_random_batch(variant: str, params) -> None:  # n
 
 @pytest.mark.parametrize(("variant", "params"), CASES, ids=IDS)
 @given(data=sonar_vectors(PAPER, allow_invalid=True))
-def test_forms_agree_on_generated_vectors(variant: str, params, data: list[float]) -> None:  # noqa: ANN001
+def test_forms_agree_on_generated_vectors(variant: str, params, data: list[float]) -> None:
     """For any raw vector, including NaN, infinities and negatives, both forms pick the same leaf."""
     c = compiled(variant, params)
     assert c.batch(np.array([data]))[0] == c.scalar(data, math.inf)
 
 
 @pytest.mark.parametrize(("variant", "params"), CASES, ids=IDS)
-def test_random_batch_reaches_many_leaves(variant: str, params) -> None:  # noqa: ANN001
+def test_random_batch_reaches_many_leaves(variant: str, params) -> None:
     """The agreement batch is not degenerate: it reaches at least half of the tree's leaves."""
     c = compiled(variant, params)
     hit = set(c.batch(random_batch(params, 20_000, seed=7)).tolist())

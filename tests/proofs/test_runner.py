@@ -9,7 +9,7 @@ from proofs.results import Verdict
 from proofs.run.runner import run_all, run_one
 
 
-def _ob(check, kind: str = "smt") -> Obligation:  # noqa: ANN001
+def _ob(check, kind: str = "smt") -> Obligation:
     return Obligation(id="T-1", kind=kind, statement="test claim", role="requirement", variant="corrected", check=check)
 
 

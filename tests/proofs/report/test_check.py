@@ -14,27 +14,27 @@ from proofs.results import RunResults
 SECTIONS = ("summary", "ledger", "equations", "supervisor", "falsification", "experiment", "run")
 
 
-def test_report_files_are_written(real_run) -> None:  # noqa: ANN001
+def test_report_files_are_written(real_run) -> None:
     """The run publishes report.html, report.md, results.json and junit.xml and no staging folder."""
     _, out = real_run
     assert {"report.html", "report.md", "results.json", "junit.xml"} <= {p.name for p in out.iterdir()}
     assert not [p for p in out.iterdir() if p.name.startswith(".")]
 
 
-def test_results_json_is_the_run(real_run) -> None:  # noqa: ANN001
+def test_results_json_is_the_run(real_run) -> None:
     """results.json reads back as the same obligations and verdicts the run judged."""
     ev, out = real_run
     back = RunResults.from_json(json.loads((out / "results.json").read_text()))
     assert [(r.id, r.variant, r.verdict) for r in back.results] == [(r.id, r.variant, r.verdict) for r in ev.run.results]
 
 
-def test_every_kind_ran(real_run) -> None:  # noqa: ANN001
+def test_every_kind_ran(real_run) -> None:
     """The small run has symbolic, SMT, falsification and simulation results, all decided."""
     ev, _ = real_run
     assert {r.kind for r in ev.run.results} == {"symbolic", "smt", "fuzz", "sim"}
 
 
-def test_junit_counts_agree_with_exit_code(real_run) -> None:  # noqa: ANN001
+def test_junit_counts_agree_with_exit_code(real_run) -> None:
     """JUnit has a failure or error exactly when the run's exit code is 1."""
     ev, out = real_run
     root = ET.parse(out / "junit.xml").getroot()
@@ -42,13 +42,13 @@ def test_junit_counts_agree_with_exit_code(real_run) -> None:  # noqa: ANN001
     assert (failed > 0) == (ev.exit_code == 1)
 
 
-def test_markdown_has_every_section(real_run) -> None:  # noqa: ANN001
+def test_markdown_has_every_section(real_run) -> None:
     """report.md carries every section of the report."""
     md = (real_run[1] / "report.md").read_text()
     assert all(f'<a id="{s}"></a>' in md for s in SECTIONS)
 
 
-def test_counterexamples_are_published_and_named(real_run) -> None:  # noqa: ANN001
+def test_counterexamples_are_published_and_named(real_run) -> None:
     """Every refuted campaign's scenario file is in the report folder and named in report.html."""
     ev, out = real_run
     html = (out / "report.html").read_text()

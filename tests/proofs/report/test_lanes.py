@@ -9,11 +9,11 @@ from proofs.results import Verdict
 from proofs.run.lanes import run_lanes
 
 
-def _ob(i: int, check) -> Obligation:  # noqa: ANN001
+def _ob(i: int, check) -> Obligation:
     return Obligation(f"T-{i}", "smt", "claim", "requirement", "corrected", check)
 
 
-def _slow_first(i: int):  # noqa: ANN202
+def _slow_first(i: int):
     def check(budget_s: float) -> Outcome:
         time.sleep(0.3 if i == 0 else 0.0)
         return Outcome(Verdict.proved, message=str(i))

@@ -32,7 +32,7 @@ def test_constants_are_bit_exact(x: float) -> None:
 
 
 @pytest.mark.parametrize("params", PARAMS, ids=["paper", "corrected"])
-def test_z3_eq5_matches_the_controller(params) -> None:  # noqa: ANN001
+def test_z3_eq5_matches_the_controller(params) -> None:
     """z3's IEEE evaluation of Eq. 5 and the clip equals the controller's, on every boundary reading and beyond."""
     k, c = eq5_constants(params)
     d = z3.FP("d", z3.Float64())
@@ -46,7 +46,7 @@ def test_z3_eq5_matches_the_controller(params) -> None:  # noqa: ANN001
 
 
 @pytest.mark.parametrize("params", PARAMS, ids=["paper", "corrected"])
-def test_eq5_is_monotone_on_samples(params) -> None:  # noqa: ANN001
+def test_eq5_is_monotone_on_samples(params) -> None:
     """The float Eq. 5 never decreases along sorted readings (the premise of the image bounds)."""
     rng = np.random.default_rng(3)
     xs = np.sort(np.concatenate([rng.uniform(0, params.range_max_m, 4000), boundary_readings(params)]))
@@ -58,7 +58,7 @@ def test_eq5_is_monotone_on_samples(params) -> None:  # noqa: ANN001
 
 @pytest.mark.parametrize("params", PARAMS, ids=["paper", "corrected"])
 @given(x=st.floats(0.0, 5.0), i=st.integers(0, 7))
-def test_inversion_finds_a_reading_with_that_image(params, x: float, i: int) -> None:  # noqa: ANN001
+def test_inversion_finds_a_reading_with_that_image(params, x: float, i: int) -> None:
     """Inverting D_i = distance(d) gives a reading (no larger than d) with exactly that image."""
     got = invert(params, i, distance(params, i, x), 0.0, MAX_DOUBLE)
     assert isinstance(got, float) and got <= x and distance(params, i, got) == distance(params, i, x)
