@@ -9,9 +9,12 @@ too, beside the law it replaces. Symbols carry the assumptions the paper's quant
 
 from __future__ import annotations
 
+from typing import TypeAlias
+
 import sympy as sp
 
-Expr = sp.Expr
+# sympy ships no type information, so its expressions are Any to mypy; the alias names what is meant.
+Expr: TypeAlias = sp.Expr
 
 # --- symbols (assumptions = what the paper's quantities are) --------------------------------
 d = sp.Symbol("d_i", nonnegative=True)  # raw sonar reading
