@@ -14,8 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from nav_impl.geometry import eq5_constants
-from nav_impl.regions import param_values
+from spec.derived import eq5_constants, param_values
 from spec.params import Params
 from spec.rules import (
     Add,

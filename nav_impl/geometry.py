@@ -11,6 +11,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from spec.derived import eq5_constants
 from spec.params import Params
 
 Array = NDArray[np.float64]
@@ -26,13 +27,6 @@ def sonar_points_body(d: ArrayLike, params: Params) -> tuple[Array, Array]:
     x, y, delta = _sensor_columns(params)
     d = np.asarray(d, dtype=float)
     return x + d * np.cos(delta), y + d * np.sin(delta)
-
-
-def eq5_constants(params: Params) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """Per-sensor (k_i, c_i) with D_i = sqrt(d_i^2 + k_i + 2 d_i c_i); computed once, shared by
-    the scalar and batched controllers so that both do the same IEEE operations."""
-    s = params.sensors.sonars
-    return tuple(x.eq5_k_m2 for x in s), tuple(x.eq5_c_m for x in s)
 
 
 def center_distance(d: ArrayLike, params: Params) -> Array:

@@ -14,13 +14,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from nav_impl.geometry import Array
+from spec.derived import phi0
 from spec.errors import InputError
 from spec.params import Params
-
-
-def phi0(params: Params) -> float:
-    """Eq. 12: phi_0 = atan(omega_max / v_max), the heading where Eq. 16 switches branches."""
-    return math.atan(params.omega_max_radps / params.v_max_mps)
 
 
 def arc_curvature(xk: ArrayLike, yk: ArrayLike) -> Array:

@@ -13,7 +13,8 @@ from pathlib import Path
 from typing import Any
 
 from spec.errors import ParameterError
-from spec.sensors import TABLE_1, SensorArray, Sonar
+from spec.ranges import check_fields, checked
+from spec.sensors import SONAR_RANGES, TABLE_1, SensorArray, Sonar
 from spec.tomlfile import read_toml
 
 
@@ -55,21 +56,11 @@ class Params:
     lookahead_m: float = 1.0  # direction policy: distance of the steering point
 
     def __post_init__(self) -> None:
-        for name, (lo, hi) in _RANGES.items():
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ParameterError(f"{name}={value!r}: expected a finite number in [{lo}, {hi}]")
-            if not lo <= value <= hi:
-                raise ParameterError(f"{name}={value!r}: out of range [{lo}, {hi}]")
+        check_fields(self, RANGES, ParameterError)
         if len(self.sensors) < 2:
             raise ParameterError(f"sensors={len(self.sensors)!r}: need at least 2 sonars")
         if self.dbar_m >= self.threshold_m:
             raise ParameterError(f"dbar_m={self.dbar_m!r}: must be below threshold_m={self.threshold_m!r} (paper: D-bar < R_th)")
-
-    @property
-    def zone_m(self) -> float:
-        """R + D_s, the radius of the security zone."""
-        return self.robot_radius_m + self.security_distance_m
 
     def replace(self, **changes: Any) -> Params:
         """A copy with some fields changed, validated like any other."""
@@ -82,8 +73,9 @@ class Params:
         return out
 
 
-# Allowed ranges (inclusive) for every scalar field; the loader and the constructor share them.
-_RANGES: dict[str, tuple[float, float]] = {
+#: Allowed ranges (inclusive) of every scalar field: the constructor, the loader and the
+#: parametric proofs (spec.properties.PARAMETRIC_BOX) all read this one table.
+RANGES: dict[str, tuple[float, float]] = {
     "length_m": (0.05, 5.0),
     "width_m": (0.05, 5.0),
     "footprint_x_offset_m": (-2.0, 2.0),
@@ -102,13 +94,6 @@ _RANGES: dict[str, tuple[float, float]] = {
     "lookahead_m": (0.01, 100.0),
 }
 
-_SONAR_RANGES: dict[str, tuple[float, float]] = {
-    "x_m": (-5.0, 5.0),
-    "y_m": (-5.0, 5.0),
-    "height_m": (0.0, 5.0),
-    "delta_rad": (-math.pi, math.pi),
-}
-
 #: The paper's configuration (Section 4.1, Table 1).
 PAPER = Params()
 
@@ -117,25 +102,16 @@ PAPER = Params()
 CORRECTED = Params(robot_radius_m=0.30)
 
 
-def _number(key: str, value: object, lo: float, hi: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParameterError(f"{key}={value!r}: expected a number in [{lo}, {hi}]")
-    if not math.isfinite(value) or not lo <= value <= hi:
-        raise ParameterError(f"{key}={value!r}: out of range [{lo}, {hi}]")
-    return float(value)
-
-
 def params_from_dict(data: dict[str, Any], base: Params = PAPER) -> Params:
     """Params from plain data over a base; unknown keys, wrong types and ranges are rejected."""
     changes: dict[str, Any] = {}
     for key, value in data.items():
         if key == "sensors":
             changes["sensors"] = _sensors_from_list(value)
-        elif key in _RANGES:
-            lo, hi = _RANGES[key]
-            changes[key] = _number(key, value, lo, hi)
+        elif key in RANGES:
+            changes[key] = checked(key, value, *RANGES[key], error=ParameterError)
         else:
-            allowed = ", ".join(sorted([*_RANGES, "sensors"]))
+            allowed = ", ".join(sorted([*RANGES, "sensors"]))
             raise ParameterError(f"{key}={value!r}: unknown parameter (allowed: {allowed})")
     return dataclasses.replace(base, **changes)
 
@@ -146,15 +122,17 @@ def _sensors_from_list(value: object) -> SensorArray:
     sonars = []
     for i, row in enumerate(value):
         if not isinstance(row, dict):
-            raise ParameterError(f"sensors[{i}]={row!r}: expected a table with keys {sorted(_SONAR_RANGES)}")
-        unknown = set(row) - set(_SONAR_RANGES)
+            raise ParameterError(f"sensors[{i}]={row!r}: expected a table with keys {sorted(SONAR_RANGES)}")
+        unknown = set(row) - set(SONAR_RANGES)
         if unknown:
             key = sorted(unknown)[0]
-            raise ParameterError(f"sensors[{i}].{key}={row[key]!r}: unknown key (allowed: {', '.join(sorted(_SONAR_RANGES))})")
-        missing = set(_SONAR_RANGES) - set(row)
+            raise ParameterError(f"sensors[{i}].{key}={row[key]!r}: unknown key (allowed: {', '.join(sorted(SONAR_RANGES))})")
+        missing = set(SONAR_RANGES) - set(row)
         if missing:
             raise ParameterError(f"sensors[{i}].{sorted(missing)[0]}=None: missing key")
-        sonars.append(Sonar(**{k: _number(f"sensors[{i}].{k}", row[k], *_SONAR_RANGES[k]) for k in _SONAR_RANGES}))
+        sonars.append(
+            Sonar(**{k: checked(f"sensors[{i}].{k}", row[k], *r, error=ParameterError) for k, r in SONAR_RANGES.items()})
+        )
     return SensorArray(tuple(sonars))
 
 
@@ -163,4 +141,4 @@ def load_params(path: str | Path, base: Params = PAPER) -> Params:
     return params_from_dict(read_toml(path, "params", ParameterError), base)
 
 
-__all__ = ["CORRECTED", "PAPER", "Params", "load_params", "params_from_dict"]
+__all__ = ["CORRECTED", "PAPER", "RANGES", "Params", "load_params", "params_from_dict"]

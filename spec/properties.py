@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from spec.params import RANGES
 from spec.rules import (
     MOTION_STATES,
     And,
@@ -43,13 +44,10 @@ KINDS = ("never", "reach", "total", "coverage", "mirror", "parametric")
 
 MOTION = frozenset((*MOTION_STATES, State.NoRule))  # NoRule counts as motion: nothing stops the robot
 
-#: Parameter ranges SUP-PARAMETRIC quantifies over: the ranges the parameter loader accepts
-#: (spec.params), with D-bar < R_th as the paper requires.
+#: Parameter ranges SUP-PARAMETRIC quantifies over: the loader's own ranges (spec.params.RANGES)
+#: for R, D_s, D-bar and R_th, with D-bar < R_th as the paper requires.
 PARAMETRIC_BOX: dict[str, tuple[float, float]] = {
-    "robot_radius_m": (0.01, 5.0),
-    "security_distance_m": (0.0, 5.0),
-    "dbar_m": (0.0, 100.0),
-    "threshold_m": (0.1, 100.0),
+    name: RANGES[name] for name in ("robot_radius_m", "security_distance_m", "dbar_m", "threshold_m")
 }
 
 

@@ -5,6 +5,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+#: Allowed ranges (inclusive) of a sonar's mounting fields, as the parameter loader reads them.
+SONAR_RANGES: dict[str, tuple[float, float]] = {
+    "x_m": (-5.0, 5.0),
+    "y_m": (-5.0, 5.0),
+    "height_m": (0.0, 5.0),
+    "delta_rad": (-math.pi, math.pi),
+}
+
 
 @dataclass(frozen=True)
 class Sonar:
@@ -14,16 +22,6 @@ class Sonar:
     y_m: float
     height_m: float
     delta_rad: float
-
-    @property
-    def eq5_k_m2(self) -> float:
-        """x_i^2 + y_i^2, the constant term of Eq. 5."""
-        return self.x_m * self.x_m + self.y_m * self.y_m
-
-    @property
-    def eq5_c_m(self) -> float:
-        """x_i cos(delta_i) + y_i sin(delta_i), the linear coefficient of Eq. 5 (halved)."""
-        return self.x_m * math.cos(self.delta_rad) + self.y_m * math.sin(self.delta_rad)
 
 
 @dataclass(frozen=True)
@@ -41,19 +39,6 @@ class SensorArray:
     def mirror_index(self, i: int) -> int:
         """The sensor that mirrors sensor i across the body x-axis (i -> N-1-i)."""
         return len(self.sonars) - 1 - i
-
-    def is_mirror_symmetric(self, tol: float = 1e-9) -> bool:
-        """Whether sensor N-1-i is sensor i reflected in the x-axis, for every i."""
-        for i, s in enumerate(self.sonars):
-            m = self.sonars[self.mirror_index(i)]
-            if (
-                abs(s.x_m - m.x_m) > tol
-                or abs(s.y_m + m.y_m) > tol
-                or abs(s.delta_rad + m.delta_rad) > tol
-                or abs(s.height_m - m.height_m) > tol
-            ):
-                return False
-        return True
 
 
 def _row(x: float, y: float, delta: float) -> Sonar:

@@ -34,6 +34,7 @@ from proofs.obligation import Outcome
 from proofs.render.atomic import write_text_atomic
 from proofs.results import Verdict
 from spec.configs import Config
+from spec.derived import zone_m
 
 #: Episode limits of fuzzed tasks (goals lie 1.5-5.5 m away).
 FUZZ_LIMITS = Limits(time_limit_s=90.0, stall_s=3.0, progress_window_s=20.0, progress_m=0.05)
@@ -111,7 +112,7 @@ def scenario_for(case: FuzzCase, config: Config, sensor: str, seed: int, name: s
 
 
 def _feasible(case: FuzzCase, config: Config) -> bool:
-    return reachable(case.world, case.start[:2], case.goal, config.params.zone_m)
+    return reachable(case.world, case.start[:2], case.goal, zone_m(config.params))
 
 
 def _key(case: FuzzCase) -> str:

@@ -9,7 +9,7 @@ the goal lies on the +x axis. Families, each aimed at a way a reactive sonar con
 - ``u_trap``: a U open toward the robot with the goal behind its back wall;
 - ``poles``: thin poles near the route, some exactly between two neighbouring beams;
 - ``surrounded``: the goal ringed by obstacles with gaps;
-- ``echoes``: poles placed at the echo points of a drawn sonar vector (``readings``), so that
+- ``echoes``: poles placed at the echo points of a drawn sonar vector (``proofs.fuzz.strategies``), so that
   the first scan reads that vector: readings on every rule threshold, 0 and range_max.
 
 After drawing, any obstacle that touches the start footprint (plus ``START_MARGIN_M``) or comes
@@ -26,7 +26,7 @@ from hypothesis import strategies as st
 from nav_impl.sim.collision import Footprint, clearance
 from nav_impl.sim.kinematics import Pose
 from nav_impl.sim.world import Circle, Obstacle, Segment, World, box
-from proofs.fuzz.readings import sonar_vectors
+from proofs.fuzz.strategies import sonar_vectors
 from spec.params import Params
 
 START_MARGIN_M = 0.02
@@ -185,7 +185,7 @@ def echo_poles(params: Params, readings: list[float], heading: float, radius_m: 
 def echoes(draw: st.DrawFn, params: Params) -> FuzzCase:
     """Poles at the echo points of a drawn sonar vector, seen from the start."""
     length, heading = draw(_length), draw(_heading)
-    obs: list[Obstacle] = list(echo_poles(params, draw(sonar_vectors(params)), heading, draw(_coord(0.01, 0.15))))
+    obs: list[Obstacle] = list(echo_poles(params, draw(sonar_vectors(params, ties=False)), heading, draw(_coord(0.01, 0.15))))
     return _case("echoes", obs, heading, length, params)
 
 

@@ -19,6 +19,7 @@ from proofs.report.evidence import Evidence
 from proofs.report.falsification import sonar_of
 from proofs.report.numbers import value_text
 from proofs.results import Result, Verdict
+from spec.derived import eq5_constants, eq5_readings, zone_m
 from spec.params import Params, params_from_dict
 from spec.provenance import CORRECTED_CHANGES, PARAM_SOURCES
 from spec.regions import regions
@@ -113,13 +114,11 @@ def _sensor_table(p: Params) -> Table:
 
 def ray_point(p: Params, i: int, r: float) -> tuple[float, float] | None:
     """Where sensor i's ray is at distance r from the robot centre (Eq. 5 inverted), if it gets there."""
-    s = p.sensors[i]
-    rad = s.eq5_c_m**2 - s.eq5_k_m2 + r * r
-    if rad < 0:
+    s, (k, c) = p.sensors[i], eq5_constants(p)
+    roots = eq5_readings(k[i], c[i], r)
+    if roots is None or roots[1] < 0:
         return None
-    d = -s.eq5_c_m + math.sqrt(rad)
-    if d < 0:
-        return None
+    d = roots[1]
     return s.x_m + d * math.cos(s.delta_rad), s.y_m + d * math.sin(s.delta_rad)
 
 
@@ -139,7 +138,7 @@ def blind_spots(p: Params, radii: Sequence[float]) -> tuple[list[tuple[int, int,
 
 
 def _blind_blocks(p: Params) -> list[Block]:
-    radii = (p.zone_m, 1.0, 2.0)
+    radii = (zone_m(p), 1.0, 2.0)
     pairs, rear = blind_spots(p, radii)
     rows = tuple(
         ((f"{a} - {b}",), (f"{math.degrees(g):.1f}",), *((f"{w:.3f}" if w is not None else "-",) for w in ws))

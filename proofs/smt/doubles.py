@@ -25,12 +25,11 @@ from functools import lru_cache
 
 import z3
 
-from nav_impl.geometry import eq5_constants
-from nav_impl.regions import param_values
 from proofs.smt.claims import Search
 from proofs.smt.image import MAX_DOUBLE, distance, invert, invert_negative, monotone
 from proofs.smt.replay import Witness
 from proofs.smt.term import TreeTerm
+from spec.derived import eq5_constants, param_values
 from spec.params import Params
 from spec.rules import Tree
 

@@ -12,10 +12,10 @@ from fractions import Fraction
 
 import z3
 
-from nav_impl.geometry import eq5_constants
 from proofs.smt.doubles import FLAVOURS, DoubleEncoding, fp
 from proofs.smt.reals import RealArithmetic, RealEncoding
 from proofs.smt.term import TreeTerm
+from spec.derived import eq5_constants
 from spec.params import Params
 from spec.rules import Branch, Cmp, Cond, Tree, nodes
 

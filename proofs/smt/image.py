@@ -14,7 +14,8 @@ import struct
 
 import numpy as np
 
-from nav_impl.geometry import clipped_distance, eq5_constants
+from nav_impl.geometry import clipped_distance
+from spec.derived import eq5_constants, eq5_readings
 from spec.params import Params
 
 MAX_DOUBLE = 1.7976931348623157e308
@@ -65,15 +66,12 @@ def invert(params: Params, i: int, target: float, lo: float, hi: float) -> float
 
 
 def invert_negative(params: Params, i: int, target: float, ulps: int = 64) -> float | None:
-    """A finite negative reading whose distance is exactly ``target``, if one lies near the real
-    preimages d = -c -+ sqrt(target^2 - k + c^2) (Eq. 5 is a parabola under the root)."""
+    """A finite negative reading whose distance is exactly ``target``, if one lies within ``ulps``
+    of a real preimage of ``target`` (Eq. 5 is a parabola under the root: two of them)."""
     k, c = eq5_constants(params)
     if not (math.isfinite(target) and target > 0.0):
         return None
-    disc = target * target - k[i] + c[i] * c[i]
-    if disc < 0.0:
-        return None
-    for guess in (-c[i] - math.sqrt(disc), -c[i] + math.sqrt(disc)):
+    for guess in eq5_readings(k[i], c[i], target) or ():
         if not guess < 0.0:
             continue
         x = guess

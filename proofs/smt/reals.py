@@ -17,7 +17,6 @@ and derives oP1, oP2 inside the encoding from Eq. 10-11 (the only nonlinear cons
 
 from __future__ import annotations
 
-import decimal
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -25,11 +24,10 @@ from fractions import Fraction
 
 import z3
 
-from nav_impl.geometry import eq5_constants
-from nav_impl.regions import param_values
 from proofs.smt.claims import Search
 from proofs.smt.replay import Witness
 from proofs.smt.term import TreeTerm
+from spec.derived import eq5_constants, eq5_readings, param_values
 from spec.errors import ParameterError
 from spec.params import Params
 from spec.regions import regions
@@ -72,7 +70,7 @@ def _eq11_square(params: Params, i: int, zone: z3.ArithRef) -> z3.ArithRef:
     s = params.sensors[i]
     side = math.copysign(1.0, s.delta_rad)
     dbar = (zone - rational(side * s.y_m)) / rational(side * math.sin(s.delta_rad))
-    return dbar * dbar + rational(s.eq5_k_m2) + 2 * dbar * rational(s.eq5_c_m)
+    return dbar * dbar + rational(eq5_constants(params)[0][i]) + 2 * dbar * rational(eq5_constants(params)[1][i])
 
 
 def _order_lemma(params: Params, lo: float, hi: float) -> bool:
@@ -166,16 +164,9 @@ def reading_for(params: Params, i: int, u: Fraction) -> float:
         return float(low)
     if r >= _radicand(params, i, high):
         return float(high)
-    with decimal.localcontext() as ctx:
-        ctx.prec = 60
-        disc = (_dec(Fraction(c[i]) ** 2 - Fraction(k[i]) + r)).sqrt()
-        roots = [-_dec(Fraction(c[i])) + disc, -_dec(Fraction(c[i])) - disc]
-    inside = [x for x in roots if 0 <= x <= _dec(Fraction(params.range_max_m))]
-    return float(inside[0]) if inside else float(low)
-
-
-def _dec(f: Fraction) -> decimal.Decimal:
-    return decimal.Decimal(f.numerator) / decimal.Decimal(f.denominator)
+    roots = eq5_readings(k[i], c[i], u)
+    inside = [x for x in reversed(roots or ()) if 0.0 <= x <= params.range_max_m]
+    return inside[0] if inside else float(low)
 
 
 #: Width 2^-BOUND_BITS of the rational enclosure of each image endpoint: far below a double's

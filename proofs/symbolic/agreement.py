@@ -25,6 +25,7 @@ from proofs.results import Verdict
 from proofs.symbolic.decide import Deadline, Step, budgeted, conclude, exact
 from proofs.symbolic.errata import Erratum
 from proofs.symbolic.partition import sector_sets
+from spec import derived as SD
 from spec import equations as E
 from spec.params import Params
 from spec.regions import regions
@@ -108,9 +109,9 @@ def _readings(params: Params, rows: int, seed: int) -> np.ndarray:
     d = _rng(seed).uniform(0.0, params.range_max_m, (rows, n))
     x, y, delta = _sensor_columns(params)
     inverse = _eq5_inverse()
-    rect = NR.rectangle_distances(params)
+    rect = SD.rectangle_distances(params)
     rows_special = [np.full(n, 0.0), np.full(n, params.range_max_m)]
-    for t in (params.zone_m, rect.op1_m, rect.op2_m, params.threshold_m):
+    for t in (SD.zone_m(params), rect.op1_m, rect.op2_m, params.threshold_m):
         s = np.nan_to_num(np.asarray(inverse(x, y, delta, t), dtype=float), nan=0.0).clip(0.0)
         rows_special += [s, np.nextafter(s, -np.inf).clip(0.0), np.nextafter(s, np.inf)]
     d[: len(rows_special)] = np.array(rows_special)
@@ -301,7 +302,7 @@ def _rect_rows(params: Params, impl: Callable[[Params], Any]) -> tuple[dict[str,
 
 
 @budgeted
-def check_eq10(dl: Deadline, params: Params, impl: Callable[[Params], Any] = NR.rectangle_distances) -> Outcome:
+def check_eq10(dl: Deadline, params: Params, impl: Callable[[Params], Any] = SD.rectangle_distances) -> Outcome:
     """IMPL-EQ-10: rectangle_distances' d-bar_1, d-bar_2 against Eq. 10 over 1,000+ (R, D_s)."""
     pts, got, want = _rect_rows(params, impl)
     dl.check()
@@ -309,7 +310,7 @@ def check_eq10(dl: Deadline, params: Params, impl: Callable[[Params], Any] = NR.
 
 
 @budgeted
-def check_eq11(dl: Deadline, params: Params, impl: Callable[[Params], Any] = NR.rectangle_distances) -> Outcome:
+def check_eq11(dl: Deadline, params: Params, impl: Callable[[Params], Any] = SD.rectangle_distances) -> Outcome:
     """IMPL-EQ-11: rectangle_distances' oP-bar_1, oP-bar_2 against Eq. 11 over 1,000+ (R, D_s)."""
     pts, got, want = _rect_rows(params, impl)
     dl.check()
@@ -317,7 +318,7 @@ def check_eq11(dl: Deadline, params: Params, impl: Callable[[Params], Any] = NR.
 
 
 @budgeted
-def check_eq12(dl: Deadline, params: Params, impl: Callable[[Params], float] = NV.phi0) -> Outcome:
+def check_eq12(dl: Deadline, params: Params, impl: Callable[[Params], float] = SD.phi0) -> Outcome:
     """IMPL-EQ-12: phi0 against Eq. 12 over 1,000+ (v_max, omega_max), range ends included."""
     rng = _rng(10)
     pairs = list(zip(rng.uniform(0.001, 10.0, MIN_POINTS), rng.uniform(0.001, 20.0, MIN_POINTS)))
@@ -387,7 +388,7 @@ def check_eq15(dl: Deadline, params: Params, impl: Callable[..., np.ndarray] = N
 
 
 def _headings(params: Params, seed: int) -> np.ndarray:
-    p0 = NV.phi0(params)
+    p0 = SD.phi0(params)
     edges = [p0, -p0, math.pi / 2, -math.pi / 2, math.pi - p0, -(math.pi - p0), 0.0]
     ends = [math.pi, -math.pi, math.nextafter(math.pi, 0), math.nextafter(-math.pi, 0)]
     return np.concatenate([_rng(seed).uniform(-math.pi, math.pi, 1200), _ulps(edges), ends])
@@ -459,9 +460,9 @@ CHECKS: dict[str, tuple[str, Callable[..., Outcome]]] = {
     "IMPL-EQ-7": ("nav_impl.geometry.body_to_world (and world_to_body)", check_eq7),
     "IMPL-EQ-8": ("nav_impl.geometry.goal_polar", check_eq8),
     "IMPL-EQ-9": ("nav_impl.regions.region_minima", check_eq9),
-    "IMPL-EQ-10": ("nav_impl.regions.rectangle_distances (d-bar)", check_eq10),
-    "IMPL-EQ-11": ("nav_impl.regions.rectangle_distances (oP-bar)", check_eq11),
-    "IMPL-EQ-12": ("nav_impl.velocity.phi0", check_eq12),
+    "IMPL-EQ-10": ("spec.derived.rectangle_distances (d-bar)", check_eq10),
+    "IMPL-EQ-11": ("spec.derived.rectangle_distances (oP-bar)", check_eq11),
+    "IMPL-EQ-12": ("spec.derived.phi0", check_eq12),
     "IMPL-EQ-13": ("nav_impl.velocity.arc_radius and arc_curvature", check_eq13),
     "IMPL-EQ-14": ("nav_impl.velocity.arc_heading", check_eq14),
     "IMPL-EQ-15": ("nav_impl.velocity.speed_factor", check_eq15),

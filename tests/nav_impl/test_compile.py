@@ -9,10 +9,10 @@ import pytest
 from hypothesis import given
 
 from nav_impl.controller import compiled
+from proofs.fuzz.strategies import random_batch, sonar_vectors
 from spec.params import CORRECTED, PAPER
 from spec.rules import leaves
 from spec.supervisor import VARIANTS
-from tests.strategies import random_batch, sonar_vectors
 
 CASES = [(v, p) for v in VARIANTS for p in (PAPER, CORRECTED)]
 IDS = [f"{v}-{'paper' if p is PAPER else 'corrected'}" for v, p in CASES]

@@ -10,9 +10,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from nav_impl.controller import Controller
+from proofs.fuzz.strategies import sonar_vectors
 from spec.configs import CONFIGS
 from spec.rules import State
-from tests.strategies import sonar_vectors
 
 BAD = [math.nan, math.inf, -math.inf, -0.01, -1e-300]
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from nav_impl.regions import rectangle_distances
+from spec.derived import rectangle_distances, zone_m
 from spec.params import CORRECTED, PAPER, Params
 from spec.regions import regions
 
@@ -24,7 +24,7 @@ def _ray_meets_line(params: Params, i: int, y_line: float) -> tuple[float, np.nd
 @pytest.mark.parametrize("params", [PAPER, CORRECTED], ids=["paper", "corrected"])
 def test_rectangle_distances_match_first_principles(params: Params) -> None:
     """d-bar_1, d-bar_2 and oP-bar_1, oP-bar_2 equal the ray/tangent-line intersection geometry."""
-    zone = params.robot_radius_m + params.security_distance_m
+    zone = zone_m(params)
     t1, p1 = _ray_meets_line(params, 1, zone)
     t2, p2 = _ray_meets_line(params, 2, zone)
     got = rectangle_distances(params)
@@ -42,7 +42,7 @@ def test_paper_rectangle_numbers() -> None:
 
 def test_mirror_sensors_give_the_same_distances() -> None:
     """The symmetric forms of Eq. 10 with sensors 6 and 5 give the same d-bar as sensors 1 and 2."""
-    zone = PAPER.robot_radius_m + PAPER.security_distance_m
+    zone = zone_m(PAPER)
     for left, right in [(1, 6), (2, 5)]:
         assert _ray_meets_line(PAPER, right, -zone)[0] == pytest.approx(_ray_meets_line(PAPER, left, zone)[0], rel=1e-12)
 

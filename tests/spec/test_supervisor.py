@@ -13,11 +13,11 @@ import pytest
 from hypothesis import given
 
 from nav_impl.controller import compiled
-from nav_impl.regions import param_values
+from proofs.fuzz.strategies import random_batch, sonar_vectors
+from spec.derived import eq5_constants, param_values
 from spec.params import CORRECTED, PAPER
 from spec.rules import State, pseudocode
 from spec.supervisor import VARIANTS, supervisor_tree
-from tests.strategies import random_batch, sonar_vectors
 
 D_OF = np.vectorize(lambda d, k, c, r: min(math.sqrt(d * d + k + 2.0 * d * c), r))
 
@@ -27,7 +27,7 @@ D_OF = np.vectorize(lambda d, k, c, r: min(math.sqrt(d * d + k + 2.0 * d * c), r
 def test_pause_inside_security_zone(variant: str, data: list[float]) -> None:
     """Whenever some D_i < R + D_s, every variant answers Pause (never Forward, never a turn)."""
     c = compiled(variant, PAPER)
-    D = [min(math.sqrt(d * d + s.eq5_k_m2 + 2 * d * s.eq5_c_m), PAPER.threshold_m) for d, s in zip(data, PAPER.sensors.sonars)]
+    D = [min(math.sqrt(d * d + k + 2 * d * c), PAPER.threshold_m) for d, k, c in zip(data, *eq5_constants(PAPER))]
     if min(D) < PAPER.robot_radius_m + PAPER.security_distance_m:
         assert c.state(data) is State.Pause
 
@@ -55,8 +55,7 @@ def test_corrected_never_turns_into_a_blocked_side() -> None:
     op1 = param_values(CORRECTED)["op1_m"]
     d = random_batch(CORRECTED, 20_000, seed=3)
     s = c.batch_states(d)
-    k = np.array([x.eq5_k_m2 for x in CORRECTED.sensors.sonars])
-    cc = np.array([x.eq5_c_m for x in CORRECTED.sensors.sonars])
+    k, cc = (np.array(v) for v in eq5_constants(CORRECTED))
     D = np.minimum(np.sqrt(d * d + k + 2.0 * d * cc), CORRECTED.threshold_m)
     DL, DR = D[:, [0, 1, 2]].min(1), D[:, [5, 6, 7]].min(1)
     assert not np.any((s == State.TurnLeft.code) & (DL < op1) & (DR >= op1))

@@ -8,7 +8,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from nav_impl.sim.kinematics import arc_pose, point_speed_bound, wrap
-from tests.strategies import commands, poses
+from proofs.fuzz.strategies import commands, poses
 
 ang = st.floats(-math.pi, math.pi, allow_nan=False)
 vel = st.floats(-1.0, 1.0, allow_nan=False)

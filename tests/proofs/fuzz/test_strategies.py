@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import math
 
-from hypothesis import given, settings
+from hypothesis import find, given, settings
 from hypothesis import strategies as st
 
 from nav_impl.geometry import center_distance
 from nav_impl.sim.collision import Footprint, clearance
 from nav_impl.sim.sonar import scan, sonar_model
 from nav_impl.sim.world import World
-from proofs.fuzz.readings import boundary_readings, sonar_vectors, thresholds
+from proofs.fuzz.strategies import boundary_readings, reading_for_distance, readings_at, sonar_vectors, thresholds
 from proofs.fuzz.worlds import FAMILIES, START_MARGIN_M, FuzzCase, echo_poles, fuzz_cases
 from spec.configs import CONFIGS
 
@@ -52,3 +52,18 @@ def test_an_echo_pole_is_read_at_its_distance(i: int, data: st.DataObject, headi
     pole = echo_poles(PARAMS, [d if j == i else PARAMS.range_max_m for j in range(8)], heading, r)
     got = scan(World(tuple(pole)), (0.0, 0.0, heading), PARAMS, sonar_model("ray"), None)
     assert math.isclose(got[i], d, rel_tol=1e-9, abs_tol=1e-12)
+
+
+def test_readings_at_a_threshold_stay_in_the_sensor_range() -> None:
+    """The reading for a threshold and its ulps either side all lie in [0, range_max], the reading itself included."""
+    for i in range(8):
+        for t in thresholds(PARAMS):
+            near = readings_at(PARAMS, i, t, ulps=2)
+            assert len(near) == 5 and all(0.0 <= x <= PARAMS.range_max_m for x in near)
+            assert reading_for_distance(PARAMS, i, t) == near[2]
+
+
+def test_sonar_vectors_include_ties() -> None:
+    """Some drawn vector repeats one reading on every sensor (all region minima equal)."""
+    v = find(sonar_vectors(PARAMS), lambda v: len(set(v)) == 1 and v[0] > 0.0)
+    assert len(v) == 8

@@ -14,12 +14,15 @@ from typing import Any
 import numpy as np
 
 from nav_impl.compile import compile_tree
-from nav_impl.geometry import eq5_constants
-from nav_impl.regions import param_values
+from spec.derived import eq5_constants, param_values, zone_m
 from spec.params import Params
 from spec.regions import regions
 from spec.rules import State, Tree
-from tests.strategies import eq5
+
+
+def _eq5(d: float, k: float, c: float, rth: float) -> float:
+    """The controller's clipped D_i for a raw reading, with the same IEEE operations."""
+    return min(math.sqrt(d * d + k + 2.0 * d * c), rth)
 
 
 def forms(tree: Tree, params: Params, ranges: Sequence[float], rho: float) -> tuple[State, State]:
@@ -32,7 +35,7 @@ def forms(tree: Tree, params: Params, ranges: Sequence[float], rho: float) -> tu
 
 def _view(params: Params, ranges: Sequence[float]) -> dict[str, Any]:
     k, c = eq5_constants(params)
-    D = [eq5(d, k[i], c[i], params.threshold_m) if 0.0 <= d < math.inf else math.nan for i, d in enumerate(ranges)]
+    D = [_eq5(d, k[i], c[i], params.threshold_m) if 0.0 <= d < math.inf else math.nan for i, d in enumerate(ranges)]
     reg, v = regions(params), param_values(params)
     m = lambda idx: min(D[i] for i in idx)  # noqa: E731
     return {
@@ -44,7 +47,7 @@ def _view(params: Params, ranges: Sequence[float]) -> dict[str, Any]:
         "corners": min(D[reg.corner_pair[0]], D[reg.corner_pair[1]]),
         "op1": v["op1_m"],
         "op2": v["op2_m"],
-        "zone": params.robot_radius_m + params.security_distance_m,
+        "zone": zone_m(params),
         "tol": params.goal_tol_m,
         "invalid": any(not (0.0 <= d < math.inf) for d in ranges),
     }

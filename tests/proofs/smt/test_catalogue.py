@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from spec.params import _RANGES
+from spec.params import RANGES
 from spec.properties import BY_ID, CATALOGUE, PARAMETRIC_BOX, properties_for
 from spec.supervisor import VARIANTS
 
@@ -39,7 +39,7 @@ def test_parametric_lifts_safety_properties_only() -> None:
 
 def test_parametric_box_is_what_the_loader_accepts() -> None:
     """The parameter ranges of SUP-PARAMETRIC are exactly the ranges a parameter file may set."""
-    assert all(PARAMETRIC_BOX[k] == _RANGES[k] for k in PARAMETRIC_BOX)
+    assert all(PARAMETRIC_BOX[k] == RANGES[k] for k in PARAMETRIC_BOX)
 
 
 def test_statements_are_sentences() -> None:

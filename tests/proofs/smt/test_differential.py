@@ -10,12 +10,12 @@ import pytest
 
 from nav_impl.compile import CompiledTree
 from nav_impl.controller import compiled
+from proofs.fuzz.strategies import random_batch, readings_at, thresholds
 from proofs.obligation import Outcome
 from proofs.smt.evaluate import double_leaf, real_leaf, real_margins
 from spec.configs import CONFIGS
 from spec.params import Params
 from spec.properties import CATALOGUE
-from tests.strategies import random_batch, raw_for_distance, thresholds
 
 Get = Callable[[str, str], Outcome]
 
@@ -39,7 +39,7 @@ def _threshold_vectors(params: Params, rng: np.random.Generator) -> Iterator[lis
     n = len(params.sensors)
     for t in thresholds(params):
         for i in range(n):
-            for x in raw_for_distance(params, i, t):
+            for x in readings_at(params, i, t, ulps=4):
                 row = rng.uniform(0.0, params.range_max_m, n)
                 row[i] = x
                 yield row.tolist()

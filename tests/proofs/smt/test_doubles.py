@@ -12,11 +12,11 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from nav_impl.geometry import eq5_constants
+from proofs.fuzz.strategies import boundary_readings
 from proofs.smt.doubles import exact_distance, fp, to_float
 from proofs.smt.image import MAX_DOUBLE, distance, invert, monotone
 from spec.configs import CONFIGS
 from spec.params import CORRECTED, PAPER
-from tests.strategies import boundary_readings
 
 PARAMS = [PAPER, CORRECTED]
 
@@ -36,7 +36,7 @@ def test_z3_eq5_matches_the_controller(params) -> None:
     """z3's IEEE evaluation of Eq. 5 and the clip equals the controller's, on every boundary reading and beyond."""
     k, c = eq5_constants(params)
     d = z3.FP("d", z3.Float64())
-    readings = boundary_readings(params) + [math.nan, math.inf, -math.inf, -0.0, -0.3, 1e200, MAX_DOUBLE]
+    readings = boundary_readings(params, ulps=3) + [math.nan, math.inf, -math.inf, -0.0, -0.3, 1e200, MAX_DOUBLE]
     for i in range(len(params.sensors)):
         term = exact_distance(d, k[i], c[i], params.threshold_m)
         for x in readings[::3]:
@@ -49,7 +49,7 @@ def test_z3_eq5_matches_the_controller(params) -> None:
 def test_eq5_is_monotone_on_samples(params) -> None:
     """The float Eq. 5 never decreases along sorted readings (the premise of the image bounds)."""
     rng = np.random.default_rng(3)
-    xs = np.sort(np.concatenate([rng.uniform(0, params.range_max_m, 4000), boundary_readings(params)]))
+    xs = np.sort(np.concatenate([rng.uniform(0, params.range_max_m, 4000), boundary_readings(params, ulps=3)]))
     for i in range(len(params.sensors)):
         assert monotone(params, i)
         ys = [distance(params, i, float(x)) for x in xs]

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from nav_impl.compile import compile_tree
+from proofs.fuzz.strategies import random_batch
 from proofs.mutation import OPERATORS, find, mutants
 from proofs.results import Verdict
 from proofs.smt.prove import decide
@@ -14,7 +15,6 @@ from spec.properties import BY_ID, CATALOGUE
 from spec.rules import State
 from spec.supervisor import supervisor_tree
 from tests.proofs.smt.oracle import shows_violation
-from tests.strategies import random_batch
 
 TREE = supervisor_tree("corrected", CORRECTED)
 BUDGET_S = 120.0
