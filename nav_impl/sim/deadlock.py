@@ -26,6 +26,7 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 from spec.errors import InputError
+from spec.ranges import check_fields
 
 _RANGES: dict[str, tuple[float, float]] = {
     "time_limit_s": (0.1, 3600.0),
@@ -51,10 +52,7 @@ class Limits:
     contact_tol_m: float = 1e-6
 
     def __post_init__(self) -> None:
-        for key, (lo, hi) in _RANGES.items():
-            value = getattr(self, key)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (lo <= value <= hi):
-                raise InputError(f"limits.{key}={value!r}: expected a number in [{lo}, {hi}]")
+        check_fields(self, _RANGES, InputError, prefix="limits.")
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data for scenario files."""

@@ -24,7 +24,6 @@ field, e.g. ``world.obstacles[2].radius_m=-1: expected a positive number``.
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -42,6 +41,7 @@ from nav_impl.velocity import LAWS
 from spec.configs import CONFIGS
 from spec.errors import InputError, ParameterError, VersionError
 from spec.params import Params, params_from_dict
+from spec.ranges import checked
 
 FORMAT = "navproof-scenario"
 FORMAT_VERSION = 1
@@ -181,18 +181,20 @@ def _obstacle_to_dict(o: Obstacle) -> dict[str, Any]:
 # ---- reading and validating ---------------------------------------------------------------------
 
 
-def _num(where: str, value: object, lo: float = -math.inf, hi: float = math.inf) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise InputError(f"{where}={value!r}: expected a finite number")
-    if not lo <= value <= hi:
-        raise InputError(f"{where}={value!r}: out of range [{lo}, {hi}]")
-    return float(value)
-
-
 def _vec(where: str, value: object, n: int) -> tuple[float, ...]:
     if not isinstance(value, list) or len(value) != n:
         raise InputError(f"{where}={value!r}: expected a list of {n} numbers")
-    return tuple(_num(f"{where}[{i}]", v) for i, v in enumerate(value))
+    return tuple(checked(f"{where}[{i}]", v, error=InputError) for i, v in enumerate(value))
+
+
+def _point(where: str, value: object) -> tuple[float, float]:
+    x, y = _vec(where, value, 2)
+    return x, y
+
+
+def _pose(where: str, value: object) -> Pose:
+    x, y, theta = _vec(where, value, 3)
+    return x, y, theta
 
 
 def _obj(where: str, value: object) -> dict[str, Any]:
@@ -218,22 +220,22 @@ def _obstacle(where: str, data: object) -> Obstacle:
         k = sorted(extra)[0]
         raise InputError(f"{where}.{k}={d[k]!r}: unknown field for a {kind}")
     if kind == "circle":
-        x = _num(f"{where}.x_m", _require(where, d, "x_m"))
-        y = _num(f"{where}.y_m", _require(where, d, "y_m"))
+        x = checked(f"{where}.x_m", _require(where, d, "x_m"), error=InputError)
+        y = checked(f"{where}.y_m", _require(where, d, "y_m"), error=InputError)
         r = _require(where, d, "radius_m")
-        if _num(f"{where}.radius_m", r) <= 0.0:
+        if checked(f"{where}.radius_m", r, error=InputError) <= 0.0:
             raise InputError(f"{where}.radius_m={r!r}: expected a positive number")
         return Circle(x, y, float(r))
     if kind == "segment":
-        a = _vec(f"{where}.a", _require(where, d, "a"), 2)
-        b = _vec(f"{where}.b", _require(where, d, "b"), 2)
+        a = _point(f"{where}.a", _require(where, d, "a"))
+        b = _point(f"{where}.b", _require(where, d, "b"))
         if a == b:
             raise InputError(f"{where}.b={list(b)!r}: a segment needs two distinct end points")
         return Segment(a[0], a[1], b[0], b[1])
     vs = _require(where, d, "vertices")
     if not isinstance(vs, list) or len(vs) < 3:
         raise InputError(f"{where}.vertices={vs!r}: expected a list of at least 3 points")
-    return Polygon(tuple(_vec(f"{where}.vertices[{i}]", v, 2) for i, v in enumerate(vs)))  # type: ignore[misc]
+    return Polygon(tuple(_point(f"{where}.vertices[{i}]", v) for i, v in enumerate(vs)))
 
 
 def scenario_from_dict(
@@ -285,14 +287,14 @@ def scenario_from_dict(
         k = sorted(unknown)[0]
         raise InputError(f"limits.{k}={lim_d[k]!r}: unknown field (allowed: {', '.join(Limits().to_dict())})")
     limits = Limits(**lim_d)
-    start = _vec("start", _require("", d, "start"), 3)
-    goal = _vec("goal", _require("", d, "goal"), 2)
+    start = _pose("start", _require("", d, "start"))
+    goal = _point("goal", _require("", d, "goal"))
     world_d = _obj("world", _require("", d, "world"))
     obs = _require("world", world_d, "obstacles")
     if not isinstance(obs, list):
         raise InputError(f"world.obstacles={obs!r}: expected a list")
     world = World(tuple(_obstacle(f"world.obstacles[{i}]", o) for i, o in enumerate(obs)))
-    c, owner = clearance(world, Footprint.of(params), start)  # type: ignore[arg-type]
+    c, owner = clearance(world, Footprint.of(params), start)
     if c <= limits.contact_tol_m:
         raise InputError(f"start={list(start)!r}: the footprint touches world.obstacles[{owner}]")
     expected = None
@@ -306,9 +308,9 @@ def scenario_from_dict(
             raise InputError(f"expected.digest={digest!r}: expected a string")
         expected = Expected(
             outcome,
-            _num("expected.time_s", _require("expected", e, "time_s"), 0.0),
-            _vec("expected.final_pose", _require("expected", e, "final_pose"), 3),  # type: ignore[arg-type]
-            _num("expected.min_clearance_m", _require("expected", e, "min_clearance_m"), 0.0),
+            checked("expected.time_s", _require("expected", e, "time_s"), 0.0, error=InputError),
+            _pose("expected.final_pose", _require("expected", e, "final_pose")),
+            checked("expected.min_clearance_m", _require("expected", e, "min_clearance_m"), 0.0, error=InputError),
             digest,
         )
     for key in ("name", "notes", "navproof_version"):
@@ -320,7 +322,7 @@ def scenario_from_dict(
         goal=goal,
         variant=cfg.variant,
         law=law,
-        policy=pol,  # type: ignore[arg-type]
+        policy=pol,
         params=params,
         sonar=sonar,
         seed=seed,

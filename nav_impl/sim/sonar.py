@@ -31,6 +31,7 @@ from nav_impl.sim.kinematics import Pose
 from nav_impl.sim.world import Array, World
 from spec.errors import InputError
 from spec.params import Params
+from spec.ranges import check_fields
 
 _LIMITS: dict[str, tuple[float, float]] = {
     "aperture_rad": (0.0, 3.0),
@@ -57,10 +58,7 @@ class SonarModel:
     def __post_init__(self) -> None:
         if self.name not in SONAR_MODELS:
             raise InputError(f"sonar.model={self.name!r}: expected one of {', '.join(SONAR_MODELS)}")
-        for key, (lo, hi) in _LIMITS.items():
-            value = getattr(self, key)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (lo <= value <= hi):
-                raise InputError(f"sonar.{key}={value!r}: expected a number in [{lo}, {hi}]")
+        check_fields(self, _LIMITS, InputError, prefix="sonar.")
 
     @property
     def random(self) -> bool:

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 Array = NDArray[np.float64]
 
@@ -219,7 +219,7 @@ class World:
         ox, oy = origins[:, 0:1], origins[:, 1:2]
         ux, uy = axes[:, 0:1], axes[:, 1:2]
 
-        def inside(px: Array, py: Array) -> tuple[Array, Array]:
+        def inside(px: Array, py: Array) -> tuple[Array, NDArray[np.bool_]]:
             dx, dy = px - ox, py - oy
             n = np.hypot(dx, dy)
             return n, (dx * ux + dy * uy) >= n * cos_a
@@ -270,7 +270,7 @@ class World:
         px, py = np.asarray(px, dtype=float), np.asarray(py, dtype=float)
         if not self.polygon_edges.any():
             return np.zeros(px.shape, dtype=bool)
-        return self._odd_crossings(px, py)[0].any(axis=-1)
+        return np.asarray(self._odd_crossings(px, py)[0].any(axis=-1))
 
     def polygon_at(self, x: float, y: float) -> int:
         """Index of a solid polygon containing the point, or -1."""
@@ -280,7 +280,7 @@ class World:
         hits = polys[odd]
         return int(hits[0]) if hits.size else -1
 
-    def distance_to_points(self, px: Array, py: Array) -> Array:
+    def distance_to_points(self, px: ArrayLike, py: ArrayLike) -> Array:
         """Distance from each point to the nearest obstacle surface; 0 inside an obstacle."""
         px, py = np.asarray(px, dtype=float), np.asarray(py, dtype=float)
         out = np.full(px.shape, np.inf)
