@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import itertools
+import math
 from pathlib import Path
 
 import pytest
 
 from spec.errors import ParameterError
-from spec.params import CORRECTED, PAPER, Params, load_params
+from spec.params import CORRECTED, PAPER, Params, load_params, params_from_dict
+from spec.properties import PARAMETRIC_BOX
 
 
 def _write(tmp_path: Path, text: str) -> Path:
@@ -83,3 +86,15 @@ def test_dbar_must_be_below_threshold() -> None:
 def test_corrected_differs_from_paper_only_in_radius() -> None:
     """navproof's configuration changes R and nothing else, so comparisons with the paper are fair."""
     assert CORRECTED.replace(robot_radius_m=PAPER.robot_radius_m) == PAPER
+
+
+def test_parametric_box_is_exactly_the_loaders_range() -> None:
+    """Every corner of SUP-PARAMETRIC's box (with D-bar < R_th) loads, and one double beyond any side is rejected."""
+    for corner in itertools.product(*PARAMETRIC_BOX.values()):
+        values = dict(zip(PARAMETRIC_BOX, corner))
+        if values["dbar_m"] < values["threshold_m"]:
+            assert params_from_dict(values).to_dict().items() >= values.items()
+    for name, (lo, hi) in PARAMETRIC_BOX.items():
+        for outside in (math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf)):
+            with pytest.raises(ParameterError, match=f"^{name}="):
+                params_from_dict({name: outside})
