@@ -14,7 +14,7 @@ from hypothesis import given
 
 from nav_impl.controller import compiled
 from proofs.fuzz.strategies import random_batch, sonar_vectors
-from spec.derived import eq5_constants, param_values
+from spec.derived import eq5_constants, param_values, zone_m
 from spec.params import CORRECTED, PAPER
 from spec.rules import State, pseudocode
 from spec.supervisor import VARIANTS, supervisor_tree
@@ -28,7 +28,7 @@ def test_pause_inside_security_zone(variant: str, data: list[float]) -> None:
     """Whenever some D_i < R + D_s, every variant answers Pause (never Forward, never a turn)."""
     c = compiled(variant, PAPER)
     D = [min(math.sqrt(d * d + k + 2 * d * c), PAPER.threshold_m) for d, k, c in zip(data, *eq5_constants(PAPER))]
-    if min(D) < PAPER.robot_radius_m + PAPER.security_distance_m:
+    if min(D) < zone_m(PAPER):
         assert c.state(data) is State.Pause
 
 
