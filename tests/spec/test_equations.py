@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ast
 import math
+import sys
 from pathlib import Path
 
 import sympy as sp
@@ -20,7 +21,7 @@ def test_spec_equations_imports_only_sympy_and_stdlib() -> None:
     tree = ast.parse(Path(E.__file__).read_text(encoding="utf-8"))
     names = {a.name.split(".")[0] for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
     names |= {n.module.split(".")[0] for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
-    assert names <= {"__future__", "sympy", "math", "spec"}
+    assert names - {"sympy", "spec"} <= set(sys.stdlib_module_names)
 
 
 def test_eq5_is_the_printed_square_root() -> None:
