@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -19,12 +20,13 @@ from nav_impl.regions import param_values
 from spec.params import Params
 from spec.rules import (
     Add,
+    Algebra,
     And,
+    Branch,
     Cmp,
-    Cond,
     Const,
     Dist,
-    Expr,
+    Fold,
     Goal,
     Invalid,
     Leaf,
@@ -36,6 +38,7 @@ from spec.rules import (
     State,
     Sub,
     Tree,
+    backend,
     leaves,
 )
 
@@ -55,7 +58,7 @@ class CompiledTree:
     leaf_states: tuple[State, ...]
     source: str
     scalar: Callable[[Sequence[float], float], int] = field(repr=False)
-    _values: dict[str, float] = field(repr=False)
+    batched: _BatchTree = field(repr=False)
 
     @property
     def leaf_codes(self) -> NDArray[np.int8]:
@@ -71,7 +74,13 @@ class CompiledTree:
         d = np.asarray(d, dtype=float)
         assert d.ndim == 2 and d.shape[1] == len(self.params.sensors), d.shape
         rho_arr = np.broadcast_to(np.asarray(rho, dtype=float), d.shape[:1])
-        return _BatchEval(self, d, rho_arr).run()
+        k, c = (np.array(v) for v in eq5_constants(self.params))
+        with np.errstate(invalid="ignore", over="ignore"):  # huge or non-finite readings are guarded
+            D = np.minimum(np.sqrt(d * d + k + 2.0 * d * c), self.params.threshold_m)
+        out = np.full(d.shape[0], -1, dtype=np.int32)
+        self.batched(_Batch(d, D, rho_arr), "", np.ones(d.shape[0], dtype=bool), out)
+        assert (out >= 0).all()
+        return out
 
     def batch_states(self, d: ArrayLike, rho: ArrayLike = math.inf) -> NDArray[np.int8]:
         """State code for every row (see ``State.from_code``)."""
@@ -80,155 +89,199 @@ class CompiledTree:
 
 # ---- scalar code generation ----------------------------------------------------------------------
 
+#: A tree's scalar code at a (path, indentation depth).
+_Code = Callable[[str, int], list[str]]
 
-class _ScalarGen:
-    def __init__(self, tree: Tree, params: Params, values: dict[str, float]) -> None:
-        self.params = params
+
+@final
+@backend("scalar-python")
+class _ScalarGen(Algebra[str, str, _Code]):
+    """Python source of one decide(d, rho) function: each Named quantity is one local variable,
+    each branch an ``if`` that returns its leaf's index."""
+
+    def __init__(self, values: dict[str, float], leaf_index: dict[str, int]) -> None:
         self.values = values
-        self.leaf_index = {path: i for i, (path, _) in enumerate(leaves(tree))}
-        self.named: dict[Named, str] = {}
+        self.leaf_index = leaf_index
         self.named_lines: list[str] = []
-        self.tree = tree
 
-    def expr(self, e: Expr) -> str:
-        match e:
-            case Dist(i):
-                return f"D{i}"
-            case Goal():
-                return "rho"
-            case Param(name):
-                return repr(self.values[name])
-            case Const(v):
-                return repr(float(v))
-            case Named():
-                if e not in self.named:
-                    var = f"_n{len(self.named)}"
-                    body = self.expr(e.expr)
-                    self.named[e] = var
-                    self.named_lines.append(f"    {var} = {body}")
-                return self.named[e]
-            case Min(args):
-                return "min(" + ", ".join(self.expr(a) for a in args) + ")"
-            case Add(a, b):
-                return f"({self.expr(a)} + {self.expr(b)})"
-            case Sub(a, b):
-                return f"({self.expr(a)} - {self.expr(b)})"
-        raise AssertionError(e)
+    def dist(self, node: Dist) -> str:
+        return f"D{node.index}"
 
-    def cond(self, c: Cond) -> str:
-        match c:
-            case Cmp(op, a, b):
-                return f"({self.expr(a)} {op} {self.expr(b)})"
-            case And(args):
-                return "(" + " and ".join(self.cond(a) for a in args) + ")"
-            case Or(args):
-                return "(" + " or ".join(self.cond(a) for a in args) + ")"
-            case Not(arg):
-                return f"(not {self.cond(arg)})"
-            case Invalid(i):
-                return f"(not (0.0 <= d{i} < _INF))"
-        raise AssertionError(c)
+    def goal(self, node: Goal) -> str:
+        return "rho"
 
-    def body(self, node: Tree, path: str, depth: int) -> list[str]:
-        pad = "    " * depth
-        if isinstance(node, Leaf):
-            return [f"{pad}return {self.leaf_index[path]}  # {path or 'root'}: {node.state.value}"]
-        lines = [f"{pad}if {self.cond(node.cond)}:"]
-        lines += self.body(node.then, path + "T", depth + 1)
-        lines += self.body(node.else_, path + "E", depth)
-        return lines
+    def param(self, node: Param) -> str:
+        return repr(self.values[node.name])
 
-    def source(self) -> str:
-        n = len(self.params.sensors)
-        k, c = eq5_constants(self.params)
-        rth = repr(self.params.threshold_m)
-        code = self.body(self.tree, "", 1)
-        head = ["def decide(d, rho):", "    " + ", ".join(f"d{i}" for i in range(n)) + (", = d" if n == 1 else " = d")]
-        head += [f"    D{i} = min(_sqrt(d{i} * d{i} + {k[i]!r} + 2.0 * d{i} * {c[i]!r}), {rth})" for i in range(n)]
-        return "\n".join(head + self.named_lines + code) + "\n"
+    def const(self, node: Const) -> str:
+        return repr(float(node.value))
+
+    def named(self, node: Named, expr: str) -> str:
+        var = f"_n{len(self.named_lines)}"
+        self.named_lines.append(f"    {var} = {expr}")
+        return var
+
+    def minimum(self, node: Min, args: tuple[str, ...]) -> str:
+        return "min(" + ", ".join(args) + ")"
+
+    def add(self, node: Add, a: str, b: str) -> str:
+        return f"({a} + {b})"
+
+    def sub(self, node: Sub, a: str, b: str) -> str:
+        return f"({a} - {b})"
+
+    def cmp(self, node: Cmp, a: str, b: str) -> str:
+        return f"({a} {node.op} {b})"
+
+    def and_(self, node: And, args: tuple[str, ...]) -> str:
+        return "(" + " and ".join(args) + ")"
+
+    def or_(self, node: Or, args: tuple[str, ...]) -> str:
+        return "(" + " or ".join(args) + ")"
+
+    def not_(self, node: Not, arg: str) -> str:
+        return f"(not {arg})"
+
+    def invalid(self, node: Invalid) -> str:
+        return f"(not (0.0 <= d{node.index} < _INF))"
+
+    def leaf(self, node: Leaf) -> _Code:
+        return lambda path, depth: [f"{'    ' * depth}return {self.leaf_index[path]}  # {path or 'root'}: {node.state.value}"]
+
+    def branch(self, node: Branch, cond: str, then: _Code, else_: _Code) -> _Code:
+        # No ``else``: the then-block returns.
+        return lambda path, depth: [f"{'    ' * depth}if {cond}:", *then(path + "T", depth + 1), *else_(path + "E", depth)]
+
+
+def _source(tree: Tree, params: Params, values: dict[str, float], leaf_index: dict[str, int]) -> str:
+    gen = _ScalarGen(values, leaf_index)
+    code = Fold(gen).tree(tree)("", 1)
+    n = len(params.sensors)
+    k, c = eq5_constants(params)
+    rth = repr(params.threshold_m)
+    head = ["def decide(d, rho):", "    " + ", ".join(f"d{i}" for i in range(n)) + (", = d" if n == 1 else " = d")]
+    head += [f"    D{i} = min(_sqrt(d{i} * d{i} + {k[i]!r} + 2.0 * d{i} * {c[i]!r}), {rth})" for i in range(n)]
+    return "\n".join(head + gen.named_lines + code) + "\n"
 
 
 # ---- batched evaluation --------------------------------------------------------------------------
 
 
-class _BatchEval:
-    def __init__(self, compiled: CompiledTree, d: NDArray[np.float64], rho: NDArray[np.float64]) -> None:
-        self.c = compiled
-        self.d = d
-        self.rho = rho
-        k, cc = (np.array(v) for v in eq5_constants(compiled.params))
-        with np.errstate(invalid="ignore", over="ignore"):  # huge or non-finite readings are guarded
-            self.D = np.minimum(np.sqrt(d * d + k + 2.0 * d * cc), compiled.params.threshold_m)
-        self.cache: dict[object, NDArray] = {}
-        self.leaf_index = {p: i for i, p in enumerate(compiled.leaf_paths)}
+@dataclass
+class _Batch:
+    """One batch being evaluated: raw readings d[B, N], clipped distances D[B, N], rho[B], and
+    the values of Named quantities computed so far."""
 
-    def expr(self, e: Expr) -> NDArray[np.float64]:
-        match e:
-            case Dist(i):
-                return self.D[:, i]
-            case Goal():
-                return self.rho
-            case Param(name):
-                return np.full(self.d.shape[0], self.c._values[name])
-            case Const(v):
-                return np.full(self.d.shape[0], float(v))
-            case Named():
-                if e not in self.cache:
-                    self.cache[e] = self.expr(e.expr)
-                return self.cache[e]
-            case Min(args):
-                out = self.expr(args[0])
-                for a in args[1:]:
-                    out = np.minimum(out, self.expr(a))
-                return out
-            case Add(a, b):
-                return self.expr(a) + self.expr(b)
-            case Sub(a, b):
-                return self.expr(a) - self.expr(b)
-        raise AssertionError(e)
+    d: NDArray[np.float64]
+    D: NDArray[np.float64]
+    rho: NDArray[np.float64]
+    named: dict[Named, NDArray[Any]] = field(default_factory=dict)
 
-    def cond(self, c: Cond) -> NDArray[np.bool_]:
-        match c:
-            case Cmp(op, a, b):
-                x, y = self.expr(a), self.expr(b)
-                with np.errstate(invalid="ignore"):
-                    return {"<": np.less, "<=": np.less_equal, ">": np.greater, ">=": np.greater_equal}[op](x, y)
-            case And(args):
-                return np.logical_and.reduce([self.cond(a) for a in args])
-            case Or(args):
-                return np.logical_or.reduce([self.cond(a) for a in args])
-            case Not(arg):
-                return ~self.cond(arg)
-            case Invalid(i):
-                col = self.d[:, i]
-                return ~((col >= 0.0) & (col < np.inf))
-        raise AssertionError(c)
 
-    def run(self) -> NDArray[np.int32]:
-        out = np.full(self.d.shape[0], -1, dtype=np.int32)
-        self._assign(self.c.tree, "", np.ones(self.d.shape[0], dtype=bool), out)
-        assert (out >= 0).all()
-        return out
+_Column = Callable[[_Batch], NDArray[Any]]
+#: A tree's evaluation: write the leaf index of every row selected by ``mask`` into ``out``.
+_BatchTree = Callable[[_Batch, str, NDArray[np.bool_], NDArray[np.int32]], None]
 
-    def _assign(self, node: Tree, path: str, mask: NDArray[np.bool_], out: NDArray[np.int32]) -> None:
-        if not mask.any():
-            return
-        if isinstance(node, Leaf):
+_NP_CMP = {"<": np.less, "<=": np.less_equal, ">": np.greater, ">=": np.greater_equal}
+
+
+@final
+@backend("numpy")
+class _BatchGen(Algebra[_Column, _Column, _BatchTree]):
+    """Batched numpy evaluation, built once per compiled tree: expressions and conditions are
+    functions of a batch, a tree assigns leaf indices row-wise under masks (empty masks stop)."""
+
+    def __init__(self, values: dict[str, float], leaf_index: dict[str, int]) -> None:
+        self.values = values
+        self.leaf_index = leaf_index
+
+    def dist(self, node: Dist) -> _Column:
+        return lambda b: b.D[:, node.index]
+
+    def goal(self, node: Goal) -> _Column:
+        return lambda b: b.rho
+
+    def param(self, node: Param) -> _Column:
+        value = self.values[node.name]
+        return lambda b: np.full(b.d.shape[0], value)
+
+    def const(self, node: Const) -> _Column:
+        value = float(node.value)
+        return lambda b: np.full(b.d.shape[0], value)
+
+    def named(self, node: Named, expr: _Column) -> _Column:
+        def column(b: _Batch) -> NDArray[Any]:
+            if node not in b.named:
+                b.named[node] = expr(b)
+            return b.named[node]
+
+        return column
+
+    def minimum(self, node: Min, args: tuple[_Column, ...]) -> _Column:
+        def column(b: _Batch) -> NDArray[Any]:
+            out = args[0](b)
+            for a in args[1:]:
+                out = np.minimum(out, a(b))
+            return out
+
+        return column
+
+    def add(self, node: Add, a: _Column, b: _Column) -> _Column:
+        return lambda x: a(x) + b(x)
+
+    def sub(self, node: Sub, a: _Column, b: _Column) -> _Column:
+        return lambda x: a(x) - b(x)
+
+    def cmp(self, node: Cmp, a: _Column, b: _Column) -> _Column:
+        op = _NP_CMP[node.op]
+
+        def column(x: _Batch) -> NDArray[Any]:
+            with np.errstate(invalid="ignore"):
+                return np.asarray(op(a(x), b(x)))
+
+        return column
+
+    def and_(self, node: And, args: tuple[_Column, ...]) -> _Column:
+        return lambda x: np.logical_and.reduce([a(x) for a in args])
+
+    def or_(self, node: Or, args: tuple[_Column, ...]) -> _Column:
+        return lambda x: np.logical_or.reduce([a(x) for a in args])
+
+    def not_(self, node: Not, arg: _Column) -> _Column:
+        return lambda x: ~arg(x)
+
+    def invalid(self, node: Invalid) -> _Column:
+        def column(x: _Batch) -> NDArray[Any]:
+            col = x.d[:, node.index]
+            return ~((col >= 0.0) & (col < np.inf))
+
+        return column
+
+    def leaf(self, node: Leaf) -> _BatchTree:
+        def assign(x: _Batch, path: str, mask: NDArray[np.bool_], out: NDArray[np.int32]) -> None:
             out[mask] = self.leaf_index[path]
-            return
-        c = self.cond(node.cond)
-        self._assign(node.then, path + "T", mask & c, out)
-        self._assign(node.else_, path + "E", mask & ~c, out)
+
+        return assign
+
+    def branch(self, node: Branch, cond: _Column, then: _BatchTree, else_: _BatchTree) -> _BatchTree:
+        def assign(x: _Batch, path: str, mask: NDArray[np.bool_], out: NDArray[np.int32]) -> None:
+            if not mask.any():
+                return
+            c = cond(x)
+            then(x, path + "T", mask & c, out)
+            else_(x, path + "E", mask & ~c, out)
+
+        return assign
 
 
 def compile_tree(tree: Tree, params: Params) -> CompiledTree:
     """Compile ``tree`` at ``params`` to scalar Python source and a batched evaluator."""
     values = param_values(params)
-    gen = _ScalarGen(tree, params, values)
-    src = gen.source()
-    namespace: dict[str, object] = {"_sqrt": _safe_sqrt, "_INF": math.inf}
-    exec(compile(src, "<navproof-supervisor>", "exec"), namespace)
     lv = leaves(tree)
+    leaf_index = {path: i for i, (path, _) in enumerate(lv)}
+    src = _source(tree, params, values, leaf_index)
+    namespace: dict[str, Any] = {"_sqrt": _safe_sqrt, "_INF": math.inf}
+    exec(compile(src, "<navproof-supervisor>", "exec"), namespace)
     return CompiledTree(
         tree=tree,
         params=params,
@@ -236,5 +289,5 @@ def compile_tree(tree: Tree, params: Params) -> CompiledTree:
         leaf_states=tuple(n.state for _, n in lv),
         source=src,
         scalar=namespace["decide"],
-        _values=values,
-    )  # type: ignore[arg-type]
+        batched=Fold(_BatchGen(values, leaf_index)).tree(tree),
+    )

@@ -1,16 +1,20 @@
-"""The rule language the supervisor is written in once, and walkers every backend shares.
+"""The rule language the supervisor is written in once, and the one fold every backend shares.
 
 Expressions name quantities (D_i, rho, parameters, constants) and combine them with min, + and -.
 Conditions compare expressions and combine with and/or/not. A tree is Branch(cond, then, else_)
-over Leaf(State). The numeric controller, the z3 model, the mutation engine and the report all
-walk these same frozen objects.
+over Leaf(State). The numeric controller, the z3 model, the mutation engine and the report are
+all algebras of ``fold``: one exhaustive match over the node union, so a new node type fails type
+checking in the fold and then in every backend that does not handle it.
 """
 
 from __future__ import annotations
 
 import enum
-from collections.abc import Iterator
+import struct
+from abc import ABC, abstractmethod
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any, Generic, TypeVar, assert_never, cast, final
 
 
 class State(enum.Enum):
@@ -71,11 +75,21 @@ class Param:
     name: str
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Const:
-    """A numeric constant."""
+    """A numeric constant; equal to another exactly when the two doubles have the same bits, so
+    that memoising folds never merge 0.0 with -0.0 (and NaN equals itself)."""
 
     value: float
+
+    def _bits(self) -> int:
+        return int(struct.unpack("<q", struct.pack("<d", float(self.value)))[0])
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Const) and self._bits() == other._bits()
+
+    def __hash__(self) -> int:
+        return hash(self._bits())
 
 
 @dataclass(frozen=True)
@@ -182,74 +196,307 @@ class Branch:
 Tree = Branch | Leaf
 
 
-# ---- walkers -----------------------------------------------------------------------------------
+Node = Expr | Cond | Tree
 
 
-def nodes(tree: Tree, path: str = "") -> Iterator[tuple[str, Tree]]:
+# ---- the fold ----------------------------------------------------------------------------------
+
+E = TypeVar("E")
+C = TypeVar("C")
+T = TypeVar("T")
+
+
+class Algebra(ABC, Generic[E, C, T]):
+    """What one backend makes of each node type, given what its children were folded to.
+
+    E, C and T are the backend's results for expressions, conditions and trees. A backend that
+    needs context (a path, a mask, a depth) makes its result a function of that context. Every
+    method receives the node itself (for its fields) and its children's results.
+    """
+
+    @abstractmethod
+    def dist(self, node: Dist) -> E: ...
+    @abstractmethod
+    def goal(self, node: Goal) -> E: ...
+    @abstractmethod
+    def param(self, node: Param) -> E: ...
+    @abstractmethod
+    def const(self, node: Const) -> E: ...
+    @abstractmethod
+    def named(self, node: Named, expr: E) -> E: ...
+    @abstractmethod
+    def minimum(self, node: Min, args: tuple[E, ...]) -> E: ...
+    @abstractmethod
+    def add(self, node: Add, a: E, b: E) -> E: ...
+    @abstractmethod
+    def sub(self, node: Sub, a: E, b: E) -> E: ...
+    @abstractmethod
+    def cmp(self, node: Cmp, a: E, b: E) -> C: ...
+    @abstractmethod
+    def and_(self, node: And, args: tuple[C, ...]) -> C: ...
+    @abstractmethod
+    def or_(self, node: Or, args: tuple[C, ...]) -> C: ...
+    @abstractmethod
+    def not_(self, node: Not, arg: C) -> C: ...
+    @abstractmethod
+    def invalid(self, node: Invalid) -> C: ...
+    @abstractmethod
+    def leaf(self, node: Leaf) -> T: ...
+    @abstractmethod
+    def branch(self, node: Branch, cond: C, then: T, else_: T) -> T: ...
+
+
+#: Every backend algebra by name (filled by ``backend``), so a test can check that none is abstract.
+BACKENDS: dict[str, type[Algebra[Any, Any, Any]]] = {}
+
+A = TypeVar("A", bound=type[Algebra[Any, Any, Any]])
+
+
+def backend(name: str) -> Callable[[A], A]:
+    """Register an algebra class as the backend ``name``."""
+
+    def register(cls: A) -> A:
+        assert name not in BACKENDS, name
+        BACKENDS[name] = cls
+        return cls
+
+    return register
+
+
+class Fold(Generic[E, C, T]):
+    """Folds nodes bottom-up through one algebra, memoised by node: a subexpression that occurs
+    many times (a Named minimum, a shared subtree) is computed once per Fold."""
+
+    def __init__(self, algebra: Algebra[E, C, T]) -> None:
+        self.algebra = algebra
+        self._memo: dict[Node, object] = {}
+
+    def expr(self, e: Expr) -> E:
+        """The algebra's result for an expression."""
+        return cast(E, self._node(e))
+
+    def cond(self, c: Cond) -> C:
+        """The algebra's result for a condition."""
+        return cast(C, self._node(c))
+
+    def tree(self, t: Tree) -> T:
+        """The algebra's result for a tree."""
+        return cast(T, self._node(t))
+
+    def _node(self, node: Node) -> object:
+        if node in self._memo:
+            return self._memo[node]
+        alg = self.algebra
+        out: object
+        match node:
+            case Dist():
+                out = alg.dist(node)
+            case Goal():
+                out = alg.goal(node)
+            case Param():
+                out = alg.param(node)
+            case Const():
+                out = alg.const(node)
+            case Named(_, inner):
+                out = alg.named(node, self.expr(inner))
+            case Min(args):
+                out = alg.minimum(node, tuple(self.expr(a) for a in args))
+            case Add(a, b):
+                out = alg.add(node, self.expr(a), self.expr(b))
+            case Sub(a, b):
+                out = alg.sub(node, self.expr(a), self.expr(b))
+            case Cmp(_, a, b):
+                out = alg.cmp(node, self.expr(a), self.expr(b))
+            case And(args):
+                out = alg.and_(node, tuple(self.cond(a) for a in args))
+            case Or(args):
+                out = alg.or_(node, tuple(self.cond(a) for a in args))
+            case Not(arg):
+                out = alg.not_(node, self.cond(arg))
+            case Invalid():
+                out = alg.invalid(node)
+            case Leaf():
+                out = alg.leaf(node)
+            case Branch(cond, then, else_):
+                out = alg.branch(node, self.cond(cond), self.tree(then), self.tree(else_))
+            case _:
+                assert_never(node)
+        self._memo[node] = out
+        return out
+
+
+# ---- tree outline: paths, leaves and comparisons -----------------------------------------------
+
+
+@dataclass(frozen=True)
+class Site:
+    """One tree node at its path: the node, and which of branch or leaf it is."""
+
+    path: str
+    node: Tree
+    branch: Branch | None
+    leaf: Leaf | None
+
+
+_Sites = Callable[[str], tuple[Site, ...]]
+
+
+@final
+@backend("outline")
+class _Outline(Algebra[tuple[Cmp, ...], tuple[Cmp, ...], _Sites]):
+    """Every node at its path (pre-order), and the comparisons inside an expression or condition."""
+
+    def dist(self, node: Dist) -> tuple[Cmp, ...]:
+        return ()
+
+    def goal(self, node: Goal) -> tuple[Cmp, ...]:
+        return ()
+
+    def param(self, node: Param) -> tuple[Cmp, ...]:
+        return ()
+
+    def const(self, node: Const) -> tuple[Cmp, ...]:
+        return ()
+
+    def named(self, node: Named, expr: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return expr
+
+    def minimum(self, node: Min, args: tuple[tuple[Cmp, ...], ...]) -> tuple[Cmp, ...]:
+        return tuple(c for a in args for c in a)
+
+    def add(self, node: Add, a: tuple[Cmp, ...], b: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return a + b
+
+    def sub(self, node: Sub, a: tuple[Cmp, ...], b: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return a + b
+
+    def cmp(self, node: Cmp, a: tuple[Cmp, ...], b: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return (node, *a, *b)
+
+    def and_(self, node: And, args: tuple[tuple[Cmp, ...], ...]) -> tuple[Cmp, ...]:
+        return tuple(c for a in args for c in a)
+
+    def or_(self, node: Or, args: tuple[tuple[Cmp, ...], ...]) -> tuple[Cmp, ...]:
+        return tuple(c for a in args for c in a)
+
+    def not_(self, node: Not, arg: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return arg
+
+    def invalid(self, node: Invalid) -> tuple[Cmp, ...]:
+        return ()
+
+    def leaf(self, node: Leaf) -> _Sites:
+        return lambda path: (Site(path, node, None, node),)
+
+    def branch(self, node: Branch, cond: tuple[Cmp, ...], then: _Sites, else_: _Sites) -> _Sites:
+        return lambda path: (Site(path, node, node, None), *then(path + "T"), *else_(path + "E"))
+
+
+def sites(tree: Tree) -> tuple[Site, ...]:
+    """Every node of ``tree`` with its path, in pre-order: "" is the root, then "T"/"E" per step."""
+    return Fold(_Outline()).tree(tree)("")
+
+
+def nodes(tree: Tree) -> list[tuple[str, Tree]]:
     """Every node with its path: "" is the root, then "T"/"E" per then/else step."""
-    yield path, tree
-    if isinstance(tree, Branch):
-        yield from nodes(tree.then, path + "T")
-        yield from nodes(tree.else_, path + "E")
+    return [(s.path, s.node) for s in sites(tree)]
 
 
 def leaves(tree: Tree) -> list[tuple[str, Leaf]]:
     """Every leaf with its path."""
-    return [(p, n) for p, n in nodes(tree) if isinstance(n, Leaf)]
+    return [(s.path, s.leaf) for s in sites(tree) if s.leaf is not None]
 
 
 def branches(tree: Tree) -> list[tuple[str, Branch]]:
     """Every branch node with its path."""
-    return [(p, n) for p, n in nodes(tree) if isinstance(n, Branch)]
+    return [(s.path, s.branch) for s in sites(tree) if s.branch is not None]
+
+
+def comparisons(tree: Tree) -> tuple[Cmp, ...]:
+    """Every comparison in the branch conditions of ``tree``, branches in pre-order."""
+    fold = Fold(_Outline())
+    return tuple(c for s in fold.tree(tree)("") if s.branch is not None for c in fold.cond(s.branch.cond))
+
+
+def _branch_at(tree: Tree, path: str) -> Branch:
+    by_path = {s.path: s for s in sites(tree)}
+    site = by_path.get(path)
+    assert site is not None and site.branch is not None, path
+    return site.branch
 
 
 def subtree(tree: Tree, path: str) -> Tree:
     """The node at ``path``."""
-    node = tree
-    for step in path:
-        assert isinstance(node, Branch), path
-        node = node.then if step == "T" else node.else_
-    return node
+    by_path = {s.path: s.node for s in sites(tree)}
+    assert path in by_path, path
+    return by_path[path]
 
 
 def path_conditions(tree: Tree, path: str) -> list[tuple[Cond, bool]]:
     """The branch conditions (and whether each holds) on the way from the root to ``path``."""
-    out: list[tuple[Cond, bool]] = []
-    node = tree
-    for step in path:
-        assert isinstance(node, Branch), path
-        out.append((node.cond, step == "T"))
-        node = node.then if step == "T" else node.else_
-    return out
+    return [(_branch_at(tree, path[:k]).cond, path[k] == "T") for k in range(len(path))]
 
 
 def replace_at(tree: Tree, path: str, new: Tree) -> Tree:
     """A copy of ``tree`` with the node at ``path`` replaced by ``new``."""
-    if not path:
-        return new
-    assert isinstance(tree, Branch), path
-    if path[0] == "T":
-        return Branch(tree.cond, replace_at(tree.then, path[1:], new), tree.else_)
-    return Branch(tree.cond, tree.then, replace_at(tree.else_, path[1:], new))
+    for k in reversed(range(len(path))):
+        b = _branch_at(tree, path[:k])
+        new = Branch(b.cond, new, b.else_) if path[k] == "T" else Branch(b.cond, b.then, new)
+    return new
 
 
-def uses_goal(node: Tree | Cond | Expr) -> bool:
-    """Whether rho appears anywhere below ``node``."""
-    match node:
-        case Goal():
-            return True
-        case Branch(cond, then, else_):
-            return uses_goal(cond) or uses_goal(then) or uses_goal(else_)
-        case Cmp(_, a, b) | Add(a, b) | Sub(a, b):
-            return uses_goal(a) or uses_goal(b)
-        case And(args) | Or(args) | Min(args):
-            return any(uses_goal(a) for a in args)
-        case Not(arg):
-            return uses_goal(arg)
-        case Named(_, expr):
-            return uses_goal(expr)
-        case _:
-            return False
+# ---- rebuilding --------------------------------------------------------------------------------
+
+
+@backend("rebuild")
+class Rebuild(Algebra[Expr, Cond, Tree]):
+    """The identity fold: every node rebuilt from its rebuilt children. A transformation
+    overrides the methods of the nodes it changes."""
+
+    def dist(self, node: Dist) -> Expr:
+        return node
+
+    def goal(self, node: Goal) -> Expr:
+        return node
+
+    def param(self, node: Param) -> Expr:
+        return node
+
+    def const(self, node: Const) -> Expr:
+        return node
+
+    def named(self, node: Named, expr: Expr) -> Expr:
+        return Named(node.name, expr)
+
+    def minimum(self, node: Min, args: tuple[Expr, ...]) -> Expr:
+        return Min(args)
+
+    def add(self, node: Add, a: Expr, b: Expr) -> Expr:
+        return Add(a, b)
+
+    def sub(self, node: Sub, a: Expr, b: Expr) -> Expr:
+        return Sub(a, b)
+
+    def cmp(self, node: Cmp, a: Expr, b: Expr) -> Cond:
+        return Cmp(node.op, a, b)
+
+    def and_(self, node: And, args: tuple[Cond, ...]) -> Cond:
+        return And(args)
+
+    def or_(self, node: Or, args: tuple[Cond, ...]) -> Cond:
+        return Or(args)
+
+    def not_(self, node: Not, arg: Cond) -> Cond:
+        return Not(arg)
+
+    def invalid(self, node: Invalid) -> Cond:
+        return node
+
+    def leaf(self, node: Leaf) -> Tree:
+        return node
+
+    def branch(self, node: Branch, cond: Cond, then: Tree, else_: Tree) -> Tree:
+        return Branch(cond, then, else_)
 
 
 # ---- printing ----------------------------------------------------------------------------------
@@ -264,60 +511,88 @@ _PARAM_SYMBOLS = {
     "op2_m": "oP2",
 }
 
+#: Printed text of an expression and its binding: 0 an atom or call, 1 a product or negation, 2 a
+#: sum or difference (parenthesised after "-" and inside products).
+_Text = tuple[str, int]
+_Lines = Callable[[str, int], list[tuple[str, str]]]
+
+
+@final
+@backend("pseudocode")
+class _Printer(Algebra[_Text, str, _Lines]):
+    """Pseudocode in the paper's symbols; a tree prints as (node path, line) pairs."""
+
+    def dist(self, node: Dist) -> _Text:
+        return f"D{node.index}", 0
+
+    def goal(self, node: Goal) -> _Text:
+        return "rho", 0
+
+    def param(self, node: Param) -> _Text:
+        return _PARAM_SYMBOLS.get(node.name, node.name), 0
+
+    def const(self, node: Const) -> _Text:
+        return repr(node.value), 0
+
+    def named(self, node: Named, expr: _Text) -> _Text:
+        return node.name, 0
+
+    def minimum(self, node: Min, args: tuple[_Text, ...]) -> _Text:
+        return "min(" + ", ".join(t for t, _ in args) + ")", 0
+
+    def add(self, node: Add, a: _Text, b: _Text) -> _Text:
+        return f"{a[0]} + {b[0]}", 2
+
+    def sub(self, node: Sub, a: _Text, b: _Text) -> _Text:
+        return f"{a[0]} - " + (f"({b[0]})" if b[1] == 2 else b[0]), 2
+
+    def cmp(self, node: Cmp, a: _Text, b: _Text) -> str:
+        return f"{a[0]} {node.op} {b[0]}"
+
+    def and_(self, node: And, args: tuple[str, ...]) -> str:
+        return " && ".join(f"({a})" for a in args)
+
+    def or_(self, node: Or, args: tuple[str, ...]) -> str:
+        return " || ".join(f"({a})" for a in args)
+
+    def not_(self, node: Not, arg: str) -> str:
+        return f"!({arg})"
+
+    def invalid(self, node: Invalid) -> str:
+        return f"invalid(d{node.index})"
+
+    def leaf(self, node: Leaf) -> _Lines:
+        return lambda path, depth: [(path, f"{'    ' * depth}state = {node.state.value};")]
+
+    def branch(self, node: Branch, cond: str, then: _Lines, else_: _Lines) -> _Lines:
+        def lines(path: str, depth: int) -> list[tuple[str, str]]:
+            pad = "    " * depth
+            return [
+                (path, f"{pad}if ({cond}) {{"),
+                *then(path + "T", depth + 1),
+                (path + "E", f"{pad}}} else {{"),
+                *else_(path + "E", depth + 1),
+                (path, f"{pad}}}"),
+            ]
+
+        return lines
+
+
+def _wrap(t: _Text, binding: int) -> str:
+    """``t`` parenthesised when it binds as loosely as ``binding`` or looser."""
+    return f"({t[0]})" if t[1] >= binding else t[0]
+
 
 def expr_text(e: Expr) -> str:
     """Pseudocode for an expression, in the paper's symbols."""
-    match e:
-        case Dist(i):
-            return f"D{i}"
-        case Goal():
-            return "rho"
-        case Param(name):
-            return _PARAM_SYMBOLS.get(name, name)
-        case Const(v):
-            return repr(v)
-        case Named(name, _):
-            return name
-        case Min(args):
-            return "min(" + ", ".join(expr_text(a) for a in args) + ")"
-        case Add(a, b):
-            return f"{expr_text(a)} + {expr_text(b)}"
-        case Sub(a, b):
-            b_text = expr_text(b)
-            return f"{expr_text(a)} - " + (f"({b_text})" if isinstance(b, (Add, Sub)) else b_text)
-    raise AssertionError(e)
+    return Fold(_Printer()).expr(e)[0]
 
 
 def cond_text(c: Cond) -> str:
     """Pseudocode for a condition."""
-    match c:
-        case Cmp(op, a, b):
-            return f"{expr_text(a)} {op} {expr_text(b)}"
-        case And(args):
-            return " && ".join(f"({cond_text(a)})" for a in args)
-        case Or(args):
-            return " || ".join(f"({cond_text(a)})" for a in args)
-        case Not(arg):
-            return f"!({cond_text(arg)})"
-        case Invalid(i):
-            return f"invalid(d{i})"
-    raise AssertionError(c)
+    return Fold(_Printer()).cond(c)
 
 
 def pseudocode(tree: Tree) -> list[tuple[str, str]]:
     """The tree as if/else pseudocode: (path of the node the line belongs to, line text)."""
-    out: list[tuple[str, str]] = []
-
-    def emit(node: Tree, path: str, depth: int) -> None:
-        pad = "    " * depth
-        if isinstance(node, Leaf):
-            out.append((path, f"{pad}state = {node.state.value};"))
-            return
-        out.append((path, f"{pad}if ({cond_text(node.cond)}) {{"))
-        emit(node.then, path + "T", depth + 1)
-        out.append((path + "E", f"{pad}}} else {{"))
-        emit(node.else_, path + "E", depth + 1)
-        out.append((path, f"{pad}}}"))
-
-    emit(tree, "", 0)
-    return out
+    return Fold(_Printer()).tree(tree)("", 0)

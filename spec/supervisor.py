@@ -16,6 +16,7 @@ from spec.rules import (
     Branch,
     Cmp,
     Dist,
+    Expr,
     Goal,
     Invalid,
     Leaf,
@@ -77,15 +78,15 @@ def quantities(reg: Regions) -> Quantities:
     )
 
 
-def _lt(a, b) -> Cmp:
+def _lt(a: Expr, b: Expr) -> Cmp:
     return Cmp("<", a, b)
 
 
-def _gt(a, b) -> Cmp:
+def _gt(a: Expr, b: Expr) -> Cmp:
     return Cmp(">", a, b)
 
 
-def _ge(a, b) -> Cmp:
+def _ge(a: Expr, b: Expr) -> Cmp:
     return Cmp(">=", a, b)
 
 

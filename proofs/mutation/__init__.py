@@ -9,22 +9,34 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import final
 
 from spec.rules import (
     CMP_OPS,
+    Add,
+    Algebra,
     And,
     Branch,
     Cmp,
     Cond,
+    Const,
+    Dist,
+    Fold,
+    Goal,
+    Invalid,
     Leaf,
+    Min,
+    Named,
     Not,
     Or,
     Param,
+    Rebuild,
     State,
+    Sub,
     Tree,
+    backend,
     cond_text,
-    nodes,
-    replace_at,
+    leaves,
 )
 
 OPERATORS = ("leaf-state", "remove-state", "cmp-op", "swap-branches", "bypass-branch", "drop-term", "swap-param")
@@ -43,63 +55,114 @@ class Mutant:
     tree: Tree
 
 
-def _cond_variants(c: Cond) -> Iterator[tuple[str, str, Cond]]:
-    """(operator, description, mutated condition) for one slip anywhere inside ``c``."""
-    match c:
-        case Cmp(op, a, b):
-            for other in CMP_OPS:
-                if other != op:
-                    yield "cmp-op", f"{cond_text(c)} -> {op} becomes {other}", Cmp(other, a, b)
-            for side, expr in (("a", a), ("b", b)):
-                if isinstance(expr, Param):
-                    for name in _PARAMS:
-                        if name != expr.name:
-                            new = Cmp(op, Param(name), b) if side == "a" else Cmp(op, a, Param(name))
-                            yield "swap-param", f"{cond_text(c)} -> {cond_text(new)}", new
-        case And(args) | Or(args):
-            build = And if isinstance(c, And) else Or
-            for i, arg in enumerate(args):
-                rest = args[:i] + args[i + 1 :]
-                dropped = rest[0] if len(rest) == 1 else build(rest)
-                yield "drop-term", f"drop ({cond_text(arg)}) from {cond_text(c)}", dropped
-                for op, text, sub in _cond_variants(arg):
-                    yield op, text, build(args[:i] + (sub,) + args[i + 1 :])
-        case Not(arg):
-            for op, text, sub in _cond_variants(arg):
-                yield op, text, Not(sub)
+#: A condition's one-slip variants: (operator, description, mutated condition).
+_CondSlips = tuple[tuple[str, str, Cond], ...]
+#: A tree's one-slip variants: (path relative to the tree, operator, description, mutated tree).
+_TreeSlips = tuple[tuple[str, str, str, Tree], ...]
+
+
+@final
+@backend("mutation")
+class _Slips(Algebra[str | None, _CondSlips, _TreeSlips]):
+    """Every single slip inside each node, built bottom-up: an expression says which parameter it
+    is (if it is one) so that a comparison can confuse it with another threshold."""
+
+    def dist(self, node: Dist) -> str | None:
+        return None
+
+    def goal(self, node: Goal) -> str | None:
+        return None
+
+    def param(self, node: Param) -> str | None:
+        return node.name
+
+    def const(self, node: Const) -> str | None:
+        return None
+
+    def named(self, node: Named, expr: str | None) -> str | None:
+        return None
+
+    def minimum(self, node: Min, args: tuple[str | None, ...]) -> str | None:
+        return None
+
+    def add(self, node: Add, a: str | None, b: str | None) -> str | None:
+        return None
+
+    def sub(self, node: Sub, a: str | None, b: str | None) -> str | None:
+        return None
+
+    def cmp(self, node: Cmp, a: str | None, b: str | None) -> _CondSlips:
+        text = cond_text(node)
+        out = [
+            ("cmp-op", f"{text} -> {node.op} becomes {other}", Cmp(other, node.a, node.b))
+            for other in CMP_OPS
+            if other != node.op
+        ]
+        for side, name in (("a", a), ("b", b)):
+            for other in _PARAMS if name is not None else ():
+                if other != name:
+                    new = Cmp(node.op, Param(other), node.b) if side == "a" else Cmp(node.op, node.a, Param(other))
+                    out.append(("swap-param", f"{text} -> {cond_text(new)}", new))
+        return tuple(out)
+
+    def _junction(self, node: And | Or, args: tuple[_CondSlips, ...]) -> _CondSlips:
+        build = And if isinstance(node, And) else Or
+        out: list[tuple[str, str, Cond]] = []
+        for i, arg in enumerate(node.args):
+            rest = node.args[:i] + node.args[i + 1 :]
+            dropped = rest[0] if len(rest) == 1 else build(rest)
+            out.append(("drop-term", f"drop ({cond_text(arg)}) from {cond_text(node)}", dropped))
+            out += [(op, text, build(node.args[:i] + (sub,) + node.args[i + 1 :])) for op, text, sub in args[i]]
+        return tuple(out)
+
+    def and_(self, node: And, args: tuple[_CondSlips, ...]) -> _CondSlips:
+        return self._junction(node, args)
+
+    def or_(self, node: Or, args: tuple[_CondSlips, ...]) -> _CondSlips:
+        return self._junction(node, args)
+
+    def not_(self, node: Not, arg: _CondSlips) -> _CondSlips:
+        return tuple((op, text, Not(sub)) for op, text, sub in arg)
+
+    def invalid(self, node: Invalid) -> _CondSlips:
+        return ()
+
+    def leaf(self, node: Leaf) -> _TreeSlips:
+        return tuple(("", "leaf-state", f"{node.state.value} -> {s.value}", Leaf(s)) for s in State if s is not node.state)
+
+    def branch(self, node: Branch, cond: _CondSlips, then: _TreeSlips, else_: _TreeSlips) -> _TreeSlips:
+        text = cond_text(node.cond)
+        return (
+            ("", "swap-branches", f"if ({text}): then and else swapped", Branch(node.cond, node.else_, node.then)),
+            ("", "bypass-branch", f"if ({text}) removed, then kept", node.then),
+            ("", "bypass-branch", f"if ({text}) removed, else kept", node.else_),
+            *(("", op, desc, Branch(c, node.then, node.else_)) for op, desc, c in cond),
+            *(("T" + p, op, desc, Branch(node.cond, t, node.else_)) for p, op, desc, t in then),
+            *(("E" + p, op, desc, Branch(node.cond, node.then, t)) for p, op, desc, t in else_),
+        )
+
+
+@final
+class _Relabel(Rebuild):
+    """The tree with every leaf of one state turned into another."""
+
+    def __init__(self, old: State, new: State) -> None:
+        self.old = old
+        self.new = new
+
+    def leaf(self, node: Leaf) -> Tree:
+        return Leaf(self.new) if node.state is self.old else node
 
 
 def mutants(tree: Tree) -> Iterator[Mutant]:
     """Every single-slip mutant of ``tree``, in a fixed order (tree order, then operator)."""
-    states = sorted({leaf.state for _, leaf in nodes(tree) if isinstance(leaf, Leaf)}, key=lambda s: s.code)
-    for path, node in nodes(tree):
-        if isinstance(node, Leaf):
-            for s in State:
-                if s is not node.state:
-                    yield Mutant("leaf-state", path, f"{node.state.value} -> {s.value}", replace_at(tree, path, Leaf(s)))
-            continue
-        assert isinstance(node, Branch)
-        yield Mutant(
-            "swap-branches",
-            path,
-            f"if ({cond_text(node.cond)}): then and else swapped",
-            replace_at(tree, path, Branch(node.cond, node.else_, node.then)),
-        )
-        for keep, sub in (("then", node.then), ("else", node.else_)):
-            yield Mutant("bypass-branch", path, f"if ({cond_text(node.cond)}) removed, {keep} kept", replace_at(tree, path, sub))
-        for op, text, cond in _cond_variants(node.cond):
-            yield Mutant(op, path, text, replace_at(tree, path, Branch(cond, node.then, node.else_)))
+    for path, op, description, mutated in Fold(_Slips()).tree(tree):
+        yield Mutant(op, path, description, mutated)
+    states = sorted({leaf.state for _, leaf in leaves(tree)}, key=lambda s: s.code)
     for s in states:
         for other in State:
             if other is not s:
-                yield Mutant("remove-state", "", f"every {s.value} leaf -> {other.value}", _relabel(tree, s, other))
-
-
-def _relabel(tree: Tree, old: State, new: State) -> Tree:
-    """``tree`` with every leaf of state ``old`` turned into ``new``."""
-    if isinstance(tree, Leaf):
-        return Leaf(new) if tree.state is old else tree
-    return Branch(tree.cond, _relabel(tree.then, old, new), _relabel(tree.else_, old, new))
+                yield Mutant("remove-state", "", f"every {s.value} leaf -> {other.value}", Fold(_Relabel(s, other)).tree(tree))
 
 
 def find(tree: Tree, operator: str, path: str, description: str = "") -> Mutant:

@@ -8,7 +8,7 @@ proof); for reachability and coverage they ask for the behaviour itself (sat is 
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -114,7 +114,7 @@ class _Atoms:
     def sub(self, a: z3.ArithRef, b: z3.ArithRef) -> z3.ArithRef:
         return a - b
 
-    def minimum(self, args: list[z3.ArithRef]) -> z3.ArithRef:
+    def minimum(self, args: Sequence[z3.ArithRef]) -> z3.ArithRef:
         return z3.Function(f"atoms_min{len(args)}", *[z3.RealSort()] * (len(args) + 1))(*args)
 
     def compare(self, op: str, a: z3.ArithRef, b: z3.ArithRef) -> z3.BoolRef:
@@ -159,6 +159,15 @@ def mirror_breaks(tree: Tree) -> Question:
     return Question("mirror", formula, shows, describe)
 
 
+def _lifted(qu: Question, pid: str) -> Question:
+    """``qu`` asked as part of the parametric version of property ``pid``."""
+
+    def describe(w: Witness) -> dict[str, object]:
+        return {**qu.describe(w), "property": pid}
+
+    return Question(f"{pid}/{qu.label}", qu.formula, qu.shows, describe)
+
+
 def questions(prop: Property, tree: Tree, q: Quantities, n_sensors: int) -> list[Question]:
     """The questions of a universal property (kinds never, total, mirror, parametric): a model
     of any of them is a counterexample."""
@@ -171,16 +180,5 @@ def questions(prop: Property, tree: Tree, q: Quantities, n_sensors: int) -> list
         case "mirror":
             return [mirror_breaks(tree)]
         case "parametric":
-            out = []
-            for pid in prop.lifts:
-                for qu in questions(BY_ID[pid], tree, q, n_sensors):
-                    out.append(
-                        Question(
-                            f"{pid}/{qu.label}",
-                            qu.formula,
-                            qu.shows,
-                            lambda w, qu=qu, pid=pid: {**qu.describe(w), "property": pid},
-                        )
-                    )
-            return out
+            return [_lifted(qu, pid) for pid in prop.lifts for qu in questions(BY_ID[pid], tree, q, n_sensors)]
     raise AssertionError(prop.kind)

@@ -14,14 +14,14 @@ from typing import Any
 from proofs.obligation import Outcome
 from proofs.results import Verdict
 from proofs.smt.claims import Encoding, takes
-from proofs.smt.solve import ABSENT, FOUND, ask
+from proofs.smt.solve import ABSENT, FOUND, UNKNOWN, Answer, ask
 from spec.rules import Tree, leaves, nodes
 
 
 def coverage(tree: Tree, encs: Sequence[Encoding], deadline: float) -> Outcome:
     """Decide reachability of every leaf and derive every branch; proved iff nothing is dead."""
     per_leaf: dict[str, dict[str, Any]] = {}
-    troubles: list[str] = []
+    troubles: list[tuple[str, Answer]] = []  # leaves neither reached nor proved dead
     for path, leaf in leaves(tree):
         qu = takes(tree, path)
         a = ask(qu, encs, deadline)
@@ -32,7 +32,7 @@ def coverage(tree: Tree, encs: Sequence[Encoding], deadline: float) -> Outcome:
         elif a.status == ABSENT:
             entry["reachable"] = False
         else:
-            troubles.append(f"{path}: {a.status} ({a.note})")
+            troubles.append((path, a))
             entry["status"] = a.status
         per_leaf[path] = entry
     paths: dict[str, dict[str, Any]] = {}
@@ -53,6 +53,7 @@ def coverage(tree: Tree, encs: Sequence[Encoding], deadline: float) -> Outcome:
     if dead:
         return Outcome(Verdict.refuted, {"dead": dead}, f"{len(dead)} of {n} nodes dead: {', '.join(dead)}", details)
     if troubles:
-        unknown = all(": unknown" in t for t in troubles)
-        return Outcome(Verdict.unknown if unknown else Verdict.error, message="; ".join(troubles), details=details)
+        unknown = all(a.status == UNKNOWN for _, a in troubles)
+        message = "; ".join(f"{path}: {a.status} ({a.note})" for path, a in troubles)
+        return Outcome(Verdict.unknown if unknown else Verdict.error, message=message, details=details)
     return Outcome(Verdict.proved, message=f"all {n} nodes reachable, one replayed witness each", details=details)

@@ -17,7 +17,7 @@ from proofs.smt.doubles import FLAVOURS, DoubleEncoding, fp
 from proofs.smt.reals import RealArithmetic, RealEncoding
 from proofs.smt.term import TreeTerm
 from spec.params import Params
-from spec.rules import Branch, Cmp, Cond, Tree, nodes
+from spec.rules import Tree, comparisons
 
 Leaf = Callable[[Sequence[float], float], int]
 
@@ -67,18 +67,11 @@ def real_leaf(tree: Tree, params: Params) -> Leaf:
     return leaf
 
 
-def _atoms(c: Cond) -> list[Cmp]:
-    if isinstance(c, Cmp):
-        return [c]
-    args = getattr(c, "args", None) or ((c.arg,) if hasattr(c, "arg") else ())
-    return [a for x in args for a in _atoms(x)]
-
-
 def real_margins(tree: Tree, params: Params) -> Callable[[Sequence[float], float], list[float]]:
     """For every comparison a op b in the tree, the exact a - b (as the nearest double) on an input."""
     enc = RealEncoding(params)
     t = TreeTerm(tree, RealArithmetic(enc.point, enc.env))
-    diffs = [t.expr(a.a) - t.expr(a.b) for _, n in nodes(tree) if isinstance(n, Branch) for a in _atoms(n.cond)]
+    diffs = [t.expr(a.a) - t.expr(a.b) for a in comparisons(tree)]
 
     def margins(ranges: Sequence[float], rho: float) -> list[float]:
         pairs = _real_pairs(enc, params, ranges, rho)

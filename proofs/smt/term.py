@@ -1,19 +1,22 @@
 """Rule tree -> z3 terms, over an arithmetic that fixes the semantics (exact reals or doubles).
 
-The walk is the same for both semantics; only the leaves of the expression language (D_i, rho,
-parameters, constants), min, +, -, the comparisons and Invalid differ, and those come from the
-arithmetic. Trees, claims and mutants are all the spec.rules objects the controller runs.
+The z3 backend is one algebra of ``spec.rules.fold``; only the leaves of the expression language
+(D_i, rho, parameters, constants), min, +, -, the comparisons and Invalid differ between the
+semantics, and those come from the arithmetic. Trees, claims and mutants are all the spec.rules
+objects the controller runs.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Protocol
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Protocol, final
 
 import z3
 
 from spec.rules import (
     Add,
+    Algebra,
     And,
     Branch,
     Cmp,
@@ -21,6 +24,7 @@ from spec.rules import (
     Const,
     Dist,
     Expr,
+    Fold,
     Goal,
     Invalid,
     Leaf,
@@ -32,6 +36,7 @@ from spec.rules import (
     State,
     Sub,
     Tree,
+    backend,
     leaves,
 )
 
@@ -51,65 +56,103 @@ class Arithmetic(Protocol):
     def invalid(self, i: int) -> z3.BoolRef: ...
 
 
+#: The value a leaf stands for in a nested if-else, from its path and state.
+LeafValue = Callable[[str, State], z3.ExprRef]
+
+
+@dataclass(frozen=True)
+class _TreeTerms:
+    """A tree's z3 views: its choice as a nested If over leaf values, and the reach conditions."""
+
+    choose: Callable[[str, LeafValue], z3.ExprRef]
+    reach: Callable[[str, tuple[z3.BoolRef, ...], dict[str, z3.BoolRef]], None]
+
+
+@final
+@backend("z3")
+class _Z3(Algebra[z3.ExprRef, z3.BoolRef, _TreeTerms]):
+    """z3 terms in the semantics of an arithmetic."""
+
+    def __init__(self, arith: Arithmetic) -> None:
+        self.arith = arith
+
+    def dist(self, node: Dist) -> z3.ExprRef:
+        return self.arith.dist(node.index)
+
+    def goal(self, node: Goal) -> z3.ExprRef:
+        return self.arith.goal()
+
+    def param(self, node: Param) -> z3.ExprRef:
+        return self.arith.param(node.name)
+
+    def const(self, node: Const) -> z3.ExprRef:
+        return self.arith.const(float(node.value))
+
+    def named(self, node: Named, expr: z3.ExprRef) -> z3.ExprRef:
+        return expr
+
+    def minimum(self, node: Min, args: tuple[z3.ExprRef, ...]) -> z3.ExprRef:
+        return self.arith.minimum(list(args))
+
+    def add(self, node: Add, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.add(a, b)
+
+    def sub(self, node: Sub, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.sub(a, b)
+
+    def cmp(self, node: Cmp, a: z3.ExprRef, b: z3.ExprRef) -> z3.BoolRef:
+        return self.arith.compare(node.op, a, b)
+
+    def and_(self, node: And, args: tuple[z3.BoolRef, ...]) -> z3.BoolRef:
+        return z3.And(list(args))
+
+    def or_(self, node: Or, args: tuple[z3.BoolRef, ...]) -> z3.BoolRef:
+        return z3.Or(list(args))
+
+    def not_(self, node: Not, arg: z3.BoolRef) -> z3.BoolRef:
+        return z3.Not(arg)
+
+    def invalid(self, node: Invalid) -> z3.BoolRef:
+        return self.arith.invalid(node.index)
+
+    def leaf(self, node: Leaf) -> _TreeTerms:
+        def reach(path: str, here: tuple[z3.BoolRef, ...], out: dict[str, z3.BoolRef]) -> None:
+            out[path] = z3.And(here) if here else z3.BoolVal(True)
+
+        return _TreeTerms(lambda path, value: value(path, node.state), reach)
+
+    def branch(self, node: Branch, cond: z3.BoolRef, then: _TreeTerms, else_: _TreeTerms) -> _TreeTerms:
+        def choose(path: str, value: LeafValue) -> z3.ExprRef:
+            return z3.If(cond, then.choose(path + "T", value), else_.choose(path + "E", value))
+
+        def reach(path: str, here: tuple[z3.BoolRef, ...], out: dict[str, z3.BoolRef]) -> None:
+            out[path] = z3.And(here) if here else z3.BoolVal(True)
+            then.reach(path + "T", (*here, cond), out)
+            else_.reach(path + "E", (*here, z3.Not(cond)), out)
+
+        return _TreeTerms(choose, reach)
+
+
 class TreeTerm:
     """The z3 terms of rule-language expressions, conditions and one tree at one input point."""
 
     def __init__(self, tree: Tree, arith: Arithmetic) -> None:
         self.tree = tree
         self.arith = arith
-        self._named: dict[Named, z3.ExprRef] = {}
+        self._fold = Fold(_Z3(arith))
 
     def expr(self, e: Expr) -> z3.ExprRef:
         """The term of an expression."""
-        a = self.arith
-        match e:
-            case Dist(i):
-                return a.dist(i)
-            case Goal():
-                return a.goal()
-            case Param(name):
-                return a.param(name)
-            case Const(v):
-                return a.const(float(v))
-            case Named(_, inner):
-                if e not in self._named:
-                    self._named[e] = self.expr(inner)
-                return self._named[e]
-            case Min(args):
-                return a.minimum([self.expr(x) for x in args])
-            case Add(x, y):
-                return a.add(self.expr(x), self.expr(y))
-            case Sub(x, y):
-                return a.sub(self.expr(x), self.expr(y))
-        raise AssertionError(e)
+        return self._fold.expr(e)
 
     def cond(self, c: Cond) -> z3.BoolRef:
         """The term of a condition."""
-        match c:
-            case Cmp(op, x, y):
-                return self.arith.compare(op, self.expr(x), self.expr(y))
-            case And(args):
-                return z3.And([self.cond(x) for x in args])
-            case Or(args):
-                return z3.Or([self.cond(x) for x in args])
-            case Not(arg):
-                return z3.Not(self.cond(arg))
-            case Invalid(i):
-                return self.arith.invalid(i)
-        raise AssertionError(c)
+        return self._fold.cond(c)
 
     def node_conditions(self) -> dict[str, z3.BoolRef]:
         """For every node path, the condition under which evaluation reaches that node."""
         out: dict[str, z3.BoolRef] = {}
-
-        def walk(node: Tree, path: str, here: list[z3.BoolRef]) -> None:
-            out[path] = z3.And(here) if here else z3.BoolVal(True)
-            if isinstance(node, Branch):
-                c = self.cond(node.cond)
-                walk(node.then, path + "T", [*here, c])
-                walk(node.else_, path + "E", [*here, z3.Not(c)])
-
-        walk(self.tree, "", [])
+        self._fold.tree(self.tree).reach("", (), out)
         return out
 
     def leaf_conditions(self) -> list[tuple[str, State, z3.BoolRef]]:
@@ -120,21 +163,9 @@ class TreeTerm:
     def is_state(self, states: frozenset[State] | State) -> z3.BoolRef:
         """Whether the tree's decision is (one of) ``states``: the choice is the nested if-else."""
         wanted = {states} if isinstance(states, State) else set(states)
-
-        def walk(node: Tree) -> z3.BoolRef:
-            if isinstance(node, Leaf):
-                return z3.BoolVal(node.state in wanted)
-            return z3.If(self.cond(node.cond), walk(node.then), walk(node.else_))
-
-        return walk(self.tree)
+        return self._fold.tree(self.tree).choose("", lambda path, state: z3.BoolVal(state in wanted))
 
     def leaf_index(self) -> z3.ArithRef:
         """The index (``spec.rules.leaves`` order, as the compiled controller returns) of the leaf taken."""
         index = {p: i for i, (p, _) in enumerate(leaves(self.tree))}
-
-        def walk(node: Tree, path: str) -> z3.ArithRef:
-            if isinstance(node, Leaf):
-                return z3.IntVal(index[path])
-            return z3.If(self.cond(node.cond), walk(node.then, path + "T"), walk(node.else_, path + "E"))
-
-        return walk(self.tree, "")
+        return self._fold.tree(self.tree).choose("", lambda path, state: z3.IntVal(index[path]))
