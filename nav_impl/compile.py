@@ -1,8 +1,10 @@
-"""Compile a rule tree to scalar Python source and to a batched numpy evaluator.
+"""Compile the rule language to scalar Python source and to a batched numpy evaluator.
 
-Both forms perform the same IEEE-754 double operations in the same order (Eq. 5 as
-sqrt((d*d + k) + (2*d)*c) with per-sensor constants computed once, then the clip at R_th), so
-they agree bit for bit, including exactly at every threshold.
+Both forms perform the same IEEE-754 double operations in the same order, starting from the raw
+readings (Eq. 5 as sqrt((d*d + k) + (2*d)*c), then the clip at R_th, as ``spec.pipeline``
+defines it), so the tree's decision agrees bit for bit, including exactly at every threshold.
+The trigonometric functions of the velocity laws are the platform's: ``math`` in the scalar form,
+numpy's (possibly SIMD) kernels in the batched form, which may differ in the last bit.
 """
 
 from __future__ import annotations
@@ -15,37 +17,85 @@ from typing import Any, final
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from nav_impl.geometry import eq5_constants
 from nav_impl.regions import param_values
+from nav_impl.velocity import phi0
 from spec.params import Params
+from spec.pipeline import Pipeline, eq5_distance
 from spec.rules import (
+    Abs,
     Add,
     Algebra,
     And,
+    Atan2,
+    Bearing,
     Branch,
     Cmp,
     Const,
+    Cos,
     Dist,
+    Div,
     Fold,
     Goal,
     Invalid,
     Leaf,
     Min,
+    Mul,
     Named,
+    Neg,
     Not,
     Or,
     Param,
+    Reading,
+    Select,
+    Sin,
+    Sqrt,
     State,
     Sub,
+    Tan,
     Tree,
     backend,
     leaves,
 )
 
 
+def rule_values(params: Params) -> dict[str, float]:
+    """The value of every Param a rule can name: the Params fields, oP1, oP2 and phi_0 (Eq. 12)."""
+    return {**param_values(params), "phi0_rad": phi0(params)}
+
+
+# ---- IEEE helpers of the scalar form: what numpy answers where ``math`` raises ------------------
+
+
 def _safe_sqrt(x: float) -> float:
     """math.sqrt that answers NaN (as numpy does) instead of raising on a negative radicand."""
     return math.sqrt(x) if x >= 0.0 else math.nan
+
+
+def _div(a: float, b: float) -> float:
+    """IEEE a / b: +-inf for a nonzero a over zero, NaN for 0/0 and NaN operands."""
+    if b != 0.0:
+        return a / b
+    if a == 0.0 or a != a:
+        return math.nan
+    return math.copysign(math.inf, a) * math.copysign(1.0, b)
+
+
+def _finite_only(f: Callable[[float], float]) -> Callable[[float], float]:
+    def g(x: float) -> float:
+        return f(x) if math.isfinite(x) else math.nan
+
+    return g
+
+
+_NAMESPACE: dict[str, Any] = {
+    "_sqrt": _safe_sqrt,
+    "_div": _div,
+    "_tan": _finite_only(math.tan),
+    "_cos": _finite_only(math.cos),
+    "_sin": _finite_only(math.sin),
+    "_atan2": math.atan2,
+    "_INF": math.inf,
+}
 
 
 @dataclass(frozen=True)
@@ -59,6 +109,7 @@ class CompiledTree:
     source: str
     scalar: Callable[[Sequence[float], float], int] = field(repr=False)
     batched: _BatchTree = field(repr=False)
+    distances: tuple[_Column, ...] = field(repr=False)
 
     @property
     def leaf_codes(self) -> NDArray[np.int8]:
@@ -71,16 +122,8 @@ class CompiledTree:
 
     def batch(self, d: ArrayLike, rho: ArrayLike = math.inf) -> NDArray[np.int32]:
         """Leaf index for every row of raw readings d[B, N] (rho broadcasts to [B])."""
-        d = np.asarray(d, dtype=float)
-        assert d.ndim == 2 and d.shape[1] == len(self.params.sensors), d.shape
-        rho_arr = np.broadcast_to(np.asarray(rho, dtype=float), d.shape[:1])
-        k, c = (np.array(v) for v in eq5_constants(self.params))
-        with np.errstate(invalid="ignore", over="ignore"):  # huge or non-finite readings are guarded
-            D = np.minimum(np.sqrt(d * d + k + 2.0 * d * c), self.params.threshold_m)
-        out = np.full(d.shape[0], -1, dtype=np.int32)
-        self.batched(_Batch(d, D, rho_arr), "", np.ones(d.shape[0], dtype=bool), out)
-        assert (out >= 0).all()
-        return out
+        b = _batch(d, rho, 0.0, len(self.params.sensors))
+        return _leaves(self.batched, b)
 
     def batch_states(self, d: ArrayLike, rho: ArrayLike = math.inf) -> NDArray[np.int8]:
         """State code for every row (see ``State.from_code``)."""
@@ -91,17 +134,21 @@ class CompiledTree:
 
 #: A tree's scalar code at a (path, indentation depth).
 _Code = Callable[[str, int], list[str]]
+#: The return statement of a leaf, from its index and state.
+_Return = Callable[[int, State], str]
 
 
 @final
 @backend("scalar-python")
 class _ScalarGen(Algebra[str, str, _Code]):
-    """Python source of one decide(d, rho) function: each Named quantity is one local variable,
-    each branch an ``if`` that returns its leaf's index."""
+    """Python source of one function: each Named quantity is one local variable, each branch an
+    ``if`` whose block returns; a Select is Python's conditional expression (only the chosen side
+    is evaluated)."""
 
-    def __init__(self, values: dict[str, float], leaf_index: dict[str, int]) -> None:
+    def __init__(self, values: dict[str, float], leaf_index: dict[str, int], ret: _Return) -> None:
         self.values = values
         self.leaf_index = leaf_index
+        self.ret = ret
         self.named_lines: list[str] = []
 
     def dist(self, node: Dist) -> str:
@@ -114,7 +161,7 @@ class _ScalarGen(Algebra[str, str, _Code]):
         return repr(self.values[node.name])
 
     def const(self, node: Const) -> str:
-        return repr(float(node.value))
+        return repr(float(node.value)) if math.isfinite(node.value) else f"float({str(float(node.value))!r})"
 
     def named(self, node: Named, expr: str) -> str:
         var = f"_n{len(self.named_lines)}"
@@ -129,6 +176,42 @@ class _ScalarGen(Algebra[str, str, _Code]):
 
     def sub(self, node: Sub, a: str, b: str) -> str:
         return f"({a} - {b})"
+
+    def reading(self, node: Reading) -> str:
+        return f"d{node.index}"
+
+    def bearing(self, node: Bearing) -> str:
+        return "xi"
+
+    def mul(self, node: Mul, a: str, b: str) -> str:
+        return f"({a} * {b})"
+
+    def div(self, node: Div, a: str, b: str) -> str:
+        return f"_div({a}, {b})"
+
+    def neg(self, node: Neg, a: str) -> str:
+        return f"(-{a})"
+
+    def sqrt(self, node: Sqrt, a: str) -> str:
+        return f"_sqrt({a})"
+
+    def abs(self, node: Abs, a: str) -> str:
+        return f"abs({a})"
+
+    def select(self, node: Select, cond: str, a: str, b: str) -> str:
+        return f"({a} if {cond} else {b})"
+
+    def tan(self, node: Tan, a: str) -> str:
+        return f"_tan({a})"
+
+    def cos(self, node: Cos, a: str) -> str:
+        return f"_cos({a})"
+
+    def sin(self, node: Sin, a: str) -> str:
+        return f"_sin({a})"
+
+    def atan2(self, node: Atan2, y: str, x: str) -> str:
+        return f"_atan2({y}, {x})"
 
     def cmp(self, node: Cmp, a: str, b: str) -> str:
         return f"({a} {node.op} {b})"
@@ -146,22 +229,42 @@ class _ScalarGen(Algebra[str, str, _Code]):
         return f"(not (0.0 <= d{node.index} < _INF))"
 
     def leaf(self, node: Leaf) -> _Code:
-        return lambda path, depth: [f"{'    ' * depth}return {self.leaf_index[path]}  # {path or 'root'}: {node.state.value}"]
+        def code(path: str, depth: int) -> list[str]:
+            i = self.leaf_index[path]
+            return [f"{'    ' * depth}{self.ret(i, node.state)}  # {path or 'root'}: {node.state.value}"]
+
+        return code
 
     def branch(self, node: Branch, cond: str, then: _Code, else_: _Code) -> _Code:
         # No ``else``: the then-block returns.
         return lambda path, depth: [f"{'    ' * depth}if {cond}:", *then(path + "T", depth + 1), *else_(path + "E", depth)]
 
 
-def _source(tree: Tree, params: Params, values: dict[str, float], leaf_index: dict[str, int]) -> str:
-    gen = _ScalarGen(values, leaf_index)
-    code = Fold(gen).tree(tree)("", 1)
+def _function(
+    name: str,
+    args: str,
+    params: Params,
+    tree: Tree,
+    ret: _Return,
+    extra: Callable[[Fold[str, str, _Code]], list[str]] = lambda fold: [],
+) -> str:
+    """The source of ``def name(args)``: readings unpacked, D_i by Eq. 5, every Named quantity
+    (those the ``extra`` lines use included), the ``extra`` lines, then the tree."""
+    values = rule_values(params)
+    gen = _ScalarGen(values, {path: i for i, (path, _) in enumerate(leaves(tree))}, ret)
+    fold = Fold(gen)
     n = len(params.sensors)
-    k, c = eq5_constants(params)
-    rth = repr(params.threshold_m)
-    head = ["def decide(d, rho):", "    " + ", ".join(f"d{i}" for i in range(n)) + (", = d" if n == 1 else " = d")]
-    head += [f"    D{i} = min(_sqrt(d{i} * d{i} + {k[i]!r} + 2.0 * d{i} * {c[i]!r}), {rth})" for i in range(n)]
-    return "\n".join(head + gen.named_lines + code) + "\n"
+    dist_lines = [f"    D{i} = {fold.expr(eq5_distance(params, i))}" for i in range(n)]
+    code = fold.tree(tree)("", 1)
+    more = extra(fold)
+    head = [f"def {name}({args}):", "    " + ", ".join(f"d{i}" for i in range(n)) + (", = d" if n == 1 else " = d")]
+    return "\n".join(head + dist_lines + gen.named_lines + more + code) + "\n"
+
+
+def _exec(src: str, name: str) -> Any:
+    namespace = dict(_NAMESPACE)
+    exec(compile(src, "<navproof-supervisor>", "exec"), namespace)
+    return namespace[name]
 
 
 # ---- batched evaluation --------------------------------------------------------------------------
@@ -169,13 +272,20 @@ def _source(tree: Tree, params: Params, values: dict[str, float], leaf_index: di
 
 @dataclass
 class _Batch:
-    """One batch being evaluated: raw readings d[B, N], clipped distances D[B, N], rho[B], and
-    the values of Named quantities computed so far."""
+    """One batch being evaluated: raw readings d[B, N], rho[B], xi[B], and the values of Named
+    quantities and distances computed so far."""
 
     d: NDArray[np.float64]
-    D: NDArray[np.float64]
     rho: NDArray[np.float64]
-    named: dict[Named, NDArray[Any]] = field(default_factory=dict)
+    xi: NDArray[np.float64]
+    named: dict[object, NDArray[Any]] = field(default_factory=dict)
+
+
+def _batch(d: ArrayLike, rho: ArrayLike, xi: ArrayLike, n: int) -> _Batch:
+    d = np.asarray(d, dtype=float)
+    assert d.ndim == 2 and d.shape[1] == n, d.shape
+    rows = d.shape[:1]
+    return _Batch(d, np.broadcast_to(np.asarray(rho, dtype=float), rows), np.broadcast_to(np.asarray(xi, dtype=float), rows))
 
 
 _Column = Callable[[_Batch], NDArray[Any]]
@@ -185,18 +295,42 @@ _BatchTree = Callable[[_Batch, str, NDArray[np.bool_], NDArray[np.int32]], None]
 _NP_CMP = {"<": np.less, "<=": np.less_equal, ">": np.greater, ">=": np.greater_equal}
 
 
+def _leaves(tree: _BatchTree, b: _Batch) -> NDArray[np.int32]:
+    out = np.full(b.d.shape[0], -1, dtype=np.int32)
+    tree(b, "", np.ones(b.d.shape[0], dtype=bool), out)
+    assert (out >= 0).all()
+    return out
+
+
+def _quiet(f: Callable[..., NDArray[Any]]) -> Callable[..., NDArray[Any]]:
+    """``f`` with numpy's floating-point warnings off: NaN and inf are values here, and
+    np.where evaluates both sides of every Select."""
+
+    def g(*args: NDArray[Any]) -> NDArray[Any]:
+        with np.errstate(all="ignore"):
+            return np.asarray(f(*args))
+
+    return g
+
+
+_TAN, _COS, _SIN, _ATAN2 = _quiet(np.tan), _quiet(np.cos), _quiet(np.sin), _quiet(np.arctan2)
+_MUL, _DIV, _SQRT = _quiet(np.multiply), _quiet(np.divide), _quiet(np.sqrt)
+_ADD, _SUB = _quiet(np.add), _quiet(np.subtract)
+
+
 @final
 @backend("numpy")
 class _BatchGen(Algebra[_Column, _Column, _BatchTree]):
-    """Batched numpy evaluation, built once per compiled tree: expressions and conditions are
+    """Batched numpy evaluation, built once per compiled form: expressions and conditions are
     functions of a batch, a tree assigns leaf indices row-wise under masks (empty masks stop)."""
 
-    def __init__(self, values: dict[str, float], leaf_index: dict[str, int]) -> None:
+    def __init__(self, values: dict[str, float], leaf_index: dict[str, int], distances: tuple[_Column, ...]) -> None:
         self.values = values
         self.leaf_index = leaf_index
+        self.distances = distances
 
     def dist(self, node: Dist) -> _Column:
-        return lambda b: b.D[:, node.index]
+        return self.distances[node.index]
 
     def goal(self, node: Goal) -> _Column:
         return lambda b: b.rho
@@ -210,12 +344,7 @@ class _BatchGen(Algebra[_Column, _Column, _BatchTree]):
         return lambda b: np.full(b.d.shape[0], value)
 
     def named(self, node: Named, expr: _Column) -> _Column:
-        def column(b: _Batch) -> NDArray[Any]:
-            if node not in b.named:
-                b.named[node] = expr(b)
-            return b.named[node]
-
-        return column
+        return _cached(node, expr)
 
     def minimum(self, node: Min, args: tuple[_Column, ...]) -> _Column:
         def column(b: _Batch) -> NDArray[Any]:
@@ -227,19 +356,50 @@ class _BatchGen(Algebra[_Column, _Column, _BatchTree]):
         return column
 
     def add(self, node: Add, a: _Column, b: _Column) -> _Column:
-        return lambda x: a(x) + b(x)
+        return lambda x: _ADD(a(x), b(x))
 
     def sub(self, node: Sub, a: _Column, b: _Column) -> _Column:
-        return lambda x: a(x) - b(x)
+        return lambda x: _SUB(a(x), b(x))
+
+    def reading(self, node: Reading) -> _Column:
+        return lambda b: b.d[:, node.index]
+
+    def bearing(self, node: Bearing) -> _Column:
+        return lambda b: b.xi
+
+    def mul(self, node: Mul, a: _Column, b: _Column) -> _Column:
+        return lambda x: _MUL(a(x), b(x))
+
+    def div(self, node: Div, a: _Column, b: _Column) -> _Column:
+        return lambda x: _DIV(a(x), b(x))
+
+    def neg(self, node: Neg, a: _Column) -> _Column:
+        return lambda x: -a(x)
+
+    def sqrt(self, node: Sqrt, a: _Column) -> _Column:
+        return lambda x: _SQRT(a(x))
+
+    def abs(self, node: Abs, a: _Column) -> _Column:
+        return lambda x: np.abs(a(x))
+
+    def select(self, node: Select, cond: _Column, a: _Column, b: _Column) -> _Column:
+        return lambda x: np.where(cond(x), a(x), b(x))
+
+    def tan(self, node: Tan, a: _Column) -> _Column:
+        return lambda x: _TAN(a(x))
+
+    def cos(self, node: Cos, a: _Column) -> _Column:
+        return lambda x: _COS(a(x))
+
+    def sin(self, node: Sin, a: _Column) -> _Column:
+        return lambda x: _SIN(a(x))
+
+    def atan2(self, node: Atan2, y: _Column, x: _Column) -> _Column:
+        return lambda b: _ATAN2(y(b), x(b))
 
     def cmp(self, node: Cmp, a: _Column, b: _Column) -> _Column:
-        op = _NP_CMP[node.op]
-
-        def column(x: _Batch) -> NDArray[Any]:
-            with np.errstate(invalid="ignore"):
-                return np.asarray(op(a(x), b(x)))
-
-        return column
+        op = _quiet(_NP_CMP[node.op])
+        return lambda x: op(a(x), b(x))
 
     def and_(self, node: And, args: tuple[_Column, ...]) -> _Column:
         return lambda x: np.logical_and.reduce([a(x) for a in args])
@@ -274,20 +434,124 @@ class _BatchGen(Algebra[_Column, _Column, _BatchTree]):
         return assign
 
 
+def _cached(key: object, column: _Column) -> _Column:
+    """``column`` computed once per batch."""
+
+    def get(b: _Batch) -> NDArray[Any]:
+        if key not in b.named:
+            b.named[key] = column(b)
+        return b.named[key]
+
+    return get
+
+
+def _batch_fold(params: Params, tree: Tree) -> tuple[Fold[_Column, _Column, _BatchTree], tuple[_Column, ...]]:
+    """The numpy fold for ``tree``'s leaves, with Dist(i) evaluated by Eq. 5 (once per batch)."""
+    values = rule_values(params)
+    n = len(params.sensors)
+    raw = Fold(_BatchGen(values, {}, ()))  # Eq. 5 over readings needs no tree
+    distances = tuple(_cached(("D", i), raw.expr(eq5_distance(params, i))) for i in range(n))
+    return Fold(_BatchGen(values, {path: i for i, (path, _) in enumerate(leaves(tree))}, distances)), distances
+
+
 def compile_tree(tree: Tree, params: Params) -> CompiledTree:
     """Compile ``tree`` at ``params`` to scalar Python source and a batched evaluator."""
-    values = param_values(params)
     lv = leaves(tree)
-    leaf_index = {path: i for i, (path, _) in enumerate(lv)}
-    src = _source(tree, params, values, leaf_index)
-    namespace: dict[str, Any] = {"_sqrt": _safe_sqrt, "_INF": math.inf}
-    exec(compile(src, "<navproof-supervisor>", "exec"), namespace)
+    src = _function("decide", "d, rho", params, tree, lambda i, s: f"return {i}")
+    fold, distances = _batch_fold(params, tree)
     return CompiledTree(
         tree=tree,
         params=params,
         leaf_paths=tuple(p for p, _ in lv),
         leaf_states=tuple(n.state for _, n in lv),
         source=src,
-        scalar=namespace["decide"],
-        batched=Fold(_BatchGen(values, leaf_index)).tree(tree),
+        scalar=_exec(src, "decide"),
+        batched=fold.tree(tree),
+        distances=distances,
     )
+
+
+# ---- the whole pipeline ----------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Run:
+    """One decision of the compiled pipeline: leaf index, invalid flags, reported quantities, (v, omega)."""
+
+    leaf: int
+    invalid: tuple[bool, ...]
+    reported: tuple[float, ...]
+    v_mps: float
+    omega_radps: float
+
+
+@dataclass(frozen=True)
+class BatchRun:
+    """Decisions of the compiled pipeline for a batch: leaf[B], invalid[B, N], reported[B, K], v[B], omega[B]."""
+
+    leaf: NDArray[np.int32]
+    invalid: NDArray[np.bool_]
+    reported: NDArray[np.float64]
+    v_mps: NDArray[np.float64]
+    omega_radps: NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class CompiledPipeline:
+    """A pipeline compiled for one parameter set: the tree, and scalar and batched forms of the
+    whole decision from raw readings, rho and xi."""
+
+    pipeline: Pipeline
+    tree: CompiledTree
+    source: str
+    scalar: Callable[[Sequence[float], float, float], tuple[int, tuple[bool, ...], tuple[float, ...], tuple[float, float]]] = (
+        field(repr=False)
+    )
+    _invalid: tuple[_Column, ...] = field(repr=False)
+    _reported: tuple[_Column, ...] = field(repr=False)
+    _commands: tuple[tuple[_Column, _Column], ...] = field(repr=False)
+
+    def run(self, d: Sequence[float], rho: float = math.inf, xi: float = 0.0) -> Run:
+        """The decision for one raw reading vector, goal distance and goal bearing."""
+        leaf, invalid, reported, (v, w) = self.scalar(d, rho, xi)
+        return Run(leaf, invalid, reported, v, w)
+
+    def batch(self, d: ArrayLike, rho: ArrayLike = math.inf, xi: ArrayLike = 0.0) -> BatchRun:
+        """The decisions for raw readings d[B, N] (rho and xi broadcast to [B])."""
+        b = _batch(d, rho, xi, len(self.tree.params.sensors))
+        leaf = _leaves(self.tree.batched, b)
+        codes = self.tree.leaf_codes[leaf]
+        v, w = np.zeros(len(leaf)), np.zeros(len(leaf))
+        for code, (cv, cw) in enumerate(self._commands):
+            rows = codes == code
+            if rows.any():
+                v[rows], w[rows] = cv(b)[rows], cw(b)[rows]
+        invalid = np.stack([np.broadcast_to(col(b), leaf.shape) for col in self._invalid], axis=1)
+        reported = np.stack([np.broadcast_to(col(b), leaf.shape) for col in self._reported], axis=1)
+        return BatchRun(leaf, invalid, reported, v, w)
+
+
+def compile_pipeline(pipeline: Pipeline, params: Params) -> CompiledPipeline:
+    """Compile the whole decision at ``params``: one scalar function and one batched evaluator."""
+    tree = compile_tree(pipeline.tree, params)
+
+    def extra(fold: Fold[str, str, _Code]) -> list[str]:
+        invalid = ", ".join(fold.cond(c) for c in pipeline.invalid)
+        reported = ", ".join(fold.expr(e) for e in pipeline.reported)
+        commands = ", ".join(f"({fold.expr(c.v)}, {fold.expr(c.omega)})" for c in pipeline.commands)
+        return [f"    _inv = ({invalid},)", f"    _rep = ({reported},)", f"    _cmd = ({commands},)"]
+
+    src = _function("run", "d, rho, xi", params, pipeline.tree, lambda i, s: f"return {i}, _inv, _rep, _cmd[{s.code}]", extra)
+    fold, _ = _batch_fold(params, pipeline.tree)
+    return CompiledPipeline(
+        pipeline=pipeline,
+        tree=tree,
+        source=src,
+        scalar=_exec(src, "run"),
+        _invalid=tuple(fold.cond(c) for c in pipeline.invalid),
+        _reported=tuple(fold.expr(e) for e in pipeline.reported),
+        _commands=tuple((fold.expr(c.v), fold.expr(c.omega)) for c in pipeline.commands),
+    )
+
+
+__all__ = ["CompiledPipeline", "CompiledTree", "compile_pipeline", "compile_tree", "rule_values"]

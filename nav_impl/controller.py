@@ -1,7 +1,9 @@
 """The executable supervisor: raw sonar readings and goal in, state and (v, omega) out.
 
-The decision comes from the rule tree compiled by ``nav_impl.compile``; invalid readings are
-caught by the tree's own guard (Pause), so nothing in the control loop raises on bad data.
+Everything comes from the pipeline of ``spec.pipeline`` compiled by ``nav_impl.compile``: Eq. 5
+distances, region minima, the invalid-reading guard (Pause), the tree, the direction policy and
+the velocity law, scaled by the tree's own D_min. Nothing is recomputed here, and nothing in the
+control loop raises on bad data.
 """
 
 from __future__ import annotations
@@ -13,12 +15,11 @@ from functools import lru_cache
 
 import numpy as np
 
-from nav_impl.compile import CompiledTree, compile_tree
-from nav_impl.geometry import clipped_distance, goal_polar
-from nav_impl.policy import DirectionPolicy, policy
-from nav_impl.regions import region_minima
+from nav_impl.compile import CompiledPipeline, CompiledTree, compile_pipeline, compile_tree
+from nav_impl.geometry import goal_polar
 from spec.errors import InputError
 from spec.params import Params
+from spec.pipeline import pipeline
 from spec.rules import State
 from spec.supervisor import supervisor_tree
 
@@ -41,15 +42,16 @@ class Decision:
     omega_radps: float
 
 
-def invalid_readings(d: Sequence[float]) -> tuple[int, ...]:
-    """Indices of readings that are NaN, infinite or negative."""
-    return tuple(i for i, x in enumerate(d) if not (0.0 <= x < math.inf))
-
-
 @lru_cache(maxsize=64)
 def compiled(variant: str, params: Params) -> CompiledTree:
     """The guarded tree of ``variant`` compiled at ``params`` (cached: params are frozen)."""
     return compile_tree(supervisor_tree(variant, params), params)
+
+
+@lru_cache(maxsize=64)
+def compiled_pipeline(variant: str, params: Params, law: str, policy: str) -> CompiledPipeline:
+    """The whole decision of ``variant`` compiled at ``params`` with a law and a policy (cached)."""
+    return compile_pipeline(pipeline(variant, params, law, policy), params)
 
 
 @dataclass(frozen=True)
@@ -62,41 +64,35 @@ class Controller:
     policy_name: str = "sector"
 
     @property
-    def tree(self) -> CompiledTree:
-        """The compiled rule tree."""
-        return compiled(self.variant, self.params)
+    def program(self) -> CompiledPipeline:
+        """The compiled pipeline."""
+        return compiled_pipeline(self.variant, self.params, self.law, self.policy_name)
 
     @property
-    def policy(self) -> DirectionPolicy:
-        """The direction policy object."""
-        return policy(self.policy_name)
+    def tree(self) -> CompiledTree:
+        """The compiled rule tree."""
+        return self.program.tree
 
     def decide(self, readings: Sequence[float], rho_m: float = math.inf, xi_rad: float = 0.0) -> Decision:
         """Decide one step from raw readings (Table 1 order), goal distance and goal bearing."""
         n = len(self.params.sensors)
         if len(readings) != n:
             raise InputError(f"ranges={list(readings)!r}: expected {n} readings, got {len(readings)}")
-        d = [float(x) for x in readings]
-        leaf_idx = self.tree.scalar(d, float(rho_m))
-        state = self.tree.leaf_states[leaf_idx]
-        bad = invalid_readings(d)
-        with np.errstate(invalid="ignore"):
-            D = clipped_distance(np.where(np.isin(np.arange(n), bad), np.nan, d), self.params)
-        m = region_minima(D, self.params)
-        v, w = self.policy.command(state, xi_rad, rho_m, float(m.Dmin), self.params, self.law)
+        r = self.program.run([float(x) for x in readings], float(rho_m), float(xi_rad))
+        DL, DC, DR, Dmin = r.reported[n:]
         return Decision(
-            state=state,
-            leaf=self.tree.leaf_paths[leaf_idx],
-            D=tuple(float(x) for x in D),
-            DL=float(m.DL),
-            DC=float(m.DC),
-            DR=float(m.DR),
-            Dmin=float(m.Dmin),
-            invalid=bad,
+            state=self.tree.leaf_states[r.leaf],
+            leaf=self.tree.leaf_paths[r.leaf],
+            D=r.reported[:n],
+            DL=DL,
+            DC=DC,
+            DR=DR,
+            Dmin=Dmin,
+            invalid=tuple(i for i, bad in enumerate(r.invalid) if bad),
             rho_m=float(rho_m),
             xi_rad=float(xi_rad),
-            v_mps=v,
-            omega_radps=w,
+            v_mps=r.v_mps,
+            omega_radps=r.omega_radps,
         )
 
     def decide_pose(self, readings: Sequence[float], pose: Sequence[float], goal: Sequence[float]) -> Decision:
@@ -106,4 +102,4 @@ class Controller:
 
     def states(self, d: np.ndarray, rho: np.ndarray | float = math.inf) -> np.ndarray:
         """Batched state codes for raw readings d[B, N]."""
-        return self.tree.batch_states(d, rho)
+        return self.tree.leaf_codes[self.program.batch(d, rho).leaf]

@@ -1,10 +1,12 @@
 """The rule language the supervisor is written in once, and the one fold every backend shares.
 
-Expressions name quantities (D_i, rho, parameters, constants) and combine them with min, + and -.
-Conditions compare expressions and combine with and/or/not. A tree is Branch(cond, then, else_)
-over Leaf(State). The numeric controller, the z3 model, the mutation engine and the report are
-all algebras of ``fold``: one exhaustive match over the node union, so a new node type fails type
-checking in the fold and then in every backend that does not handle it.
+Expressions name quantities (raw readings d_i, the Eq. 5 distances D_i, rho, xi, parameters,
+constants) and combine them with min, + - * /, sqrt, |.|, the trigonometric functions of the
+velocity laws and a conditional Select. Conditions compare expressions and combine with
+and/or/not. A tree is Branch(cond, then, else_) over Leaf(State). The numeric controller, the
+z3 model, the mutation engine and the report are all algebras of ``fold``: one exhaustive match
+over the node union, so a new node type fails type checking in the fold and then in every
+backend that does not handle it.
 """
 
 from __future__ import annotations
@@ -123,7 +125,115 @@ class Sub:
     b: Expr
 
 
-Expr = Dist | Goal | Param | Const | Named | Min | Add | Sub
+@dataclass(frozen=True)
+class Reading:
+    """d_i: raw sonar reading i (any double: the guard decides what is usable)."""
+
+    index: int
+
+
+@dataclass(frozen=True)
+class Bearing:
+    """xi: bearing of the goal in the body frame (Eq. 8)."""
+
+
+@dataclass(frozen=True)
+class Mul:
+    """a * b."""
+
+    a: Expr
+    b: Expr
+
+
+@dataclass(frozen=True)
+class Div:
+    """a / b (IEEE: x / 0 is +-inf or NaN)."""
+
+    a: Expr
+    b: Expr
+
+
+@dataclass(frozen=True)
+class Neg:
+    """-a."""
+
+    a: Expr
+
+
+@dataclass(frozen=True)
+class Sqrt:
+    """sqrt(a), NaN for a negative a."""
+
+    a: Expr
+
+
+@dataclass(frozen=True)
+class Abs:
+    """|a|."""
+
+    a: Expr
+
+
+@dataclass(frozen=True)
+class Select:
+    """``a`` if ``cond`` holds, else ``b`` (only the chosen side matters)."""
+
+    cond: Cond
+    a: Expr
+    b: Expr
+
+
+@dataclass(frozen=True)
+class Tan:
+    """tan(a)."""
+
+    a: Expr
+
+
+@dataclass(frozen=True)
+class Cos:
+    """cos(a)."""
+
+    a: Expr
+
+
+@dataclass(frozen=True)
+class Sin:
+    """sin(a)."""
+
+    a: Expr
+
+
+@dataclass(frozen=True)
+class Atan2:
+    """atan2(y, x), in [-pi, pi]."""
+
+    y: Expr
+    x: Expr
+
+
+Expr = (
+    Dist
+    | Goal
+    | Param
+    | Const
+    | Named
+    | Min
+    | Add
+    | Sub
+    | Reading
+    | Bearing
+    | Mul
+    | Div
+    | Neg
+    | Sqrt
+    | Abs
+    | Select
+    | Tan
+    | Cos
+    | Sin
+    | Atan2
+)
 
 
 # ---- conditions --------------------------------------------------------------------------------
@@ -231,6 +341,30 @@ class Algebra(ABC, Generic[E, C, T]):
     @abstractmethod
     def sub(self, node: Sub, a: E, b: E) -> E: ...
     @abstractmethod
+    def reading(self, node: Reading) -> E: ...
+    @abstractmethod
+    def bearing(self, node: Bearing) -> E: ...
+    @abstractmethod
+    def mul(self, node: Mul, a: E, b: E) -> E: ...
+    @abstractmethod
+    def div(self, node: Div, a: E, b: E) -> E: ...
+    @abstractmethod
+    def neg(self, node: Neg, a: E) -> E: ...
+    @abstractmethod
+    def sqrt(self, node: Sqrt, a: E) -> E: ...
+    @abstractmethod
+    def abs(self, node: Abs, a: E) -> E: ...
+    @abstractmethod
+    def select(self, node: Select, cond: C, a: E, b: E) -> E: ...
+    @abstractmethod
+    def tan(self, node: Tan, a: E) -> E: ...
+    @abstractmethod
+    def cos(self, node: Cos, a: E) -> E: ...
+    @abstractmethod
+    def sin(self, node: Sin, a: E) -> E: ...
+    @abstractmethod
+    def atan2(self, node: Atan2, y: E, x: E) -> E: ...
+    @abstractmethod
     def cmp(self, node: Cmp, a: E, b: E) -> C: ...
     @abstractmethod
     def and_(self, node: And, args: tuple[C, ...]) -> C: ...
@@ -305,6 +439,30 @@ class Fold(Generic[E, C, T]):
                 out = alg.add(node, self.expr(a), self.expr(b))
             case Sub(a, b):
                 out = alg.sub(node, self.expr(a), self.expr(b))
+            case Reading():
+                out = alg.reading(node)
+            case Bearing():
+                out = alg.bearing(node)
+            case Mul(a, b):
+                out = alg.mul(node, self.expr(a), self.expr(b))
+            case Div(a, b):
+                out = alg.div(node, self.expr(a), self.expr(b))
+            case Neg(a):
+                out = alg.neg(node, self.expr(a))
+            case Sqrt(a):
+                out = alg.sqrt(node, self.expr(a))
+            case Abs(a):
+                out = alg.abs(node, self.expr(a))
+            case Select(cond, a, b):
+                out = alg.select(node, self.cond(cond), self.expr(a), self.expr(b))
+            case Tan(a):
+                out = alg.tan(node, self.expr(a))
+            case Cos(a):
+                out = alg.cos(node, self.expr(a))
+            case Sin(a):
+                out = alg.sin(node, self.expr(a))
+            case Atan2(y, x):
+                out = alg.atan2(node, self.expr(y), self.expr(x))
             case Cmp(_, a, b):
                 out = alg.cmp(node, self.expr(a), self.expr(b))
             case And(args):
@@ -369,6 +527,42 @@ class _Outline(Algebra[tuple[Cmp, ...], tuple[Cmp, ...], _Sites]):
 
     def sub(self, node: Sub, a: tuple[Cmp, ...], b: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
         return a + b
+
+    def reading(self, node: Reading) -> tuple[Cmp, ...]:
+        return ()
+
+    def bearing(self, node: Bearing) -> tuple[Cmp, ...]:
+        return ()
+
+    def mul(self, node: Mul, a: tuple[Cmp, ...], b: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return a + b
+
+    def div(self, node: Div, a: tuple[Cmp, ...], b: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return a + b
+
+    def neg(self, node: Neg, a: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return a
+
+    def sqrt(self, node: Sqrt, a: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return a
+
+    def abs(self, node: Abs, a: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return a
+
+    def select(self, node: Select, cond: tuple[Cmp, ...], a: tuple[Cmp, ...], b: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return cond + a + b
+
+    def tan(self, node: Tan, a: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return a
+
+    def cos(self, node: Cos, a: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return a
+
+    def sin(self, node: Sin, a: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return a
+
+    def atan2(self, node: Atan2, y: tuple[Cmp, ...], x: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
+        return y + x
 
     def cmp(self, node: Cmp, a: tuple[Cmp, ...], b: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
         return (node, *a, *b)
@@ -477,6 +671,42 @@ class Rebuild(Algebra[Expr, Cond, Tree]):
     def sub(self, node: Sub, a: Expr, b: Expr) -> Expr:
         return Sub(a, b)
 
+    def reading(self, node: Reading) -> Expr:
+        return node
+
+    def bearing(self, node: Bearing) -> Expr:
+        return node
+
+    def mul(self, node: Mul, a: Expr, b: Expr) -> Expr:
+        return Mul(a, b)
+
+    def div(self, node: Div, a: Expr, b: Expr) -> Expr:
+        return Div(a, b)
+
+    def neg(self, node: Neg, a: Expr) -> Expr:
+        return Neg(a)
+
+    def sqrt(self, node: Sqrt, a: Expr) -> Expr:
+        return Sqrt(a)
+
+    def abs(self, node: Abs, a: Expr) -> Expr:
+        return Abs(a)
+
+    def select(self, node: Select, cond: Cond, a: Expr, b: Expr) -> Expr:
+        return Select(cond, a, b)
+
+    def tan(self, node: Tan, a: Expr) -> Expr:
+        return Tan(a)
+
+    def cos(self, node: Cos, a: Expr) -> Expr:
+        return Cos(a)
+
+    def sin(self, node: Sin, a: Expr) -> Expr:
+        return Sin(a)
+
+    def atan2(self, node: Atan2, y: Expr, x: Expr) -> Expr:
+        return Atan2(y, x)
+
     def cmp(self, node: Cmp, a: Expr, b: Expr) -> Cond:
         return Cmp(node.op, a, b)
 
@@ -545,6 +775,42 @@ class _Printer(Algebra[_Text, str, _Lines]):
 
     def sub(self, node: Sub, a: _Text, b: _Text) -> _Text:
         return f"{a[0]} - " + (f"({b[0]})" if b[1] == 2 else b[0]), 2
+
+    def reading(self, node: Reading) -> _Text:
+        return f"d{node.index}", 0
+
+    def bearing(self, node: Bearing) -> _Text:
+        return "xi", 0
+
+    def mul(self, node: Mul, a: _Text, b: _Text) -> _Text:
+        return f"{_wrap(a, 2)} * {_wrap(b, 2)}", 1
+
+    def div(self, node: Div, a: _Text, b: _Text) -> _Text:
+        return f"{_wrap(a, 2)} / {_wrap(b, 1)}", 1
+
+    def neg(self, node: Neg, a: _Text) -> _Text:
+        return f"-{_wrap(a, 1)}", 1
+
+    def sqrt(self, node: Sqrt, a: _Text) -> _Text:
+        return f"sqrt({a[0]})", 0
+
+    def abs(self, node: Abs, a: _Text) -> _Text:
+        return f"|{a[0]}|", 0
+
+    def select(self, node: Select, cond: str, a: _Text, b: _Text) -> _Text:
+        return f"({cond} ? {a[0]} : {b[0]})", 0
+
+    def tan(self, node: Tan, a: _Text) -> _Text:
+        return f"tan({a[0]})", 0
+
+    def cos(self, node: Cos, a: _Text) -> _Text:
+        return f"cos({a[0]})", 0
+
+    def sin(self, node: Sin, a: _Text) -> _Text:
+        return f"sin({a[0]})", 0
+
+    def atan2(self, node: Atan2, y: _Text, x: _Text) -> _Text:
+        return f"atan2({y[0]}, {x[0]})", 0
 
     def cmp(self, node: Cmp, a: _Text, b: _Text) -> str:
         return f"{a[0]} {node.op} {b[0]}"

@@ -13,26 +13,38 @@ from typing import final
 
 from spec.rules import (
     CMP_OPS,
+    Abs,
     Add,
     Algebra,
     And,
+    Atan2,
+    Bearing,
     Branch,
     Cmp,
     Cond,
     Const,
+    Cos,
     Dist,
+    Div,
     Fold,
     Goal,
     Invalid,
     Leaf,
     Min,
+    Mul,
     Named,
+    Neg,
     Not,
     Or,
     Param,
+    Reading,
     Rebuild,
+    Select,
+    Sin,
+    Sqrt,
     State,
     Sub,
+    Tan,
     Tree,
     backend,
     cond_text,
@@ -89,6 +101,42 @@ class _Slips(Algebra[str | None, _CondSlips, _TreeSlips]):
         return None
 
     def sub(self, node: Sub, a: str | None, b: str | None) -> str | None:
+        return None
+
+    def reading(self, node: Reading) -> str | None:
+        return None
+
+    def bearing(self, node: Bearing) -> str | None:
+        return None
+
+    def mul(self, node: Mul, a: str | None, b: str | None) -> str | None:
+        return None
+
+    def div(self, node: Div, a: str | None, b: str | None) -> str | None:
+        return None
+
+    def neg(self, node: Neg, a: str | None) -> str | None:
+        return None
+
+    def sqrt(self, node: Sqrt, a: str | None) -> str | None:
+        return None
+
+    def abs(self, node: Abs, a: str | None) -> str | None:
+        return None
+
+    def select(self, node: Select, cond: _CondSlips, a: str | None, b: str | None) -> str | None:
+        return None  # slips are made in the tree's branch conditions, not inside expressions
+
+    def tan(self, node: Tan, a: str | None) -> str | None:
+        return None
+
+    def cos(self, node: Cos, a: str | None) -> str | None:
+        return None
+
+    def sin(self, node: Sin, a: str | None) -> str | None:
+        return None
+
+    def atan2(self, node: Atan2, y: str | None, x: str | None) -> str | None:
         return None
 
     def cmp(self, node: Cmp, a: str | None, b: str | None) -> _CondSlips:

@@ -126,6 +126,30 @@ class _Atoms:
     def invalid(self, i: int) -> z3.BoolRef:
         return z3.Bool(f"atoms_invalid{i}")
 
+    def reading(self, i: int) -> z3.ArithRef:
+        return z3.Real(f"atoms_d{i}")
+
+    def bearing(self) -> z3.ArithRef:
+        return z3.Real("atoms_xi")
+
+    def mul(self, a: z3.ArithRef, b: z3.ArithRef) -> z3.ArithRef:
+        return self.call("mul", [a, b])
+
+    def div(self, a: z3.ArithRef, b: z3.ArithRef) -> z3.ArithRef:
+        return self.call("div", [a, b])
+
+    def neg(self, a: z3.ArithRef) -> z3.ArithRef:
+        return -a
+
+    def sqrt(self, a: z3.ArithRef) -> z3.ArithRef:
+        return self.call("sqrt", [a])
+
+    def abs(self, a: z3.ArithRef) -> z3.ArithRef:
+        return self.call("abs", [a])
+
+    def call(self, name: str, args: Sequence[z3.ArithRef]) -> z3.ArithRef:
+        return z3.Function(f"atoms_{name}", *[z3.RealSort()] * (len(args) + 1))(*args)
+
 
 def not_exactly_one(tree: Tree) -> Question:
     """Is there an input on which no rule, or more than one, applies?

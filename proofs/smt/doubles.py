@@ -25,13 +25,14 @@ from functools import lru_cache
 
 import z3
 
+from nav_impl.compile import rule_values
 from nav_impl.geometry import eq5_constants
-from nav_impl.regions import param_values
 from proofs.smt.claims import Search
 from proofs.smt.image import MAX_DOUBLE, distance, invert, invert_negative, monotone
 from proofs.smt.replay import Witness
-from proofs.smt.term import TreeTerm
+from proofs.smt.term import TreeTerm, expr_term
 from spec.params import Params
+from spec.pipeline import eq5_distance
 from spec.rules import Tree
 
 F64 = z3.Float64()
@@ -64,12 +65,6 @@ def to_float(v: z3.ExprRef) -> float:
 def _same(x: z3.FPRef, value: float) -> z3.BoolRef:
     """x is exactly ``value`` (NaN for NaN)."""
     return z3.fpIsNaN(x) if math.isnan(value) else x == fp(value)
-
-
-def exact_distance(d: z3.FPRef, k: float, c: float, threshold: float) -> z3.FPRef:
-    """D_i = min(sqrt((d*d + k) + (2.0*d)*c), R_th) with the controller's operations."""
-    u = z3.fpSqrt(RNE, z3.fpAdd(RNE, z3.fpAdd(RNE, z3.fpMul(RNE, d, d), fp(k)), z3.fpMul(RNE, z3.fpMul(RNE, fp(2.0), d), fp(c))))
-    return z3.If(z3.fpLT(fp(threshold), u), fp(threshold), u)
 
 
 @dataclass(frozen=True)
@@ -113,6 +108,7 @@ class DoublePoint:
     D: tuple[z3.FPRef, ...]
     rho: z3.FPRef
     constraints: tuple[z3.BoolRef, ...]
+    xi: z3.FPRef = z3.FP("xi", F64)  # goal bearing: any double
 
 
 def _relation(params: Params, i: int, r: Reading, D: z3.FPRef) -> list[z3.BoolRef]:
@@ -135,21 +131,23 @@ def _relation(params: Params, i: int, r: Reading, D: z3.FPRef) -> list[z3.BoolRe
 def double_point(params: Params, domain: str, tag: str, exact: bool = False) -> DoublePoint:
     """Fresh double readings in ``domain``, and D_i (abstract or exact); rho in [0, inf], or any
     double (NaN and negative included) in the ``double`` domain."""
-    k, c = eq5_constants(params)
-    d = tuple(z3.FP(f"{tag}d{i}", F64) for i in range(len(k)))
-    rho = z3.FP(f"{tag}rho", F64)
+    n = len(params.sensors)
+    d = tuple(z3.FP(f"{tag}d{i}", F64) for i in range(n))
+    rho, xi = z3.FP(f"{tag}rho", F64), z3.FP(f"{tag}xi", F64)
     cons: list[z3.BoolRef] = [] if domain == "double" else [z3.Not(z3.fpIsNaN(rho)), z3.fpGEQ(rho, fp(0.0))]
+    # Eq. 5 of the readings as the pipeline defines it, in the scalar form's operations.
+    raw = DoubleArithmetic(DoublePoint(d, (), rho, (), xi), rule_values(params), "python")
     D = []
     for i, x in enumerate(d):
         r = Reading.of(x, params.range_max_m)
         cons.append(r.domain(domain))
         if exact:
-            D.append(exact_distance(x, k[i], c[i], params.threshold_m))
+            D.append(expr_term(eq5_distance(params, i), raw))
         else:
             Di = z3.FP(f"{tag}D{i}", F64)
             D.append(Di)
             cons += _relation(params, i, r, Di)
-    return DoublePoint(d, tuple(D), rho, tuple(cons))
+    return DoublePoint(d, tuple(D), rho, tuple(cons), xi)
 
 
 def mirrored_point(p: DoublePoint, params: Params, domain: str, tag: str) -> DoublePoint:
@@ -167,7 +165,7 @@ def mirrored_point(p: DoublePoint, params: Params, domain: str, tag: str) -> Dou
             Di = z3.FP(f"{tag}D{i}", F64)
             D.append(Di)
             cons += _relation(params, i, Reading.of(d[i], params.range_max_m), Di)
-    return DoublePoint(d, tuple(D), p.rho, tuple(cons))
+    return DoublePoint(d, tuple(D), p.rho, tuple(cons), z3.fpNeg(p.xi))
 
 
 class DoubleArithmetic:
@@ -222,6 +220,32 @@ class DoubleArithmetic:
         d = self.point.d[i]
         return z3.Not(z3.And(z3.fpLEQ(fp(0.0), d), z3.fpLT(d, z3.fpPlusInfinity(F64))))
 
+    def reading(self, i: int) -> z3.FPRef:
+        return self.point.d[i]
+
+    def bearing(self) -> z3.FPRef:
+        return self.point.xi
+
+    def mul(self, a: z3.FPRef, b: z3.FPRef) -> z3.FPRef:
+        return z3.fpMul(RNE, a, b)
+
+    def div(self, a: z3.FPRef, b: z3.FPRef) -> z3.FPRef:
+        return z3.fpDiv(RNE, a, b)
+
+    def neg(self, a: z3.FPRef) -> z3.FPRef:
+        return z3.fpNeg(a)
+
+    def sqrt(self, a: z3.FPRef) -> z3.FPRef:
+        return z3.fpSqrt(RNE, a)
+
+    def abs(self, a: z3.FPRef) -> z3.FPRef:
+        return z3.fpAbs(a)
+
+    def call(self, name: str, args: Sequence[z3.FPRef]) -> z3.FPRef:
+        # Uninterpreted double functions: a sound abstraction of the platform's libm (every
+        # function on doubles is one model), so a witness through one counts only once it replays.
+        return z3.Function(f"fp_{name}", *[F64] * (len(args) + 1))(*args)
+
 
 class DoubleEncoding:
     """The double semantics at one configuration over one input domain: points and terms."""
@@ -232,7 +256,7 @@ class DoubleEncoding:
         self.params = params
         self.domain = domain
         self.exact = exact
-        self.values = param_values(params)
+        self.values = rule_values(params)
         self.point = double_point(params, domain, "", exact)
         self._mirror: DoublePoint | None = None
         # NaN can reach a min only through an invalid or (for an odd array) an unbounded D_i;

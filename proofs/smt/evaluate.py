@@ -70,7 +70,7 @@ def real_leaf(tree: Tree, params: Params) -> Leaf:
 def real_margins(tree: Tree, params: Params) -> Callable[[Sequence[float], float], list[float]]:
     """For every comparison a op b in the tree, the exact a - b (as the nearest double) on an input."""
     enc = RealEncoding(params)
-    t = TreeTerm(tree, RealArithmetic(enc.point, enc.env))
+    t = TreeTerm(tree, RealArithmetic(enc.point, enc.env, params))
     diffs = [t.expr(a.a) - t.expr(a.b) for a in comparisons(tree)]
 
     def margins(ranges: Sequence[float], rho: float) -> list[float]:

@@ -25,8 +25,8 @@ from fractions import Fraction
 
 import z3
 
+from nav_impl.compile import rule_values
 from nav_impl.geometry import eq5_constants
-from nav_impl.regions import param_values
 from proofs.smt.claims import Search
 from proofs.smt.replay import Witness
 from proofs.smt.term import TreeTerm
@@ -64,7 +64,7 @@ class RealParams:
 
 def fixed_params(params: Params) -> RealParams:
     """Every parameter at the exact value of its float (oP1, oP2 as the controller computed them)."""
-    return RealParams({k: rational(v) for k, v in param_values(params).items()}, rational(params.threshold_m))
+    return RealParams({k: rational(v) for k, v in rule_values(params).items()}, rational(params.threshold_m))
 
 
 def _eq11_square(params: Params, i: int, zone: z3.ArithRef) -> z3.ArithRef:
@@ -128,6 +128,7 @@ class RealPoint:
     D: tuple[z3.ArithRef, ...]
     rho: z3.ArithRef
     constraints: tuple[z3.BoolRef, ...]
+    tag: str = ""
 
 
 def _radicand(params: Params, i: int, d: Fraction) -> Fraction:
@@ -198,7 +199,7 @@ def real_point(params: Params, env: RealParams, tag: str) -> RealPoint:
     for i, u in enumerate(U):
         lo, hi = image_bounds(params, i, BOUND_BITS)
         cons += [u >= z3.RealVal(lo), u <= z3.RealVal(hi)]
-    return RealPoint(U, tuple(_distance(u, env.threshold) for u in U), rho, tuple(cons))
+    return RealPoint(U, tuple(_distance(u, env.threshold) for u in U), rho, tuple(cons), tag)
 
 
 def mirrored_point(p: RealPoint, params: Params, env: RealParams, tag: str) -> RealPoint:
@@ -226,15 +227,17 @@ def mirrored_point(p: RealPoint, params: Params, env: RealParams, tag: str) -> R
             p.U[j] * p.U[j] == d * d + rational(k[j]) + 2 * d * rational(c[j]),
         ]
         U.append(u)
-    return RealPoint(tuple(U), tuple(_distance(u, env.threshold) for u in U), p.rho, tuple(cons))
+    return RealPoint(tuple(U), tuple(_distance(u, env.threshold) for u in U), p.rho, tuple(cons), tag)
 
 
 class RealArithmetic:
     """Exact real semantics of the rule language at one point."""
 
-    def __init__(self, point: RealPoint, env: RealParams) -> None:
+    def __init__(self, point: RealPoint, env: RealParams, params: Params) -> None:
         self.point = point
         self.env = env
+        self.params = params
+        self._readings: dict[int, z3.ArithRef] = {}
 
     def dist(self, i: int) -> z3.ArithRef:
         return self.point.D[i]
@@ -267,6 +270,41 @@ class RealArithmetic:
         # Readings are constrained to [0, range_max]: never NaN, infinite or negative.
         return z3.BoolVal(False)
 
+    def reading(self, i: int) -> z3.ArithRef:
+        # The raw reading itself is only needed by rules that name d_i outside Eq. 5; tying it to
+        # U_i is nonlinear, so the constraint is added only when such a rule is encoded.
+        if i not in self._readings:
+            k, c = eq5_constants(self.params)
+            d, u = z3.Real(f"{self.point.tag}d{i}"), self.point.U[i]
+            self.env.constraints += [d >= 0, d <= rational(self.params.range_max_m)]
+            self.env.constraints.append(u * u == d * d + rational(k[i]) + 2 * d * rational(c[i]))
+            self._readings[i] = d
+        return self._readings[i]
+
+    def bearing(self) -> z3.ArithRef:
+        return z3.Real(f"{self.point.tag}xi")
+
+    def mul(self, a: z3.ArithRef, b: z3.ArithRef) -> z3.ArithRef:
+        return a * b
+
+    def div(self, a: z3.ArithRef, b: z3.ArithRef) -> z3.ArithRef:
+        # z3's real division by zero is some unspecified value: a sound abstraction of IEEE's
+        # +-inf or NaN, so a model found through it counts only once it replays.
+        return a / b
+
+    def neg(self, a: z3.ArithRef) -> z3.ArithRef:
+        return -a
+
+    def sqrt(self, a: z3.ArithRef) -> z3.ArithRef:
+        return z3.Sqrt(a)
+
+    def abs(self, a: z3.ArithRef) -> z3.ArithRef:
+        return z3.If(a >= 0, a, -a)
+
+    def call(self, name: str, args: Sequence[z3.ArithRef]) -> z3.ArithRef:
+        # Uninterpreted: sound (every real function is one model of it), so witnesses must replay.
+        return z3.Function(f"real_{name}", *[z3.RealSort()] * (len(args) + 1))(*args)
+
 
 class RealEncoding:
     """The real semantics at one configuration (or over the parameter box): points and terms."""
@@ -288,7 +326,7 @@ class RealEncoding:
 
     def terms(self, tree: Tree, point: RealPoint | None = None) -> list[TreeTerm]:
         """The tree at a point; one term (reals have no NaN, so scalar and numpy coincide)."""
-        return [TreeTerm(tree, RealArithmetic(point or self.point, self.env))]
+        return [TreeTerm(tree, RealArithmetic(point or self.point, self.env, self.params))]
 
     def constraints(self) -> list[z3.BoolRef]:
         """Side constraints of every point made so far and of the parameters."""

@@ -1,9 +1,9 @@
 """Rule tree -> z3 terms, over an arithmetic that fixes the semantics (exact reals or doubles).
 
-The z3 backend is one algebra of ``spec.rules.fold``; only the leaves of the expression language
-(D_i, rho, parameters, constants), min, +, -, the comparisons and Invalid differ between the
-semantics, and those come from the arithmetic. Trees, claims and mutants are all the spec.rules
-objects the controller runs.
+The z3 backend is one algebra of ``spec.rules.Fold``; the inputs (d_i, D_i, rho, xi), parameters,
+constants, the arithmetic and trigonometric operations, the comparisons and Invalid differ
+between the semantics, and those come from the arithmetic; Select is z3's If in both. Trees,
+claims and mutants are all the spec.rules objects the controller runs.
 """
 
 from __future__ import annotations
@@ -15,26 +15,38 @@ from typing import Protocol, final
 import z3
 
 from spec.rules import (
+    Abs,
     Add,
     Algebra,
     And,
+    Atan2,
+    Bearing,
     Branch,
     Cmp,
     Cond,
     Const,
+    Cos,
     Dist,
+    Div,
     Expr,
     Fold,
     Goal,
     Invalid,
     Leaf,
     Min,
+    Mul,
     Named,
+    Neg,
     Not,
     Or,
     Param,
+    Reading,
+    Select,
+    Sin,
+    Sqrt,
     State,
     Sub,
+    Tan,
     Tree,
     backend,
     leaves,
@@ -42,8 +54,9 @@ from spec.rules import (
 
 
 class Arithmetic(Protocol):
-    """The semantic primitives of one input point: what D_i, rho, a parameter, min, +, -, a
-    comparison and Invalid(i) mean."""
+    """The semantic primitives of one input point: what d_i, D_i, rho, xi, a parameter, min,
+    + - * /, sqrt, |.|, a comparison and Invalid(i) mean, and ``call`` for the trigonometric
+    functions (tan, cos, sin, atan2), which both semantics leave uninterpreted."""
 
     def dist(self, i: int) -> z3.ExprRef: ...
     def goal(self) -> z3.ExprRef: ...
@@ -54,6 +67,14 @@ class Arithmetic(Protocol):
     def minimum(self, args: Sequence[z3.ExprRef]) -> z3.ExprRef: ...
     def compare(self, op: str, a: z3.ExprRef, b: z3.ExprRef) -> z3.BoolRef: ...
     def invalid(self, i: int) -> z3.BoolRef: ...
+    def reading(self, i: int) -> z3.ExprRef: ...
+    def bearing(self) -> z3.ExprRef: ...
+    def mul(self, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef: ...
+    def div(self, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef: ...
+    def neg(self, a: z3.ExprRef) -> z3.ExprRef: ...
+    def sqrt(self, a: z3.ExprRef) -> z3.ExprRef: ...
+    def abs(self, a: z3.ExprRef) -> z3.ExprRef: ...
+    def call(self, name: str, args: Sequence[z3.ExprRef]) -> z3.ExprRef: ...
 
 
 #: The value a leaf stands for in a nested if-else, from its path and state.
@@ -99,6 +120,42 @@ class _Z3(Algebra[z3.ExprRef, z3.BoolRef, _TreeTerms]):
 
     def sub(self, node: Sub, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef:
         return self.arith.sub(a, b)
+
+    def reading(self, node: Reading) -> z3.ExprRef:
+        return self.arith.reading(node.index)
+
+    def bearing(self, node: Bearing) -> z3.ExprRef:
+        return self.arith.bearing()
+
+    def mul(self, node: Mul, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.mul(a, b)
+
+    def div(self, node: Div, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.div(a, b)
+
+    def neg(self, node: Neg, a: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.neg(a)
+
+    def sqrt(self, node: Sqrt, a: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.sqrt(a)
+
+    def abs(self, node: Abs, a: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.abs(a)
+
+    def select(self, node: Select, cond: z3.BoolRef, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef:
+        return z3.If(cond, a, b)
+
+    def tan(self, node: Tan, a: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.call("tan", [a])
+
+    def cos(self, node: Cos, a: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.call("cos", [a])
+
+    def sin(self, node: Sin, a: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.call("sin", [a])
+
+    def atan2(self, node: Atan2, y: z3.ExprRef, x: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.call("atan2", [y, x])
 
     def cmp(self, node: Cmp, a: z3.ExprRef, b: z3.ExprRef) -> z3.BoolRef:
         return self.arith.compare(node.op, a, b)
@@ -169,3 +226,16 @@ class TreeTerm:
         """The index (``spec.rules.leaves`` order, as the compiled controller returns) of the leaf taken."""
         index = {p: i for i, (p, _) in enumerate(leaves(self.tree))}
         return self._fold.tree(self.tree).choose("", lambda path, state: z3.IntVal(index[path]))
+
+    def state_code(self) -> z3.ArithRef:
+        """The ``State.code`` of the decision."""
+        return self._fold.tree(self.tree).choose("", lambda path, state: z3.IntVal(state.code))
+
+    def chosen(self, value: Callable[[State], Expr]) -> z3.ExprRef:
+        """The term of the expression ``value(state)`` for the state the tree decides."""
+        return self._fold.tree(self.tree).choose("", lambda path, state: self.expr(value(state)))
+
+
+def expr_term(e: Expr, arith: Arithmetic) -> z3.ExprRef:
+    """The term of one expression outside any tree (e.g. Eq. 5 of a raw reading)."""
+    return Fold(_Z3(arith)).expr(e)

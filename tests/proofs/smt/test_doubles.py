@@ -11,8 +11,7 @@ import z3
 from hypothesis import given
 from hypothesis import strategies as st
 
-from nav_impl.geometry import eq5_constants
-from proofs.smt.doubles import exact_distance, fp, to_float
+from proofs.smt.doubles import double_point, fp, to_float
 from proofs.smt.image import MAX_DOUBLE, distance, invert, monotone
 from spec.configs import CONFIGS
 from spec.params import CORRECTED, PAPER
@@ -34,11 +33,10 @@ def test_constants_are_bit_exact(x: float) -> None:
 @pytest.mark.parametrize("params", PARAMS, ids=["paper", "corrected"])
 def test_z3_eq5_matches_the_controller(params) -> None:
     """z3's IEEE evaluation of Eq. 5 and the clip equals the controller's, on every boundary reading and beyond."""
-    k, c = eq5_constants(params)
-    d = z3.FP("d", z3.Float64())
+    point = double_point(params, "double", "", exact=True)
     readings = boundary_readings(params) + [math.nan, math.inf, -math.inf, -0.0, -0.3, 1e200, MAX_DOUBLE]
     for i in range(len(params.sensors)):
-        term = exact_distance(d, k[i], c[i], params.threshold_m)
+        term, d = point.D[i], point.d[i]
         for x in readings[::3]:
             got = to_float(z3.simplify(z3.substitute(term, (d, fp(x)))))
             want = distance(params, i, x)

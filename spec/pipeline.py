@@ -1,0 +1,266 @@
+"""The whole decision in the rule language: raw readings to (state, v, omega), written once.
+
+Eq. 5 turns each raw reading d_i into D_i = min(sqrt((d*d + k_i) + (2*d)*c_i), R_th) (the
+definition every concrete backend evaluates for Dist(i); the z3 encodings reason about its image
+instead). The guarded rule tree picks the state from D_i, the region minima and rho. Each state's
+command is the direction policy's steering point (x_k, y_k) fed to a velocity law (Eq. 12-16),
+scaled by Eq. 15 with the tree's own D_min. Every operation is written in the order the
+controller has always performed it, so the generated scalar code is the same IEEE computation.
+
+The policies (``nav_impl.policy`` documents them and keeps the reference implementation):
+``sector`` steers Forward toward the goal bearing clamped to the centre sector and turns toward
+the side sectors' bisectors; ``paper`` turns toward +-pi/4; ``straight`` drives Forward straight.
+Stops (Pause, NoRule, or a non-finite D_min) command (0, 0).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from spec.errors import InputError
+from spec.params import Params
+from spec.regions import regions
+from spec.rules import (
+    Abs,
+    Add,
+    And,
+    Atan2,
+    Bearing,
+    Cmp,
+    Cond,
+    Const,
+    Cos,
+    Dist,
+    Div,
+    Expr,
+    Goal,
+    Invalid,
+    Min,
+    Mul,
+    Named,
+    Neg,
+    Not,
+    Or,
+    Param,
+    Reading,
+    Select,
+    Sin,
+    Sqrt,
+    State,
+    Sub,
+    Tan,
+    Tree,
+)
+from spec.supervisor import quantities, supervisor_tree
+
+LAWS = ("eq16", "arc")
+
+_NAN, _INF = Const(math.nan), Const(math.inf)
+
+
+@dataclass(frozen=True)
+class Steering:
+    """A direction policy as data: whether Forward follows the goal, and the turn bearing."""
+
+    name: str
+    forward_uses_goal: bool = True  # False: Forward steers straight ahead
+    turn_bearing_rad: float | None = None  # None: the side sector's bisector (the sector width)
+
+
+STEERING = {
+    "sector": Steering("sector"),
+    "paper": Steering("paper", turn_bearing_rad=math.pi / 4),
+    "straight": Steering("straight", forward_uses_goal=False),
+}
+
+
+@dataclass(frozen=True)
+class Command:
+    """What one state commands: (v, omega) as expressions."""
+
+    state: State
+    v: Expr
+    omega: Expr
+
+
+@dataclass(frozen=True)
+class Pipeline:
+    """Definitions, tree and per-state commands of one controller: what every backend compiles.
+
+    ``distances[i]`` defines Dist(i) over Reading(i); ``invalid[i]`` is the guard's Invalid(i);
+    ``reported`` are the quantities a decision
+    reports (D_i, NaN where reading i is invalid, then D^L, D^C, D^R, D_min, NaN when a reading of
+    the region is invalid); ``commands`` has one entry per State, in State order.
+    """
+
+    distances: tuple[Expr, ...]
+    tree: Tree
+    invalid: tuple[Cond, ...]
+    reported: tuple[Expr, ...]
+    commands: tuple[Command, ...]
+
+    def command(self, state: State) -> Command:
+        """The command of ``state``."""
+        return self.commands[state.code]
+
+
+def eq5_distance(params: Params, i: int) -> Expr:
+    """Eq. 5 of raw reading i clipped at R_th, in the controller's operation order."""
+    s = params.sensors[i]
+    d = Reading(i)
+    radicand = Add(Add(Mul(d, d), Const(s.eq5_k_m2)), Mul(Mul(Const(2.0), d), Const(s.eq5_c_m)))
+    return Min((Sqrt(radicand), Param("threshold_m")))
+
+
+def _lt(a: Expr, b: Expr) -> Cmp:
+    return Cmp("<", a, b)
+
+
+def _gt(a: Expr, b: Expr) -> Cmp:
+    return Cmp(">", a, b)
+
+
+def _ge(a: Expr, b: Expr) -> Cmp:
+    return Cmp(">=", a, b)
+
+
+def _is_zero(x: Expr) -> Cond:
+    """x == 0 (false on NaN), with the rule language's comparisons."""
+    return And((Cmp(">=", x, Const(0.0)), Cmp("<=", x, Const(0.0))))
+
+
+def _finite(x: Expr) -> Cond:
+    """x is neither infinite nor NaN."""
+    return _lt(Abs(x), _INF)
+
+
+def _speed_factor(d_obs: Expr) -> Expr:
+    """Eq. 15: mu = 1 when d_obs >= d-bar_min, else d_obs / d-bar_min."""
+    dmin_bar = Param("dmin_bar_m")
+    return Named("mu", Select(_ge(d_obs, dmin_bar), Const(1.0), Div(d_obs, dmin_bar)))
+
+
+def _heading(xk: Expr, yk: Expr) -> Expr:
+    """Eq. 13-14: phi_d on reaching (x_k, y_k) along the circle driven forward from the origin;
+    on the x-axis 0 ahead (and at the origin), pi behind."""
+    r = Div(Add(Mul(xk, xk), Mul(yk, yk)), Mul(Const(2.0), yk))
+    on_arc = Select(_ge(yk, Const(0.0)), Atan2(xk, Sub(r, yk)), Neg(Atan2(xk, Sub(yk, r))))
+    on_axis = Select(_lt(xk, Const(0.0)), Const(math.pi), Const(0.0))
+    return Named("phi_d", Select(Not(_is_zero(yk)), on_arc, on_axis))
+
+
+def _cot(t: Expr) -> Expr:
+    return Select(Not(_is_zero(t)), Div(Const(1.0), t), _INF)
+
+
+def _law_eq16(xk: Expr, yk: Expr, d_obs: Expr) -> tuple[Expr, Expr]:
+    """Eq. 16 as printed (its set notation read as unions) at phi_d of (x_k, y_k) and mu(d_obs)."""
+    phi, mu = _heading(xk, yk), _speed_factor(d_obs)
+    p0, vm, wm = Param("phi0_rad"), Param("v_max_mps"), Param("omega_max_radps")
+    a = Named("|phi_d|", Abs(phi))
+    sg = Named("sgn(phi_d)", Select(_gt(phi, Const(0.0)), Const(1.0), Select(_lt(phi, Const(0.0)), Const(-1.0), phi)))
+    back = Named("phi_back", Sub(Mul(sg, Const(math.pi)), phi))
+    tan_phi, tan_back = Named("tan(phi_d)", Tan(phi)), Named("tan(phi_back)", Tan(back))
+    b1 = Cmp("<=", a, p0)
+    b2 = And((_gt(a, p0), Cmp("<=", a, Const(math.pi / 2))))
+    b3 = _ge(a, Sub(Const(math.pi), p0))
+    v = Select(
+        b1,
+        Mul(mu, vm),
+        Select(
+            b2, Mul(Mul(mu, wm), Abs(_cot(tan_phi))), Select(b3, Mul(Neg(mu), vm), Mul(Mul(Neg(mu), wm), Abs(_cot(tan_back))))
+        ),
+    )
+    # |cot| at +-pi/2 is ~6e-17 in floats; the law means exactly 0 there (pure rotation).
+    v = Select(Cmp("<=", Abs(Sub(a, Const(math.pi / 2))), Const(1e-15)), Const(0.0), v)
+    w = Select(
+        b1,
+        Mul(Mul(mu, vm), tan_phi),
+        Select(b2, Mul(Mul(mu, wm), sg), Select(b3, Mul(Mul(mu, vm), tan_back), Mul(Mul(mu, wm), sg))),
+    )
+    return v, w
+
+
+def _law_arc(xk: Expr, yk: Expr, d_obs: Expr) -> tuple[Expr, Expr]:
+    """Drive the circle of Eq. 13 through (x_k, y_k) at the largest speed within mu v_max and
+    mu omega_max, forward when x_k >= 0; (0, 0) at the origin."""
+    vm, wm = Param("v_max_mps"), Param("omega_max_radps")
+    n2 = Add(Mul(xk, xk), Mul(yk, yk))
+    kappa = Named("kappa", Select(_gt(n2, Const(0.0)), Div(Mul(Const(2.0), yk), n2), Const(0.0)))
+    turn_limited = Select(Not(_is_zero(kappa)), Div(wm, Abs(kappa)), _INF)
+    s = Select(_lt(vm, turn_limited), vm, turn_limited)  # np.minimum(v_max, .): NaN propagates
+    direction = Select(_ge(xk, Const(0.0)), Const(1.0), Const(-1.0))
+    at_origin = And((_is_zero(xk), _is_zero(yk)))
+    v = Named("v", Select(at_origin, Const(0.0), Mul(Mul(direction, _speed_factor(d_obs)), s)))
+    return v, Mul(v, kappa)
+
+
+def _constant_point(angle: float, reach: float) -> tuple[Expr, Expr]:
+    if angle == math.pi:  # exactly behind: sin(pi) = 1.2e-16 would leave the x-axis
+        return Const(-reach), Const(0.0)
+    return Const(reach * math.cos(angle)), Const(reach * math.sin(angle))
+
+
+def _steering_point(steer: Steering, state: State, params: Params) -> tuple[Expr, Expr] | None:
+    """(x_k, y_k) in the body frame that ``state`` steers toward, or None for a stop."""
+    w, reach = params.sector_width_rad, params.lookahead_m
+    turn = w if steer.turn_bearing_rad is None else steer.turn_bearing_rad
+    match state:
+        case State.TurnLeft:
+            return _constant_point(turn, reach)
+        case State.TurnRight:
+            return _constant_point(-turn, reach)
+        case State.Backward:
+            return _constant_point(math.pi, reach)
+        case State.Forward:
+            rho, look = Goal(), Param("lookahead_m")
+            near = Select(_gt(Const(1e-9), rho), Const(1e-9), rho)  # max(rho, 1e-9)
+            far = Named("reach", Select(_finite(rho), Select(_lt(near, look), near, look), look))
+            if not steer.forward_uses_goal:
+                return Mul(far, Const(math.cos(0.0))), Mul(far, Const(math.sin(0.0)))
+            half = Div(Param("sector_width_rad"), Const(2.0))
+            low = Select(_lt(Bearing(), Neg(half)), Neg(half), Bearing())  # np.clip: NaN propagates
+            angle = Named("steer", Select(_gt(low, half), half, low))
+            return Mul(far, Cos(angle)), Mul(far, Sin(angle))
+    return None
+
+
+def _command(state: State, steer: Steering, law: str, params: Params, d_obs: Expr) -> Command:
+    point = _steering_point(steer, state, params)
+    if point is None:
+        return Command(state, Const(0.0), Const(0.0))
+    xk, yk = Named(f"x_k[{state.value}]", point[0]), Named(f"y_k[{state.value}]", point[1])
+    v, w = (_law_eq16 if law == "eq16" else _law_arc)(xk, yk, d_obs)
+    ok = _finite(d_obs)
+    return Command(state, Select(ok, v, Const(0.0)), Select(ok, w, Const(0.0)))
+
+
+def pipeline(variant: str, params: Params, law: str = "eq16", policy: str = "sector") -> Pipeline:
+    """The whole decision of ``variant`` at ``params`` with a velocity law and a direction policy."""
+    if law not in LAWS:
+        raise InputError(f"law={law!r}: expected one of {', '.join(LAWS)}")
+    if policy not in STEERING:
+        raise InputError(f"policy={policy!r}: expected one of {', '.join(STEERING)}")
+    reg = regions(params)
+    q = quantities(reg)
+    n = len(params.sensors)
+
+    def unless_invalid(idx: tuple[int, ...], x: Expr) -> Expr:
+        return Select(Or(tuple(Invalid(i) for i in idx)), _NAN, x)
+
+    reported = (
+        *(unless_invalid((i,), Dist(i)) for i in range(n)),
+        unless_invalid(reg.left, q.DL),
+        unless_invalid(reg.centre, q.DC),
+        unless_invalid(reg.right, q.DR),
+        unless_invalid(reg.all, q.Dmin),
+    )
+    steer = STEERING[policy]
+    return Pipeline(
+        distances=tuple(eq5_distance(params, i) for i in range(n)),
+        tree=supervisor_tree(variant, params),
+        invalid=tuple(Invalid(i) for i in range(n)),
+        reported=reported,
+        commands=tuple(_command(s, steer, law, params, q.Dmin) for s in State),
+    )
