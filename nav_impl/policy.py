@@ -15,6 +15,10 @@ The ``paper`` policy differs only in the turns: it steers at bearing +-pi/4, who
 heading phi_d (Eq. 14) is +-pi/2, the value the paper's text names pure rotation; with Eq. 16 a
 bisector point (bearing +-w) would get phi_d = +-2w > pi/2 and be driven backward, against the
 paper's "only the forward zone was considered, hence phi_d in [-pi/2, pi/2]".
+
+The controller runs the policy as written in ``spec.pipeline`` (the same data, ``STEERING``);
+this module is the hand-written numpy reference the generated code is tested against, and what
+the symbolic checks of the arc law evaluate.
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ import numpy as np
 from nav_impl.velocity import velocity_law
 from spec.errors import InputError
 from spec.params import Params
+from spec.pipeline import STEERING
 from spec.rules import State
 
 
@@ -73,11 +78,7 @@ class DirectionPolicy:
         return float(v), float(w)
 
 
-POLICIES = {
-    "sector": DirectionPolicy(),
-    "paper": DirectionPolicy(name="paper", turn_bearing_rad=math.pi / 4),
-    "straight": DirectionPolicy(name="straight", forward_uses_goal=False),
-}
+POLICIES = {name: DirectionPolicy(s.name, s.forward_uses_goal, s.turn_bearing_rad) for name, s in STEERING.items()}
 
 
 def policy(name: str) -> DirectionPolicy:

@@ -3,6 +3,10 @@
 Two laws, selectable by name: ``eq16`` is the paper's law as printed (its set notation read as
 the union it must mean), ``arc`` drives exactly the circle of Eq. 13 through (x_k, y_k).
 Every function broadcasts over numpy arrays.
+
+The controller runs the laws as written in ``spec.pipeline`` (generated code); these functions
+are the hand-written reference the generated laws are tested against (tests/nav_impl/
+test_velocity.py) and what the symbolic checks compare with the paper's equations.
 """
 
 from __future__ import annotations

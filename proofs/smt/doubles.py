@@ -32,7 +32,7 @@ from proofs.smt.image import MAX_DOUBLE, distance, invert, invert_negative, mono
 from proofs.smt.replay import Witness
 from proofs.smt.term import TreeTerm, expr_term
 from spec.params import Params
-from spec.pipeline import eq5_distance
+from spec.pipeline import Pipeline, eq5_distance
 from spec.rules import Tree
 
 F64 = z3.Float64()
@@ -102,13 +102,13 @@ class Reading:
 
 @dataclass(frozen=True)
 class DoublePoint:
-    """One evaluation point: raw readings, their clipped distances, rho and side constraints."""
+    """One evaluation point: raw readings, their clipped distances, rho, xi and side constraints."""
 
     d: tuple[z3.FPRef, ...]
     D: tuple[z3.FPRef, ...]
     rho: z3.FPRef
+    xi: z3.FPRef  # goal bearing: any double
     constraints: tuple[z3.BoolRef, ...]
-    xi: z3.FPRef = z3.FP("xi", F64)  # goal bearing: any double
 
 
 def _relation(params: Params, i: int, r: Reading, D: z3.FPRef) -> list[z3.BoolRef]:
@@ -136,7 +136,7 @@ def double_point(params: Params, domain: str, tag: str, exact: bool = False) -> 
     rho, xi = z3.FP(f"{tag}rho", F64), z3.FP(f"{tag}xi", F64)
     cons: list[z3.BoolRef] = [] if domain == "double" else [z3.Not(z3.fpIsNaN(rho)), z3.fpGEQ(rho, fp(0.0))]
     # Eq. 5 of the readings as the pipeline defines it, in the scalar form's operations.
-    raw = DoubleArithmetic(DoublePoint(d, (), rho, (), xi), rule_values(params), "python")
+    raw = DoubleArithmetic(DoublePoint(d, (), rho, xi, ()), rule_values(params), "python")
     D = []
     for i, x in enumerate(d):
         r = Reading.of(x, params.range_max_m)
@@ -147,7 +147,7 @@ def double_point(params: Params, domain: str, tag: str, exact: bool = False) -> 
             Di = z3.FP(f"{tag}D{i}", F64)
             D.append(Di)
             cons += _relation(params, i, r, Di)
-    return DoublePoint(d, tuple(D), rho, tuple(cons), xi)
+    return DoublePoint(d, tuple(D), rho, xi, tuple(cons))
 
 
 def mirrored_point(p: DoublePoint, params: Params, domain: str, tag: str) -> DoublePoint:
@@ -165,7 +165,7 @@ def mirrored_point(p: DoublePoint, params: Params, domain: str, tag: str) -> Dou
             Di = z3.FP(f"{tag}D{i}", F64)
             D.append(Di)
             cons += _relation(params, i, Reading.of(d[i], params.range_max_m), Di)
-    return DoublePoint(d, tuple(D), p.rho, tuple(cons), z3.fpNeg(p.xi))
+    return DoublePoint(d, tuple(D), p.rho, z3.fpNeg(p.xi), tuple(cons))
 
 
 class DoubleArithmetic:
@@ -337,3 +337,34 @@ class DoubleEncoding:
                 gap = z3.And(z3.fpGT(X, fp(a)), z3.fpLT(X, fp(b))) if b < math.inf else z3.fpGT(X, fp(a))
                 refine.append(z3.Implies(cls, z3.Not(gap)))
         return Witness(tuple(ranges), ev(p.rho), self.params), refine
+
+
+@dataclass(frozen=True)
+class PipelineTerms:
+    """The whole decision (``spec.pipeline``) at one symbolic point, in IEEE doubles: the state's
+    code, v and omega as z3 terms over the point's readings d_i, rho and xi."""
+
+    point: DoublePoint
+    state: z3.ArithRef
+    v: z3.FPRef
+    omega: z3.FPRef
+
+
+def pipeline_terms(
+    pipe: Pipeline, params: Params, domain: str = "double", flavour: str = "python", exact: bool = True
+) -> PipelineTerms:
+    """z3 terms of ``pipe`` at fresh inputs in ``domain``, with ``flavour``'s min.
+
+    With ``exact`` (the default) D_i is the pipeline's own Eq. 5 in FP operations, so the terms
+    are the generated code's computation; otherwise D_i is the abstraction of ``double_point``.
+    tan, cos, sin and atan2 are uninterpreted double functions: a sound abstraction of libm (any
+    function is one model), so a model found through them counts only once it replays.
+    """
+    enc = DoubleEncoding(params, domain, exact=exact)
+    term = TreeTerm(pipe.tree, DoubleArithmetic(enc.point, enc.values, flavour))
+    return PipelineTerms(
+        enc.point,
+        term.state_code(),
+        term.chosen(lambda s: pipe.command(s).v),
+        term.chosen(lambda s: pipe.command(s).omega),
+    )

@@ -22,7 +22,7 @@ from spec.rules import Tree, comparisons
 Leaf = Callable[[Sequence[float], float], int]
 
 
-def _substituter(term: z3.ExprRef, sources: Sequence[z3.ExprRef]) -> Callable[[Sequence[z3.ExprRef]], z3.ExprRef]:
+def substituter(term: z3.ExprRef, sources: Sequence[z3.ExprRef]) -> Callable[[Sequence[z3.ExprRef]], z3.ExprRef]:
     """``term`` with ``sources`` replaced by values, simplified (z3.substitute minus its per-call
     sort checks, which cost more than the simplification; the sorts are fixed here)."""
     ctx, n = term.ctx, len(sources)
@@ -39,7 +39,7 @@ def double_leaf(tree: Tree, params: Params, flavour: str = "python") -> Leaf:
     """Leaf index the double-semantics term picks, with Eq. 5 as z3 floating-point operations."""
     enc = DoubleEncoding(params, "double", exact=True)
     p = enc.point
-    run = _substituter(enc.terms(tree)[FLAVOURS.index(flavour)].leaf_index(), [*p.d, p.rho])
+    run = substituter(enc.terms(tree)[FLAVOURS.index(flavour)].leaf_index(), [*p.d, p.rho])
 
     def leaf(ranges: Sequence[float], rho: float) -> int:
         return run([*(fp(float(v)) for v in ranges), fp(float(rho))]).as_long()

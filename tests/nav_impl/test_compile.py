@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 
-from nav_impl.controller import compiled
+from nav_impl.controller import compiled, compiled_pipeline
 from spec.params import CORRECTED, PAPER
 from spec.rules import leaves
 from spec.supervisor import VARIANTS
@@ -43,3 +43,35 @@ def test_random_batch_reaches_many_leaves(variant: str, params) -> None:
     c = compiled(variant, params)
     hit = set(c.batch(random_batch(params, 20_000, seed=7)).tolist())
     assert len(hit) >= len(leaves(c.tree)) // 2
+
+
+PIPE_CASES = [(v, p, law) for v in VARIANTS for p in (PAPER, CORRECTED) for law in ("eq16", "arc")]
+PIPE_IDS = [f"{v}-{'paper' if p is PAPER else 'corrected'}-{law}" for v, p, law in PIPE_CASES]
+
+
+def _same_bits(a: np.ndarray, b: np.ndarray) -> bool:
+    return bool(np.array_equal(np.asarray(a, dtype=float).view(np.int64), np.asarray(b, dtype=float).view(np.int64)))
+
+
+@pytest.mark.parametrize(("variant", "params", "law"), PIPE_CASES, ids=PIPE_IDS)
+def test_pipeline_forms_agree_before_the_law(variant: str, params, law: str) -> None:
+    """Scalar and numpy pipelines agree bit for bit on leaf, invalid flags, D_i and minima (thresholds, NaN, negatives)."""
+    c = compiled_pipeline(variant, params, law, "sector")
+    d = random_batch(params, 3000, seed=4)
+    d[::7, 2], d[::11, 5], d[::13, 0] = math.nan, -0.25, math.inf
+    rho = np.where(np.arange(len(d)) % 5 == 0, params.goal_tol_m, np.inf)
+    batch = c.batch(d, rho)
+    runs = [c.run(row.tolist(), float(r)) for row, r in zip(d, rho)]
+    assert np.array_equal(batch.leaf, [r.leaf for r in runs])
+    assert np.array_equal(batch.invalid, [r.invalid for r in runs])
+    assert _same_bits(batch.reported, np.array([r.reported for r in runs]))
+
+
+def test_pipeline_computes_dmin_once() -> None:
+    """The generated code computes D_min once: the tree's pause test and Eq. 15 read the same variable."""
+    src = compiled_pipeline("corrected", CORRECTED, "eq16", "sector").source
+    n = len(CORRECTED.sensors)
+    line = next(x for x in src.splitlines() if x.endswith(" = min(" + ", ".join(f"D{i}" for i in range(n)) + ")"))
+    var = line.split("=")[0].strip()
+    assert src.count("min(" + ", ".join(f"D{i}" for i in range(n)) + ")") == 1
+    assert f"({var} < " in src and f"abs({var})" in src  # the pause test and the finite-D_min check of Eq. 15

@@ -90,7 +90,7 @@ def _patched_copy(tmp_path: Path, fold_case: bool) -> Path:
     text = rules.read_text()
     case = "            case _:\n                assert_never(node)"
     abstract = "    @abstractmethod\n    def dist("
-    edits = [("\nExpr = Dist | ", _NODE + "Expr = Throwaway | Dist | ")]
+    edits = [("\nExpr = (\n", _NODE + "Expr = Throwaway | (\n")]
     if fold_case:
         edits += [
             (abstract, "    @abstractmethod\n    def throwaway(self, node: Throwaway) -> E: ...\n" + abstract),
