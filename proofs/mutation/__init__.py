@@ -153,8 +153,8 @@ class _Slips(Algebra[str | None, _CondSlips, _TreeSlips]):
                     out.append(("swap-param", f"{text} -> {cond_text(new)}", new))
         return tuple(out)
 
-    def _junction(self, node: And | Or, args: tuple[_CondSlips, ...]) -> _CondSlips:
-        build = And if isinstance(node, And) else Or
+    @staticmethod
+    def _junction(node: And | Or, args: tuple[_CondSlips, ...], build: type[And] | type[Or]) -> _CondSlips:
         out: list[tuple[str, str, Cond]] = []
         for i, arg in enumerate(node.args):
             rest = node.args[:i] + node.args[i + 1 :]
@@ -164,10 +164,10 @@ class _Slips(Algebra[str | None, _CondSlips, _TreeSlips]):
         return tuple(out)
 
     def and_(self, node: And, args: tuple[_CondSlips, ...]) -> _CondSlips:
-        return self._junction(node, args)
+        return self._junction(node, args, And)
 
     def or_(self, node: Or, args: tuple[_CondSlips, ...]) -> _CondSlips:
-        return self._junction(node, args)
+        return self._junction(node, args, Or)
 
     def not_(self, node: Not, arg: _CondSlips) -> _CondSlips:
         return tuple((op, text, Not(sub)) for op, text, sub in arg)

@@ -14,7 +14,26 @@ import nav_impl.compile
 import proofs.mutation
 import proofs.smt.term
 from spec.params import PAPER
-from spec.rules import BACKENDS, Algebra, Const, Fold, Rebuild, nodes, pseudocode
+from spec.pipeline import eq5_distance
+from spec.rules import (
+    BACKENDS,
+    Add,
+    Algebra,
+    Bearing,
+    Cmp,
+    Const,
+    Div,
+    Fold,
+    Goal,
+    Mul,
+    Neg,
+    Reading,
+    Rebuild,
+    Select,
+    expr_text,
+    nodes,
+    pseudocode,
+)
 from spec.supervisor import VARIANTS, supervisor_tree
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -66,6 +85,18 @@ def test_pseudocode_has_a_line_for_every_node() -> None:
     """Every node path of the tree owns at least one pseudocode line."""
     tree = supervisor_tree("corrected", PAPER)
     assert {p for p, _ in nodes(tree)} == {p for p, _ in pseudocode(tree)}
+
+
+def test_eq5_prints_in_the_paper_symbols() -> None:
+    """The pipeline's Eq. 5 prints as the formula, products binding tighter than sums."""
+    s = PAPER.sensors[0]
+    assert expr_text(eq5_distance(PAPER, 0)) == f"min(sqrt(d0 * d0 + {s.eq5_k_m2!r} + 2.0 * d0 * {s.eq5_c_m!r}), R_th)"
+
+
+def test_select_and_division_print_with_their_operands_grouped() -> None:
+    """A quotient of a sum by a product keeps both groupings, and Select prints as c ? a : b."""
+    e = Select(Cmp("<", Reading(1), Const(0.0)), Div(Add(Goal(), Bearing()), Mul(Const(2.0), Neg(Reading(1)))), Const(1.0))
+    assert expr_text(e) == "(d1 < 0.0 ? (rho + xi) / (2.0 * -d1) : 1.0)"
 
 
 # ---- the type checker catches a node type nobody handles ------------------------------------------
