@@ -109,7 +109,6 @@ class CompiledTree:
     source: str
     scalar: Callable[[Sequence[float], float], int] = field(repr=False)
     batched: _BatchTree = field(repr=False)
-    distances: tuple[_Column, ...] = field(repr=False)
 
     @property
     def leaf_codes(self) -> NDArray[np.int8]:
@@ -445,20 +444,20 @@ def _cached(key: object, column: _Column) -> _Column:
     return get
 
 
-def _batch_fold(params: Params, tree: Tree) -> tuple[Fold[_Column, _Column, _BatchTree], tuple[_Column, ...]]:
+def _batch_fold(params: Params, tree: Tree) -> Fold[_Column, _Column, _BatchTree]:
     """The numpy fold for ``tree``'s leaves, with Dist(i) evaluated by Eq. 5 (once per batch)."""
     values = rule_values(params)
     n = len(params.sensors)
     raw = Fold(_BatchGen(values, {}, ()))  # Eq. 5 over readings needs no tree
     distances = tuple(_cached(("D", i), raw.expr(eq5_distance(params, i))) for i in range(n))
-    return Fold(_BatchGen(values, {path: i for i, (path, _) in enumerate(leaves(tree))}, distances)), distances
+    return Fold(_BatchGen(values, {path: i for i, (path, _) in enumerate(leaves(tree))}, distances))
 
 
 def compile_tree(tree: Tree, params: Params) -> CompiledTree:
     """Compile ``tree`` at ``params`` to scalar Python source and a batched evaluator."""
     lv = leaves(tree)
     src = _function("decide", "d, rho", params, tree, lambda i, s: f"return {i}")
-    fold, distances = _batch_fold(params, tree)
+    fold = _batch_fold(params, tree)
     return CompiledTree(
         tree=tree,
         params=params,
@@ -467,7 +466,6 @@ def compile_tree(tree: Tree, params: Params) -> CompiledTree:
         source=src,
         scalar=_exec(src, "decide"),
         batched=fold.tree(tree),
-        distances=distances,
     )
 
 
@@ -542,7 +540,7 @@ def compile_pipeline(pipeline: Pipeline, params: Params) -> CompiledPipeline:
         return [f"    _inv = ({invalid},)", f"    _rep = ({reported},)", f"    _cmd = ({commands},)"]
 
     src = _function("run", "d, rho, xi", params, pipeline.tree, lambda i, s: f"return {i}, _inv, _rep, _cmd[{s.code}]", extra)
-    fold, _ = _batch_fold(params, pipeline.tree)
+    fold = _batch_fold(params, pipeline.tree)
     return CompiledPipeline(
         pipeline=pipeline,
         tree=tree,
