@@ -92,11 +92,12 @@ def rectangle_distances(params: Params) -> RectangleDistances:
 
 
 def param_values(params: Params) -> dict[str, float]:
-    """Every value a rule tree's Param node can name: the scalar Params fields and oP1, oP2."""
+    """Every value a rule's Param node can name: the scalar Params fields, oP1, oP2 and phi_0 (Eq. 12)."""
     rect = rectangle_distances(params)
     values = {k: float(v) for k, v in params.to_dict().items() if k != "sensors"}
     values["op1_m"] = rect.op1_m
     values["op2_m"] = rect.op2_m
+    values["phi0_rad"] = phi0(params)
     return values
 
 

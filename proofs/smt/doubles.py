@@ -28,9 +28,10 @@ import z3
 from proofs.smt.claims import Search
 from proofs.smt.image import MAX_DOUBLE, distance, invert, invert_negative, monotone
 from proofs.smt.replay import Witness
-from proofs.smt.term import TreeTerm
+from proofs.smt.term import TreeTerm, expr_term
 from spec.derived import eq5_constants, param_values
 from spec.params import Params
+from spec.pipeline import Pipeline, eq5_distance
 from spec.rules import Tree
 
 F64 = z3.Float64()
@@ -63,12 +64,6 @@ def to_float(v: z3.ExprRef) -> float:
 def _same(x: z3.FPRef, value: float) -> z3.BoolRef:
     """x is exactly ``value`` (NaN for NaN)."""
     return z3.fpIsNaN(x) if math.isnan(value) else x == fp(value)
-
-
-def exact_distance(d: z3.FPRef, k: float, c: float, threshold: float) -> z3.FPRef:
-    """D_i = min(sqrt((d*d + k) + (2.0*d)*c), R_th) with the controller's operations."""
-    u = z3.fpSqrt(RNE, z3.fpAdd(RNE, z3.fpAdd(RNE, z3.fpMul(RNE, d, d), fp(k)), z3.fpMul(RNE, z3.fpMul(RNE, fp(2.0), d), fp(c))))
-    return z3.If(z3.fpLT(fp(threshold), u), fp(threshold), u)
 
 
 @dataclass(frozen=True)
@@ -106,11 +101,12 @@ class Reading:
 
 @dataclass(frozen=True)
 class DoublePoint:
-    """One evaluation point: raw readings, their clipped distances, rho and side constraints."""
+    """One evaluation point: raw readings, their clipped distances, rho, xi and side constraints."""
 
     d: tuple[z3.FPRef, ...]
     D: tuple[z3.FPRef, ...]
     rho: z3.FPRef
+    xi: z3.FPRef  # goal bearing: any double
     constraints: tuple[z3.BoolRef, ...]
 
 
@@ -134,21 +130,23 @@ def _relation(params: Params, i: int, r: Reading, D: z3.FPRef) -> list[z3.BoolRe
 def double_point(params: Params, domain: str, tag: str, exact: bool = False) -> DoublePoint:
     """Fresh double readings in ``domain``, and D_i (abstract or exact); rho in [0, inf], or any
     double (NaN and negative included) in the ``double`` domain."""
-    k, c = eq5_constants(params)
-    d = tuple(z3.FP(f"{tag}d{i}", F64) for i in range(len(k)))
-    rho = z3.FP(f"{tag}rho", F64)
+    n = len(params.sensors)
+    d = tuple(z3.FP(f"{tag}d{i}", F64) for i in range(n))
+    rho, xi = z3.FP(f"{tag}rho", F64), z3.FP(f"{tag}xi", F64)
     cons: list[z3.BoolRef] = [] if domain == "double" else [z3.Not(z3.fpIsNaN(rho)), z3.fpGEQ(rho, fp(0.0))]
+    # Eq. 5 of the readings as the pipeline defines it, in the scalar form's operations.
+    raw = DoubleArithmetic(DoublePoint(d, (), rho, xi, ()), param_values(params), "python")
     D = []
     for i, x in enumerate(d):
         r = Reading.of(x, params.range_max_m)
         cons.append(r.domain(domain))
         if exact:
-            D.append(exact_distance(x, k[i], c[i], params.threshold_m))
+            D.append(expr_term(eq5_distance(params, i), raw))
         else:
             Di = z3.FP(f"{tag}D{i}", F64)
             D.append(Di)
             cons += _relation(params, i, r, Di)
-    return DoublePoint(d, tuple(D), rho, tuple(cons))
+    return DoublePoint(d, tuple(D), rho, xi, tuple(cons))
 
 
 def mirrored_point(p: DoublePoint, params: Params, domain: str, tag: str) -> DoublePoint:
@@ -166,7 +164,7 @@ def mirrored_point(p: DoublePoint, params: Params, domain: str, tag: str) -> Dou
             Di = z3.FP(f"{tag}D{i}", F64)
             D.append(Di)
             cons += _relation(params, i, Reading.of(d[i], params.range_max_m), Di)
-    return DoublePoint(d, tuple(D), p.rho, tuple(cons))
+    return DoublePoint(d, tuple(D), p.rho, z3.fpNeg(p.xi), tuple(cons))
 
 
 class DoubleArithmetic:
@@ -220,6 +218,32 @@ class DoubleArithmetic:
     def invalid(self, i: int) -> z3.BoolRef:
         d = self.point.d[i]
         return z3.Not(z3.And(z3.fpLEQ(fp(0.0), d), z3.fpLT(d, z3.fpPlusInfinity(F64))))
+
+    def reading(self, i: int) -> z3.FPRef:
+        return self.point.d[i]
+
+    def bearing(self) -> z3.FPRef:
+        return self.point.xi
+
+    def mul(self, a: z3.FPRef, b: z3.FPRef) -> z3.FPRef:
+        return z3.fpMul(RNE, a, b)
+
+    def div(self, a: z3.FPRef, b: z3.FPRef) -> z3.FPRef:
+        return z3.fpDiv(RNE, a, b)
+
+    def neg(self, a: z3.FPRef) -> z3.FPRef:
+        return z3.fpNeg(a)
+
+    def sqrt(self, a: z3.FPRef) -> z3.FPRef:
+        return z3.fpSqrt(RNE, a)
+
+    def abs(self, a: z3.FPRef) -> z3.FPRef:
+        return z3.fpAbs(a)
+
+    def call(self, name: str, args: Sequence[z3.FPRef]) -> z3.FPRef:
+        # Uninterpreted double functions: a sound abstraction of the platform's libm (every
+        # function on doubles is one model), so a witness through one counts only once it replays.
+        return z3.Function(f"fp_{name}", *[F64] * (len(args) + 1))(*args)
 
 
 class DoubleEncoding:
@@ -312,3 +336,34 @@ class DoubleEncoding:
                 gap = z3.And(z3.fpGT(X, fp(a)), z3.fpLT(X, fp(b))) if b < math.inf else z3.fpGT(X, fp(a))
                 refine.append(z3.Implies(cls, z3.Not(gap)))
         return Witness(tuple(ranges), ev(p.rho), self.params), refine
+
+
+@dataclass(frozen=True)
+class PipelineTerms:
+    """The whole decision (``spec.pipeline``) at one symbolic point, in IEEE doubles: the state's
+    code, v and omega as z3 terms over the point's readings d_i, rho and xi."""
+
+    point: DoublePoint
+    state: z3.ArithRef
+    v: z3.FPRef
+    omega: z3.FPRef
+
+
+def pipeline_terms(
+    pipe: Pipeline, params: Params, domain: str = "double", flavour: str = "python", exact: bool = True
+) -> PipelineTerms:
+    """z3 terms of ``pipe`` at fresh inputs in ``domain``, with ``flavour``'s min.
+
+    With ``exact`` (the default) D_i is the pipeline's own Eq. 5 in FP operations, so the terms
+    are the generated code's computation; otherwise D_i is the abstraction of ``double_point``.
+    tan, cos, sin and atan2 are uninterpreted double functions: a sound abstraction of libm (any
+    function is one model), so a model found through them counts only once it replays.
+    """
+    enc = DoubleEncoding(params, domain, exact=exact)
+    term = TreeTerm(pipe.tree, DoubleArithmetic(enc.point, enc.values, flavour))
+    return PipelineTerms(
+        enc.point,
+        term.state_code(),
+        term.chosen(lambda s: pipe.command(s).v),
+        term.chosen(lambda s: pipe.command(s).omega),
+    )

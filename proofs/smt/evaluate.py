@@ -17,12 +17,12 @@ from proofs.smt.reals import RealArithmetic, RealEncoding
 from proofs.smt.term import TreeTerm
 from spec.derived import eq5_constants
 from spec.params import Params
-from spec.rules import Branch, Cmp, Cond, Tree, nodes
+from spec.rules import Tree, comparisons
 
 Leaf = Callable[[Sequence[float], float], int]
 
 
-def _substituter(term: z3.ExprRef, sources: Sequence[z3.ExprRef]) -> Callable[[Sequence[z3.ExprRef]], z3.ExprRef]:
+def substituter(term: z3.ExprRef, sources: Sequence[z3.ExprRef]) -> Callable[[Sequence[z3.ExprRef]], z3.ExprRef]:
     """``term`` with ``sources`` replaced by values, simplified (z3.substitute minus its per-call
     sort checks, which cost more than the simplification; the sorts are fixed here)."""
     ctx, n = term.ctx, len(sources)
@@ -39,7 +39,7 @@ def double_leaf(tree: Tree, params: Params, flavour: str = "python") -> Leaf:
     """Leaf index the double-semantics term picks, with Eq. 5 as z3 floating-point operations."""
     enc = DoubleEncoding(params, "double", exact=True)
     p = enc.point
-    run = _substituter(enc.terms(tree)[FLAVOURS.index(flavour)].leaf_index(), [*p.d, p.rho])
+    run = substituter(enc.terms(tree)[FLAVOURS.index(flavour)].leaf_index(), [*p.d, p.rho])
 
     def leaf(ranges: Sequence[float], rho: float) -> int:
         return run([*(fp(float(v)) for v in ranges), fp(float(rho))]).as_long()
@@ -67,18 +67,11 @@ def real_leaf(tree: Tree, params: Params) -> Leaf:
     return leaf
 
 
-def _atoms(c: Cond) -> list[Cmp]:
-    if isinstance(c, Cmp):
-        return [c]
-    args = getattr(c, "args", None) or ((c.arg,) if hasattr(c, "arg") else ())
-    return [a for x in args for a in _atoms(x)]
-
-
 def real_margins(tree: Tree, params: Params) -> Callable[[Sequence[float], float], list[float]]:
     """For every comparison a op b in the tree, the exact a - b (as the nearest double) on an input."""
     enc = RealEncoding(params)
-    t = TreeTerm(tree, RealArithmetic(enc.point, enc.env))
-    diffs = [t.expr(a.a) - t.expr(a.b) for _, n in nodes(tree) if isinstance(n, Branch) for a in _atoms(n.cond)]
+    t = TreeTerm(tree, RealArithmetic(enc.point, enc.env, params))
+    diffs = [t.expr(a.a) - t.expr(a.b) for a in comparisons(tree)]
 
     def margins(ranges: Sequence[float], rho: float) -> list[float]:
         pairs = _real_pairs(enc, params, ranges, rho)

@@ -1,44 +1,62 @@
 """Rule tree -> z3 terms, over an arithmetic that fixes the semantics (exact reals or doubles).
 
-The walk is the same for both semantics; only the leaves of the expression language (D_i, rho,
-parameters, constants), min, +, -, the comparisons and Invalid differ, and those come from the
-arithmetic. Trees, claims and mutants are all the spec.rules objects the controller runs.
+The z3 backend is one algebra of ``spec.rules.Fold``; the inputs (d_i, D_i, rho, xi), parameters,
+constants, the arithmetic and trigonometric operations, the comparisons and Invalid differ
+between the semantics, and those come from the arithmetic; Select is z3's If in both. Trees,
+claims and mutants are all the spec.rules objects the controller runs.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Protocol
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Protocol, final
 
 import z3
 
 from spec.rules import (
+    Abs,
     Add,
+    Algebra,
     And,
+    Atan2,
+    Bearing,
     Branch,
     Cmp,
     Cond,
     Const,
+    Cos,
     Dist,
+    Div,
     Expr,
+    Fold,
     Goal,
     Invalid,
     Leaf,
     Min,
+    Mul,
     Named,
+    Neg,
     Not,
     Or,
     Param,
+    Reading,
+    Select,
+    Sin,
+    Sqrt,
     State,
     Sub,
+    Tan,
     Tree,
+    backend,
     leaves,
 )
 
 
 class Arithmetic(Protocol):
-    """The semantic primitives of one input point: what D_i, rho, a parameter, min, +, -, a
-    comparison and Invalid(i) mean."""
+    """The semantic primitives of one input point: what d_i, D_i, rho, xi, a parameter, min,
+    + - * /, sqrt, |.|, a comparison and Invalid(i) mean, and ``call`` for the trigonometric
+    functions (tan, cos, sin, atan2), which both semantics leave uninterpreted."""
 
     def dist(self, i: int) -> z3.ExprRef: ...
     def goal(self) -> z3.ExprRef: ...
@@ -49,6 +67,127 @@ class Arithmetic(Protocol):
     def minimum(self, args: Sequence[z3.ExprRef]) -> z3.ExprRef: ...
     def compare(self, op: str, a: z3.ExprRef, b: z3.ExprRef) -> z3.BoolRef: ...
     def invalid(self, i: int) -> z3.BoolRef: ...
+    def reading(self, i: int) -> z3.ExprRef: ...
+    def bearing(self) -> z3.ExprRef: ...
+    def mul(self, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef: ...
+    def div(self, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef: ...
+    def neg(self, a: z3.ExprRef) -> z3.ExprRef: ...
+    def sqrt(self, a: z3.ExprRef) -> z3.ExprRef: ...
+    def abs(self, a: z3.ExprRef) -> z3.ExprRef: ...
+    def call(self, name: str, args: Sequence[z3.ExprRef]) -> z3.ExprRef: ...
+
+
+#: The value a leaf stands for in a nested if-else, from its path and state.
+LeafValue = Callable[[str, State], z3.ExprRef]
+
+
+@dataclass(frozen=True)
+class _TreeTerms:
+    """A tree's z3 views: its choice as a nested If over leaf values, and the reach conditions."""
+
+    choose: Callable[[str, LeafValue], z3.ExprRef]
+    reach: Callable[[str, tuple[z3.BoolRef, ...], dict[str, z3.BoolRef]], None]
+
+
+@final
+@backend("z3")
+class _Z3(Algebra[z3.ExprRef, z3.BoolRef, _TreeTerms]):
+    """z3 terms in the semantics of an arithmetic."""
+
+    def __init__(self, arith: Arithmetic) -> None:
+        self.arith = arith
+
+    def dist(self, node: Dist) -> z3.ExprRef:
+        return self.arith.dist(node.index)
+
+    def goal(self, node: Goal) -> z3.ExprRef:
+        return self.arith.goal()
+
+    def param(self, node: Param) -> z3.ExprRef:
+        return self.arith.param(node.name)
+
+    def const(self, node: Const) -> z3.ExprRef:
+        return self.arith.const(float(node.value))
+
+    def named(self, node: Named, expr: z3.ExprRef) -> z3.ExprRef:
+        return expr
+
+    def minimum(self, node: Min, args: tuple[z3.ExprRef, ...]) -> z3.ExprRef:
+        return self.arith.minimum(list(args))
+
+    def add(self, node: Add, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.add(a, b)
+
+    def sub(self, node: Sub, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.sub(a, b)
+
+    def reading(self, node: Reading) -> z3.ExprRef:
+        return self.arith.reading(node.index)
+
+    def bearing(self, node: Bearing) -> z3.ExprRef:
+        return self.arith.bearing()
+
+    def mul(self, node: Mul, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.mul(a, b)
+
+    def div(self, node: Div, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.div(a, b)
+
+    def neg(self, node: Neg, a: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.neg(a)
+
+    def sqrt(self, node: Sqrt, a: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.sqrt(a)
+
+    def abs(self, node: Abs, a: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.abs(a)
+
+    def select(self, node: Select, cond: z3.BoolRef, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef:
+        return z3.If(cond, a, b)
+
+    def tan(self, node: Tan, a: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.call("tan", [a])
+
+    def cos(self, node: Cos, a: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.call("cos", [a])
+
+    def sin(self, node: Sin, a: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.call("sin", [a])
+
+    def atan2(self, node: Atan2, y: z3.ExprRef, x: z3.ExprRef) -> z3.ExprRef:
+        return self.arith.call("atan2", [y, x])
+
+    def cmp(self, node: Cmp, a: z3.ExprRef, b: z3.ExprRef) -> z3.BoolRef:
+        return self.arith.compare(node.op, a, b)
+
+    def and_(self, node: And, args: tuple[z3.BoolRef, ...]) -> z3.BoolRef:
+        return z3.And(list(args))
+
+    def or_(self, node: Or, args: tuple[z3.BoolRef, ...]) -> z3.BoolRef:
+        return z3.Or(list(args))
+
+    def not_(self, node: Not, arg: z3.BoolRef) -> z3.BoolRef:
+        return z3.Not(arg)
+
+    def invalid(self, node: Invalid) -> z3.BoolRef:
+        return self.arith.invalid(node.index)
+
+    def leaf(self, node: Leaf) -> _TreeTerms:
+        def reach(path: str, here: tuple[z3.BoolRef, ...], out: dict[str, z3.BoolRef]) -> None:
+            out[path] = z3.And(here) if here else z3.BoolVal(True)
+
+        return _TreeTerms(lambda path, value: value(path, node.state), reach)
+
+    def branch(self, node: Branch, cond: z3.BoolRef, then: _TreeTerms, else_: _TreeTerms) -> _TreeTerms:
+        def choose(path: str, value: LeafValue) -> z3.ExprRef:
+            return z3.If(cond, then.choose(path + "T", value), else_.choose(path + "E", value))
+
+        def reach(path: str, here: tuple[z3.BoolRef, ...], out: dict[str, z3.BoolRef]) -> None:
+            out[path] = z3.And(here) if here else z3.BoolVal(True)
+            then.reach(path + "T", (*here, cond), out)
+            else_.reach(path + "E", (*here, z3.Not(cond)), out)
+
+        return _TreeTerms(choose, reach)
 
 
 class TreeTerm:
@@ -57,59 +196,20 @@ class TreeTerm:
     def __init__(self, tree: Tree, arith: Arithmetic) -> None:
         self.tree = tree
         self.arith = arith
-        self._named: dict[Named, z3.ExprRef] = {}
+        self._fold = Fold(_Z3(arith))
 
     def expr(self, e: Expr) -> z3.ExprRef:
         """The term of an expression."""
-        a = self.arith
-        match e:
-            case Dist(i):
-                return a.dist(i)
-            case Goal():
-                return a.goal()
-            case Param(name):
-                return a.param(name)
-            case Const(v):
-                return a.const(float(v))
-            case Named(_, inner):
-                if e not in self._named:
-                    self._named[e] = self.expr(inner)
-                return self._named[e]
-            case Min(args):
-                return a.minimum([self.expr(x) for x in args])
-            case Add(x, y):
-                return a.add(self.expr(x), self.expr(y))
-            case Sub(x, y):
-                return a.sub(self.expr(x), self.expr(y))
-        raise AssertionError(e)
+        return self._fold.expr(e)
 
     def cond(self, c: Cond) -> z3.BoolRef:
         """The term of a condition."""
-        match c:
-            case Cmp(op, x, y):
-                return self.arith.compare(op, self.expr(x), self.expr(y))
-            case And(args):
-                return z3.And([self.cond(x) for x in args])
-            case Or(args):
-                return z3.Or([self.cond(x) for x in args])
-            case Not(arg):
-                return z3.Not(self.cond(arg))
-            case Invalid(i):
-                return self.arith.invalid(i)
-        raise AssertionError(c)
+        return self._fold.cond(c)
 
     def node_conditions(self) -> dict[str, z3.BoolRef]:
         """For every node path, the condition under which evaluation reaches that node."""
         out: dict[str, z3.BoolRef] = {}
-
-        def walk(node: Tree, path: str, here: list[z3.BoolRef]) -> None:
-            out[path] = z3.And(here) if here else z3.BoolVal(True)
-            if isinstance(node, Branch):
-                c = self.cond(node.cond)
-                walk(node.then, path + "T", [*here, c])
-                walk(node.else_, path + "E", [*here, z3.Not(c)])
-
-        walk(self.tree, "", [])
+        self._fold.tree(self.tree).reach("", (), out)
         return out
 
     def leaf_conditions(self) -> list[tuple[str, State, z3.BoolRef]]:
@@ -120,21 +220,22 @@ class TreeTerm:
     def is_state(self, states: frozenset[State] | State) -> z3.BoolRef:
         """Whether the tree's decision is (one of) ``states``: the choice is the nested if-else."""
         wanted = {states} if isinstance(states, State) else set(states)
-
-        def walk(node: Tree) -> z3.BoolRef:
-            if isinstance(node, Leaf):
-                return z3.BoolVal(node.state in wanted)
-            return z3.If(self.cond(node.cond), walk(node.then), walk(node.else_))
-
-        return walk(self.tree)
+        return self._fold.tree(self.tree).choose("", lambda path, state: z3.BoolVal(state in wanted))
 
     def leaf_index(self) -> z3.ArithRef:
         """The index (``spec.rules.leaves`` order, as the compiled controller returns) of the leaf taken."""
         index = {p: i for i, (p, _) in enumerate(leaves(self.tree))}
+        return self._fold.tree(self.tree).choose("", lambda path, state: z3.IntVal(index[path]))
 
-        def walk(node: Tree, path: str) -> z3.ArithRef:
-            if isinstance(node, Leaf):
-                return z3.IntVal(index[path])
-            return z3.If(self.cond(node.cond), walk(node.then, path + "T"), walk(node.else_, path + "E"))
+    def state_code(self) -> z3.ArithRef:
+        """The ``State.code`` of the decision."""
+        return self._fold.tree(self.tree).choose("", lambda path, state: z3.IntVal(state.code))
 
-        return walk(self.tree, "")
+    def chosen(self, value: Callable[[State], Expr]) -> z3.ExprRef:
+        """The term of the expression ``value(state)`` for the state the tree decides."""
+        return self._fold.tree(self.tree).choose("", lambda path, state: self.expr(value(state)))
+
+
+def expr_term(e: Expr, arith: Arithmetic) -> z3.ExprRef:
+    """The term of one expression outside any tree (e.g. Eq. 5 of a raw reading)."""
+    return Fold(_Z3(arith)).expr(e)
