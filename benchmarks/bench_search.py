@@ -15,6 +15,7 @@ import statistics
 
 from nav_impl.sim.sonar import SONAR_MODELS
 from proofs.fuzz.campaign import PROPERTIES, run_campaign
+from proofs.records import FuzzDetails
 from proofs.results import Verdict
 from spec.configs import CONFIGS
 
@@ -23,7 +24,8 @@ def _examples(prop: str, variant: str, sensor: str, examples: int, seed: int, ta
     out = run_campaign(
         prop, CONFIGS[variant], sensor, examples=examples, seed=seed, budget_s=3600.0, save_dir=None, targeting=targeting
     )
-    return (out.details["examples"] if out.verdict is Verdict.refuted else None), out.details["min_clearance_m"]
+    assert isinstance(out.details, FuzzDetails), out.message
+    return (out.details.examples if out.verdict is Verdict.refuted else None), out.details.min_clearance_m
 
 
 def main() -> None:

@@ -3,21 +3,22 @@
 from __future__ import annotations
 
 import fnmatch
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
+from proofs.records import Details, Witness
 from proofs.results import Verdict
 
 
 @dataclass(frozen=True)
 class Outcome:
-    """What a check returns; the runner adds id, timing and role to make a Result."""
+    """What a check returns; the runner adds id, timing and role to make a Result. ``witness``
+    and ``details`` are the typed records of the obligation's kind (``proofs.records``)."""
 
     verdict: Verdict
-    witness: Mapping[str, Any] | None = None
+    witness: Witness | None = None
     message: str = ""
-    details: Mapping[str, Any] = field(default_factory=dict)
+    details: Details | None = None
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,9 @@
 """Verdicts and results: frozen objects that every output (table, JSON, JUnit, report) renders.
 
 ``proved`` only ever comes from a solver answering unsat (or a symbolic identity simplifying to
-zero); ``not_refuted`` is what a search that found nothing reports, and never counts as proved.
+zero); ``not_refuted`` is what a search or a sample that found nothing reports, and is never
+shown as proved. Each result carries its kind's typed witness and details (``proofs.records``);
+``proofs.schema`` writes and reads them as results.json.
 """
 
 from __future__ import annotations
@@ -11,9 +13,10 @@ import json
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from spec.errors import InputError
+if TYPE_CHECKING:
+    from proofs.records import Details, Witness
 
 
 class Verdict(enum.StrEnum):
@@ -41,24 +44,28 @@ class Result:
     verdict: Verdict
     seconds: float
     statement: str
-    witness: Mapping[str, Any] | None = None
+    witness: Witness | None = None
     message: str = ""
-    details: Mapping[str, Any] = field(default_factory=dict)
+    details: Details | None = None
 
     def __post_init__(self) -> None:
+        # Imported here: proofs.records types its steps with this module's Verdict.
+        from proofs.records import DETAILS, WITNESSES
+
         assert self.kind in KINDS, self.kind
         assert self.role in ROLES, self.role
         assert isinstance(self.verdict, Verdict), self.verdict
-        # Falsification can fail to refute, never prove; proofs never merely "not refute".
+        assert self.details is None or isinstance(self.details, DETAILS[self.kind]), (self.id, type(self.details))
+        assert self.witness is None or isinstance(self.witness, WITNESSES[self.kind]), (self.id, type(self.witness))
+        # Falsification can fail to refute, never prove; z3 proofs never merely "not refute".
         assert not (self.kind in ("fuzz", "sim") and self.verdict is Verdict.proved), self.id
+        assert not (self.kind == "smt" and self.verdict is Verdict.not_refuted), self.id
         assert not (self.verdict is Verdict.refuted and self.witness is None), self.id
 
     @property
     def passes(self) -> bool:
-        """Whether this result lets a run succeed: proved, or (for a search) not refuted."""
-        if self.verdict is Verdict.proved:
-            return True
-        return self.verdict is Verdict.not_refuted and self.kind in ("fuzz", "sim")
+        """Whether this result lets a run succeed: proved, or (a search or a sample) not refuted."""
+        return self.verdict in (Verdict.proved, Verdict.not_refuted)
 
     @property
     def fails_run(self) -> bool:
@@ -67,75 +74,13 @@ class Result:
 
     def witness_line(self) -> str:
         """The witness in one short line for tables."""
-        if not self.witness:
-            return ""
-        parts = []
-        for k, v in self.witness.items():
-            if isinstance(v, (list, tuple)):
-                v = "[" + ",".join(_short(x) for x in v) + "]"
-            else:
-                v = _short(v)
-            parts.append(f"{k}={v}")
-        return " ".join(parts)
+        return self.witness.line() if self.witness is not None else ""
 
     def to_json(self) -> dict[str, Any]:
-        """The documented JSON object of one obligation."""
-        return {
-            "id": self.id,
-            "kind": self.kind,
-            "variant": self.variant,
-            "role": self.role,
-            "verdict": self.verdict.value,
-            "seconds": round(self.seconds, 6),
-            "statement": self.statement,
-            "witness": _jsonable(self.witness),
-            "message": self.message,
-            "details": _jsonable(dict(self.details)),
-        }
+        """The JSON object of one obligation (``proofs.schema.result_json``)."""
+        from proofs.schema import result_json
 
-    @staticmethod
-    def from_json(obj: Mapping[str, Any]) -> Result:
-        """Inverse of ``to_json`` (raises InputError naming the bad field)."""
-        try:
-            return Result(
-                id=str(obj["id"]),
-                kind=obj["kind"],
-                variant=obj["variant"],
-                role=obj["role"],
-                verdict=Verdict(obj["verdict"]),
-                seconds=float(obj["seconds"]),
-                statement=str(obj["statement"]),
-                witness=obj.get("witness"),
-                message=str(obj.get("message", "")),
-                details=obj.get("details") or {},
-            )
-        except KeyError as exc:
-            raise InputError(f"obligation.{exc.args[0]}=None: missing field") from None
-        except (ValueError, AssertionError) as exc:
-            raise InputError(f"obligation={obj.get('id')!r}: malformed ({exc})") from None
-
-
-def _short(x: object) -> str:
-    if isinstance(x, float):
-        return f"{x:.6g}"
-    return str(x)
-
-
-def _jsonable(x: Any) -> Any:
-    """JSON-safe copy: non-finite floats become strings ("nan", "inf", "-inf")."""
-    if isinstance(x, float):
-        return x if math.isfinite(x) else repr(x)
-    if isinstance(x, Mapping):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, enum.Enum):
-        return x.value
-    if x is None or isinstance(x, (str, int, bool)):
-        return x
-    if hasattr(x, "item"):  # numpy scalars
-        return _jsonable(x.item())
-    return str(x)
+        return result_json(self)
 
 
 @dataclass(frozen=True)
@@ -153,34 +98,55 @@ class RunResults:
         return 1 if any(r.fails_run for r in self.results) else 0
 
     def to_json(self) -> dict[str, Any]:
-        """The documented results document."""
-        return {
-            "navproof_version": self.navproof_version,
-            "params": _jsonable(dict(self.params)),
-            "environment": _jsonable(dict(self.environment)),
-            "obligations": [r.to_json() for r in self.results],
-        }
+        """The results document (its JSON Schema ships as proofs/results.schema.json)."""
+        from proofs.schema import run_json
+
+        return run_json(self)
 
     def dumps(self) -> str:
         """JSON text of ``to_json``."""
         return json.dumps(self.to_json(), indent=2, allow_nan=False) + "\n"
 
     @staticmethod
-    def from_json(obj: Mapping[str, Any]) -> RunResults:
-        """Inverse of ``to_json``."""
-        if not isinstance(obj, Mapping) or "obligations" not in obj:
-            raise InputError("results.obligations=None: missing field")
-        return RunResults(
-            results=tuple(Result.from_json(o) for o in obj["obligations"]),
-            params=obj.get("params") or {},
-            navproof_version=str(obj.get("navproof_version")),
-            environment=obj.get("environment") or {},
-        )
+    def from_json(obj: Any) -> RunResults:
+        """Inverse of ``to_json``: the document is validated against the shipped schema, then decoded."""
+        from proofs.schema import load_results
+
+        return load_results(obj)
 
 
-def counts(results: Iterable[Result]) -> dict[str, int]:
-    """Number of results per verdict."""
-    out = {v.value: 0 for v in Verdict}
-    for r in results:
-        out[r.verdict.value] += 1
-    return out
+@dataclass(frozen=True)
+class Counts:
+    """How many results have each verdict, and how many requirements fail."""
+
+    total: int
+    per_verdict: tuple[tuple[Verdict, int], ...]
+    failing: int
+
+    @staticmethod
+    def of(results: Iterable[Result]) -> Counts:
+        """The counts of ``results``."""
+        rs = list(results)
+        return Counts(len(rs), tuple((v, sum(r.verdict is v for r in rs)) for v in Verdict), sum(r.fails_run for r in rs))
+
+    def verdicts_line(self) -> str:
+        """``N obligations: a proved, b refuted, ...`` (only the verdicts that occur)."""
+        return f"{self.total} obligations: " + ", ".join(f"{n} {v.value}" for v, n in self.per_verdict if n)
+
+
+def _jsonable(x: Any) -> Any:
+    """JSON-safe copy of free-form data (parameters, versions, CLI output): non-finite floats
+    become strings ("nan", "inf", "-inf"), enums their values, numpy scalars plain numbers."""
+    if isinstance(x, float):
+        return x if math.isfinite(x) else repr(x)
+    if isinstance(x, Mapping):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, enum.Enum):
+        return x.value
+    if x is None or isinstance(x, (str, int, bool)):
+        return x
+    if hasattr(x, "item"):  # numpy scalars
+        return _jsonable(x.item())
+    return str(x)

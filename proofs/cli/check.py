@@ -24,7 +24,7 @@ from proofs import __version__
 from proofs.cli.prove import environment, params_document, selection
 from proofs.obligation import Obligation, select_obligations
 from proofs.render.progress import Progress, clock
-from proofs.render.table import summary_line
+from proofs.render.table import judged_summary_line
 from proofs.report import write_report
 from proofs.report.evidence import Budget, Evidence
 from proofs.report.publish import Staging
@@ -203,11 +203,7 @@ def run(args: argparse.Namespace) -> int:
         signal.signal(signal.SIGTERM, previous)
     results = ev.run.results
     j = ev.judgement
-    # summary_line counts failing requirements before acceptances; say both.
-    print(
-        summary_line(results).rsplit(";", 1)[0] + f"; {len(j.failing)} failing requirement(s), "
-        f"{len(j.accepted)} accepted finding(s), {len(j.stale)} stale acceptance(s)"
-    )
+    print(judged_summary_line(results, j))
     for kind in KINDS:
         rs = [r for r in results if r.kind == kind]
         if rs:

@@ -17,6 +17,7 @@ from proofs import __version__
 from proofs.cli.prove import environment, params_document, selection, write_outputs
 from proofs.fuzz import obligations, paper_obligations
 from proofs.obligation import Obligation, select_obligations
+from proofs.records import FuzzDetails
 from proofs.render.table import results_table, summary_line, verdict_matrix
 from proofs.results import Result, RunResults
 from proofs.run.runner import run_all
@@ -121,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
     print(results_table(results))
     if args.variant == "all":
         print("\nverdict matrix (property x variant)\n" + verdict_matrix(results))
-    saved = [r.details["scenario_file"] for r in results if r.details.get("scenario_file")]
+    saved = [r.details.scenario_file for r in results if isinstance(r.details, FuzzDetails) and r.details.scenario_file]
     if saved:
         print("\ncounterexamples (replay with 'navproof replay FILE'):\n" + "\n".join(f"  {s}" for s in saved))
     print("\n" + summary_line(results))

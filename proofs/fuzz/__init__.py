@@ -15,7 +15,7 @@ from nav_impl.sim.sonar import SONAR_MODELS
 from proofs.fuzz.campaign import PROPERTIES, run_campaign
 from proofs.fuzz.paper import STATEMENT, run_paper_experiment
 from proofs.obligation import Obligation, Outcome
-from spec.configs import Selected
+from spec.configs import Config, Selected
 from spec.errors import InputError
 
 #: Told (obligation id, variant, examples done, examples planned) as a campaign goes.
@@ -76,6 +76,11 @@ def obligations(
     return out
 
 
+def _paper_check(_budget_s: float, config: Config, sensor: str) -> Outcome:
+    """The experiment (one episode, bounded by its own time limit, not by the budget)."""
+    return run_paper_experiment(config, sensor)
+
+
 def paper_obligations(selected: Sequence[Selected], *, sensor: str = "ray") -> list[Obligation]:
     """The Section 4 experiment in the reconstructed world, one run per configuration."""
     if sensor not in SONAR_MODELS:
@@ -87,7 +92,7 @@ def paper_obligations(selected: Sequence[Selected], *, sensor: str = "ray") -> l
             statement=STATEMENT,
             role=sel.role,
             variant=sel.config.name,
-            check=lambda _budget, c=sel.config: run_paper_experiment(c, sensor),
+            check=partial(_paper_check, config=sel.config, sensor=sensor),
             stage="sim",
         )
         for sel in selected

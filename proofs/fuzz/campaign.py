@@ -10,12 +10,11 @@ with the number of examples it tried: never ``proved``.
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from collections import Counter
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +30,7 @@ from nav_impl.sim.sonar import sonar_model
 from proofs import __version__
 from proofs.fuzz.worlds import FAMILIES, FuzzCase, fuzz_cases
 from proofs.obligation import Outcome
+from proofs.records import EpisodeLimits, FuzzDetails, FuzzWitness, SonarSetup, Tally
 from proofs.render.atomic import write_text_atomic
 from proofs.results import Verdict
 from spec.configs import Config
@@ -193,20 +193,20 @@ def run_campaign(
         search()
     except _Refuted:
         pass
-    details: dict[str, Any] = {
-        "property": prop_id,
-        "sensor": sensor,
-        "sonar": sonar_model(sensor).to_dict(),
-        "seed": seed,
-        "examples": stats["examples"],
-        "shrink_episodes": stats["shrink_episodes"],
-        "outcomes": dict(outcomes),
-        "families": dict(family_counts),
-        "min_clearance_m": stats["min_clearance_m"],
-        "limits": FUZZ_LIMITS.to_dict(),
-    }
-    if prop.needs_feasibility:
-        details["infeasible_worlds"] = stats["infeasible"]
+    sonar = sonar_model(sensor)
+    details = FuzzDetails(
+        property=prop_id,
+        sensor=sensor,
+        sonar=SonarSetup(sonar.name, **{k: v for k, v in sonar.to_dict().items() if k != "model"}),
+        seed=seed,
+        examples=stats["examples"],
+        shrink_episodes=stats["shrink_episodes"],
+        outcomes=tuple(Tally(k, n) for k, n in outcomes.items()),
+        families=tuple(Tally(k, n) for k, n in family_counts.items()),
+        min_clearance_m=float(stats["min_clearance_m"]),
+        limits=EpisodeLimits(**FUZZ_LIMITS.to_dict()),
+        infeasible_worlds=stats["infeasible"] if prop.needs_feasibility else None,
+    )
     budget_note = " (time budget reached)" if out_of_time else ""
     if not failing:
         return Outcome(
@@ -224,7 +224,7 @@ def _report(
     seed: int,
     found: tuple[FuzzCase, Scenario, Episode, bool | None],
     save_dir: str | None,
-    details: dict[str, Any],
+    details: FuzzDetails,
     budget_note: str,
 ) -> Outcome:
     """Save the shrunk counterexample, replay it from its file text and build the outcome."""
@@ -249,38 +249,39 @@ def _report(
     file_name = f"{name}.json"
     if save_dir is not None:
         write_text_atomic(Path(save_dir) / file_name, text)
-        details["scenario_file"] = str(Path(save_dir) / file_name)
+        details = replace(details, scenario_file=str(Path(save_dir) / file_name))
     else:
-        details["scenario_document"] = json.loads(text)
+        details = replace(details, scenario_json=text)
     replay = loads_scenario(text, file_name).run()
-    details["replayed"] = replay.digest() == ep.digest()
-    if not details["replayed"]:
+    details = replace(details, replayed=replay.digest() == ep.digest())
+    if not details.replayed:
         return Outcome(
             Verdict.error,
             message=f"counterexample {file_name} does not replay bit for bit ({replay.outcome} vs {ep.outcome}): a toolkit bug",
             details=details,
         )
-    witness: dict[str, Any] = {
-        "scenario": file_name,
-        "family": case.family,
-        "outcome": ep.outcome,
-        "time_s": round(ep.time_s, 4),
-        "pose": [round(x, 4) for x in ep.final_pose],
-        "state": ep.states[-1] if ep.states else "",
-        "obstacles": len(sc.world.obstacles),
-        "min_clearance_m": round(ep.min_clearance_m, 6),
-    }
+    obstacle, reason = "", ep.reason
+    pose = tuple(round(x, 4) for x in ep.final_pose)
     if ep.contact is not None:
         ob = sc.world.obstacles[ep.contact.obstacle]
-        witness["obstacle"] = f"{ep.contact.obstacle}:{type(ob).__name__.lower()}"
-        witness["pose"] = [round(ep.contact.pose[0], 4), round(ep.contact.pose[1], 4), round(wrap(ep.contact.pose[2]), 4)]
-    else:
-        witness["reason"] = ep.reason
-    if feasible is not None:
-        witness["feasible"] = feasible
-    where = f"saved to {details['scenario_file']}" if save_dir is not None else "not saved (no save dir)"
+        obstacle, reason = f"{ep.contact.obstacle}:{type(ob).__name__.lower()}", ""
+        pose = (round(ep.contact.pose[0], 4), round(ep.contact.pose[1], 4), round(wrap(ep.contact.pose[2]), 4))
+    witness = FuzzWitness(
+        scenario=file_name,
+        family=case.family,
+        outcome=ep.outcome,
+        time_s=round(ep.time_s, 4),
+        pose=tuple(float(x) for x in pose),
+        state=ep.states[-1] if ep.states else "",
+        obstacles=len(sc.world.obstacles),
+        min_clearance_m=round(ep.min_clearance_m, 6),
+        obstacle=obstacle,
+        reason=reason,
+        feasible=feasible,
+    )
+    where = f"saved to {details.scenario_file}" if save_dir is not None else "not saved (no save dir)"
     msg = (
         f"{ep.outcome} after {ep.time_s:.1f} s in a shrunk {case.family} world of {len(sc.world.obstacles)} "
-        f"obstacle(s), found within {details['examples']} examples{budget_note}; {where}; replays bit for bit"
+        f"obstacle(s), found within {details.examples} examples{budget_note}; {where}; replays bit for bit"
     )
     return Outcome(Verdict.refuted, witness=witness, message=msg, details=details)

@@ -4,11 +4,20 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from proofs.results import Result, counts
+from proofs.records import SymbolicDetails
+from proofs.results import Counts, Result
+from proofs.run.acceptance import Judgement
 
 
 def _fit(text: str, width: int) -> str:
     return text if len(text) <= width else text[: width - 1] + "…"
+
+
+def verdict_text(r: Result) -> str:
+    """The verdict word; a sampled comparison says so (it is never a proof)."""
+    if isinstance(r.details, SymbolicDetails) and r.details.sampling is not None:
+        return f"{r.verdict.value} (sampled)"
+    return r.verdict.value
 
 
 def results_table(results: Sequence[Result], witness_width: int = 60) -> str:
@@ -17,7 +26,7 @@ def results_table(results: Sequence[Result], witness_width: int = 60) -> str:
     for r in results:
         note = r.witness_line() or r.message
         rows.append(
-            (r.id, r.variant or "-", r.role, r.verdict.value, f"{r.seconds:.2f}s", _fit(note.replace("\n", " "), witness_width))
+            (r.id, r.variant or "-", r.role, verdict_text(r), f"{r.seconds:.2f}s", _fit(note.replace("\n", " "), witness_width))
         )
     widths = [max(len(row[i]) for row in rows) for i in range(5)]
     lines = ["  ".join(c.ljust(w) for c, w in zip(row[:5], widths)) + "  " + row[5] for row in rows]
@@ -36,9 +45,9 @@ def verdict_matrix(results: Sequence[Result]) -> str:
             ids.append(r.id)
     if not ids:
         return ""
-    cell = {(r.id, r.variant): r.verdict.value for r in results if r.variant}
+    cell = {(r.id, r.variant): verdict_text(r) for r in results if r.variant}
     w0 = max(len(i) for i in ids + ["property"])
-    widths = [max(len(v), 11) for v in variants]
+    widths = [max(len(v), 11, *(len(cell.get((i, v), "")) for i in ids)) for v in variants]
     lines = ["property".ljust(w0) + "  " + "  ".join(v.ljust(w) for v, w in zip(variants, widths))]
     lines.append("-" * len(lines[0]))
     for i in ids:
@@ -48,7 +57,13 @@ def verdict_matrix(results: Sequence[Result]) -> str:
 
 def summary_line(results: Sequence[Result]) -> str:
     """Counts per verdict and how many requirements fail."""
-    c = counts(results)
-    failing = sum(r.fails_run for r in results)
-    parts = ", ".join(f"{n} {v}" for v, n in c.items() if n)
-    return f"{len(results)} obligations: {parts}; {failing} failing requirement(s)"
+    c = Counts.of(results)
+    return f"{c.verdicts_line()}; {c.failing} failing requirement(s)"
+
+
+def judged_summary_line(results: Sequence[Result], judgement: Judgement) -> str:
+    """Counts per verdict, then what fails the run once acceptances are applied."""
+    return (
+        f"{Counts.of(results).verdicts_line()}; {len(judgement.failing)} failing requirement(s), "
+        f"{len(judgement.accepted)} accepted finding(s), {len(judgement.stale)} stale acceptance(s)"
+    )

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from proofs.render.junit import junit_xml
 from proofs.report.assemble import build_document
 from proofs.report.evidence import Evidence
 from proofs.report.html import render_html
-from proofs.report.junit_acceptance import check_junit_xml
 from proofs.report.markdown import render_markdown
 
 
@@ -18,7 +18,7 @@ def write_report(ev: Evidence, folder: str | Path) -> list[Path]:
     doc = build_document(ev, folder / ev.scenario_dir)
     files = {
         "results.json": ev.run.dumps(),
-        "junit.xml": check_junit_xml(ev.run.results, ev.judgement),
+        "junit.xml": junit_xml(ev.run.results, ev.judgement),
         "report.md": render_markdown(doc),
         "report.html": render_html(doc),
     }

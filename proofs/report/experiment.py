@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
+from proofs.records import SimDetails
 from proofs.report.badge import config_name, verdict_badge
 from proofs.report.document import Block, Code, Figure, Note, Para, Section, Table, Text
 from proofs.report.evidence import Evidence
@@ -13,23 +14,17 @@ from proofs.results import Result
 
 Figures = Callable[[Sequence[Result]], list[Figure | Note]]
 
-#: Rows of the comparison: (label, key in the result's details); the paper's number, where it
-#: reports one, is under ``paper_<key>`` in the same details.
-_ROWS = (
-    ("outcome", "outcome"),
-    ("time (s)", "time_s"),
-    ("final pose (x m, y m, theta rad)", "final_pose"),
-    ("distance from the target at the end (m)", "final_distance_to_target_m"),
-    ("minimum clearance (m)", "min_clearance_m"),
-    ("sonar model", "sensor"),
-    ("control periods", "ticks"),
-    ("why it ended", "reason"),
+#: Rows of the comparison: label, our number, the paper's number where Section 4.2 reports one.
+_ROWS: tuple[tuple[str, Callable[[SimDetails], Any], Callable[[SimDetails], Any] | None], ...] = (
+    ("outcome", lambda d: d.outcome, None),
+    ("time (s)", lambda d: d.time_s, lambda d: d.paper_time_s),
+    ("final pose (x m, y m, theta rad)", lambda d: d.final_pose, lambda d: d.paper_final_pose),
+    ("distance from the target at the end (m)", lambda d: d.final_distance_to_target_m, None),
+    ("minimum clearance (m)", lambda d: d.min_clearance_m, None),
+    ("sonar model", lambda d: d.sensor, None),
+    ("control periods", lambda d: d.ticks, None),
+    ("why it ended", lambda d: d.reason, None),
 )
-
-
-def paper_numbers(r: Result) -> Mapping[str, Any]:
-    """The paper's reported numbers the result carries for comparison (``paper_*`` keys)."""
-    return {k.removeprefix("paper_"): v for k, v in r.details.items() if k.startswith("paper_")}
 
 
 def _fmt(v: Any) -> str:
@@ -37,12 +32,13 @@ def _fmt(v: Any) -> str:
 
 
 def _comparison(sims: Sequence[Result], ev: Evidence) -> Table:
-    paper = next((paper_numbers(r) for r in sims if paper_numbers(r)), {})
+    details = [r.details if isinstance(r.details, SimDetails) else None for r in sims]
+    first = next((d for d in details if d is not None), None)
     rows: list[tuple[Text, ...]] = [(("verdict",), ("-",), *((verdict_badge(r, ev.judgement),) for r in sims))]
-    for label, key in _ROWS:
-        if not any(key in r.details for r in sims) and key not in paper:
-            continue
-        rows.append(((label,), (_fmt(paper.get(key)),), *((_fmt(r.details.get(key)),) for r in sims)))
+    if first is not None:
+        for label, ours, paper in _ROWS:
+            theirs = _fmt(paper(first)) if paper is not None else _fmt(None)
+            rows.append(((label,), (theirs,), *((_fmt(ours(d)) if d is not None else _fmt(None),) for d in details)))
     return Table(
         ("quantity", "paper (Section 4.2)", *(f"{config_name(r)}: {r.id}" for r in sims)),
         tuple(rows),

@@ -7,6 +7,7 @@ from collections.abc import Callable, Sequence
 from pathlib import PurePath
 from typing import Any
 
+from proofs.records import FuzzDetails, FuzzWitness, SimDetails
 from proofs.report.badge import config_name, note, verdict_badge
 from proofs.report.document import Block, Code, Figure, Link, Note, Para, Section, Table, Text
 from proofs.report.evidence import Evidence
@@ -18,26 +19,22 @@ Plot = Callable[[Result], Figure | Note | None]
 
 def sonar_of(result: Result) -> str | None:
     """The sonar model a falsification or simulation result ran with, if it says."""
-    for key in ("sensor", "sonar", "sonar_model"):
-        value = result.details.get(key)
-        if isinstance(value, str):
-            return value
+    if isinstance(result.details, (FuzzDetails, SimDetails)):
+        return result.details.sensor
     return None
 
 
 def examples_of(r: Result) -> int | None:
     """How many examples a campaign tried, as its details record."""
-    n = r.details.get("examples")
-    return n if isinstance(n, int) and not isinstance(n, bool) else None
+    return r.details.examples if isinstance(r.details, FuzzDetails) else None
 
 
 def scenario_of(r: Result) -> str | None:
     """The file name of the scenario a counterexample was saved as, if any."""
-    for source in (r.details, r.witness or {}):
-        for key in ("scenario", "scenario_file", "file"):
-            v = source.get(key)
-            if isinstance(v, str) and v:
-                return PurePath(v).name
+    if isinstance(r.details, FuzzDetails) and r.details.scenario_file:
+        return PurePath(r.details.scenario_file).name
+    if isinstance(r.witness, FuzzWitness):
+        return r.witness.scenario
     return None
 
 
@@ -102,9 +99,10 @@ def _counterexample(r: Result, ev: Evidence, plot: Plot) -> Section:
     if r.message:
         blocks.append(Para((r.message,)))
     facts: list[tuple[str, Any]] = [("witness", note(r))]
-    for key in ("outcome", "time_s", "min_clearance_m", "seed", "examples"):
-        if key in r.details:
-            facts.append((key, r.details[key]))
+    if isinstance(r.witness, FuzzWitness):
+        facts += [("outcome", r.witness.outcome), ("time_s", r.witness.time_s)]
+    if isinstance(r.details, FuzzDetails):
+        facts += [("min_clearance_m", r.details.min_clearance_m), ("seed", r.details.seed), ("examples", r.details.examples)]
     if scen:
         facts.append(("scenario file", scen))
     rows = tuple(((k,), (Link(str(v), f"{ev.scenario_dir}/{v}") if k == "scenario file" else Code(_fmt(v)),)) for k, v in facts)

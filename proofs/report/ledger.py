@@ -14,6 +14,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import nav_impl.policy
+from proofs.records import FuzzDetails
 from proofs.report.document import Block, Bullets, Code, Para, Section, Strong, Table, Text
 from proofs.report.evidence import Evidence
 from proofs.report.falsification import sonar_of
@@ -67,7 +68,7 @@ def _params_table(configs: Mapping[str, Mapping[str, Any]]) -> Table:
     names = list(configs)
     first = configs[names[0]]
     fields = [k for k in first if k not in _META and k != "sensors"]
-    rows = []
+    rows: list[tuple[Text, ...]] = []
     for f in fields:
         values = [configs[n].get(f) for n in names]
         src = PARAM_SOURCES.get(f)
@@ -76,7 +77,9 @@ def _params_table(configs: Mapping[str, Mapping[str, Any]]) -> Table:
         if changed and len({_fmt(v) for v in values}) > 1:
             where = (*where, " · navproof: " + changed)
         rows.append(((Code(f),), (unit(f),), *((_fmt(v),) for v in values), where))
-    meta_rows = [((Strong(m),), ("",), *((str(configs[n].get(m, "")),) for n in names), ("configuration",)) for m in _META]
+    meta_rows: list[tuple[Text, ...]] = [
+        ((Strong(m),), ("",), *((str(configs[n].get(m, "")),) for n in names), ("configuration",)) for m in _META
+    ]
     rows = meta_rows + rows
     return Table(
         ("parameter", "unit", *names, "source"),
@@ -186,7 +189,7 @@ def _blind_blocks(p: Params) -> list[Block]:
 
 def _search_blocks(results: Sequence[Result]) -> list[Block]:
     fuzz = [r for r in results if r.kind == "fuzz"]
-    examples = sorted({int(r.details["examples"]) for r in fuzz if isinstance(r.details.get("examples"), int)})
+    examples = sorted({r.details.examples for r in fuzz if isinstance(r.details, FuzzDetails)})
     blocks: list[Block] = [
         Para(
             (

@@ -15,6 +15,7 @@ from typing import Any
 from nav_impl.sim.scenario import load_scenario
 from proofs.fuzz.figure import episode_figure
 from proofs.fuzz.paper import paper_scenario
+from proofs.records import FuzzWitness, SimDetails
 from proofs.render.svg import Axes, figure
 from proofs.report.badge import config_name
 from proofs.report.document import Figure, Note
@@ -83,7 +84,8 @@ def trajectory_figure(r: Result, scenarios: Path | None) -> Figure | Note | None
         return None
     sc = load_scenario(scenarios / name)
     digest = sc.expected.digest if sc.expected is not None else None
-    svg, why = _episode_figure(sc, digest, f"{r.id} ({config_name(r)}): {r.witness.get('outcome', '') if r.witness else ''}")
+    outcome = r.witness.outcome if isinstance(r.witness, FuzzWitness) else ""
+    svg, why = _episode_figure(sc, digest, f"{r.id} ({config_name(r)}): {outcome}")
     if svg is None:
         return Note((f"Scenario {name}: {why}.",), "warn")
     caption = (
@@ -99,13 +101,10 @@ def experiment_figures(sims: Sequence[Result], configs: Mapping[str, Any]) -> li
         cfg = configs.get(config_name(r))
         if cfg is None or r.id != "SIM-PAPER-EXPERIMENT":
             continue
-        sc = paper_scenario(cfg, sonar_of(r) or "ray")
-        digest = r.details.get("digest")
-        svg, why = _episode_figure(
-            sc,
-            digest if isinstance(digest, str) else None,
-            f"{config_name(r)}: {r.details.get('outcome', '')} at t = {_num(r.details.get('time_s'))} s",
-        )
+        if not isinstance(r.details, SimDetails):
+            continue
+        sc = paper_scenario(cfg, r.details.sensor)
+        svg, why = _episode_figure(sc, r.details.digest, f"{config_name(r)}: {r.details.outcome} at t = {r.details.time_s:.1f} s")
         if svg is None:
             out.append(Note((f"{config_name(r)}, paper scenario: {why}.",), "warn"))
         else:
@@ -118,10 +117,6 @@ def experiment_figures(sims: Sequence[Result], configs: Mapping[str, Any]) -> li
                 )
             )
     return out
-
-
-def _num(v: object) -> str:
-    return f"{v:.1f}" if isinstance(v, float) else str(v)
 
 
 def _tag(r: Result) -> str:

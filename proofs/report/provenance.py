@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from proofs.records import FuzzDetails
 from proofs.render.progress import clock
 from proofs.report.badge import config_name, note, verdict_badge
 from proofs.report.document import Block, Code, Link, Para, Section, Table
@@ -16,12 +17,7 @@ _VERSIONS = ("python", "z3", "sympy", "hypothesis", "numpy", "platform")
 
 def seeds_of(results: tuple[Result, ...]) -> list[tuple[str, str, object]]:
     """(obligation, configuration, seed) for every result that records the seed it used."""
-    out = []
-    for r in results:
-        for key in ("seed", "seeds"):
-            if key in r.details:
-                out.append((r.id, config_name(r), r.details[key]))
-    return out
+    return [(r.id, config_name(r), r.details.seed) for r in results if isinstance(r.details, FuzzDetails)]
 
 
 def _versions(ev: Evidence) -> Table:
@@ -97,7 +93,7 @@ def provenance_section(ev: Evidence) -> Section:
         Para(
             (
                 "Files beside this report: ",
-                *sum(([f, ", "] for f in files), [])[:-1],
+                *[p for i, f in enumerate(files) for p in ((", ", f) if i else (f,))],
                 "; counterexample scenarios in ",
                 Code(ev.scenario_dir + "/"),
                 ".",

@@ -14,10 +14,9 @@ import dataclasses
 import os
 import shutil
 import tempfile
-from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
 
+from proofs.records import FuzzDetails
 from proofs.results import Result
 from spec.errors import InputError
 
@@ -43,17 +42,10 @@ class Staging:
     def relocate(self, result: Result) -> Result:
         """The result with every mention of a staged path pointing where publication puts it."""
         staged, final = str(self.path), str(self.out_dir)
-
-        def fix(x: Any) -> Any:
-            if isinstance(x, str):
-                return x.replace(staged, final)
-            if isinstance(x, Mapping):
-                return {k: fix(v) for k, v in x.items()}
-            if isinstance(x, (list, tuple)):
-                return type(x)(fix(v) for v in x)
-            return x
-
-        return dataclasses.replace(result, message=fix(result.message), witness=fix(result.witness), details=fix(result.details))
+        details = result.details
+        if isinstance(details, FuzzDetails):  # the only record that names a saved file by path
+            details = dataclasses.replace(details, scenario_file=details.scenario_file.replace(staged, final))
+        return dataclasses.replace(result, message=result.message.replace(staged, final), details=details)
 
     def publish(self) -> list[Path]:
         """Move every staged entry into the output folder; returns the published paths."""

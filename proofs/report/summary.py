@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from proofs.report.badge import config_name, note, verdict_badge
-from proofs.report.document import Badge, Block, Bullets, Code, Link, Note, Para, Section, Strong, Table, Text
+from proofs.report.document import Badge, Block, Bullets, Code, Inline, Link, Note, Para, Section, Strong, Table, Text
 from proofs.report.evidence import Evidence
 from proofs.results import KINDS, Result, Verdict
 
@@ -38,7 +38,7 @@ OUT_OF_SCOPE = (
 def _counts_table(results: Sequence[Result]) -> Table:
     kinds = [k for k in KINDS if any(r.kind == k for r in results)]
     verdicts = [v for v in Verdict if any(r.verdict is v for r in results)]
-    rows = []
+    rows: list[tuple[Text, ...]] = []
     for k in kinds:
         rs = [r for r in results if r.kind == k]
         rows.append(
@@ -49,14 +49,13 @@ def _counts_table(results: Sequence[Result]) -> Table:
                 (str(sum(r.role == "requirement" for r in rs)),),
             )
         )
-    rows.append(
-        (
-            (Strong("all"),),
-            *((Strong(str(sum(r.verdict is v for r in results))),) for v in verdicts),
-            (Strong(str(len(results))),),
-            (Strong(str(sum(r.role == "requirement" for r in results))),),
-        )
+    total: tuple[Text, ...] = (
+        (Strong("all"),),
+        *((Strong(str(sum(r.verdict is v for r in results))),) for v in verdicts),
+        (Strong(str(len(results))),),
+        (Strong(str(sum(r.role == "requirement" for r in results))),),
     )
+    rows.append(total)
     n = len(verdicts)
     return Table(
         ("kind", *(v.value for v in verdicts), "total", "requirements"),
@@ -175,8 +174,8 @@ def _residual(ev: Evidence) -> list[Block]:
     return blocks
 
 
-def _join(items: Sequence[Code]) -> list[object]:
-    out: list[object] = []
+def _join(items: Sequence[Code]) -> list[Inline]:
+    out: list[Inline] = []
     for i, x in enumerate(items):
         if i:
             out.append(", ")

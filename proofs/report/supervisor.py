@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
-from typing import Any
+from collections.abc import Sequence
 
+from proofs.records import NodeCoverage, SmtDetails
 from proofs.report.badge import config_name, note, verdict_badge
 from proofs.report.document import Badge, Block, Code, Listing, Para, Section, Table, Text
 from proofs.report.evidence import Evidence
@@ -18,45 +18,18 @@ _ORDER = ("printed", "prose", "corrected")
 
 def coverage_of(result: Result | None) -> dict[str, bool]:
     """Tree path -> reachable, from a branch-coverage result's details (empty when there is none)."""
-    if result is None:
+    if result is None or not isinstance(result.details, SmtDetails):
         return {}
-    out: dict[str, bool] = {}
-    paths = result.details.get("paths")
-    if isinstance(paths, Mapping):
-        for path, info in paths.items():
-            if isinstance(info, Mapping) and isinstance(info.get("reachable"), bool):
-                out[str(path)] = info["reachable"]
-            elif isinstance(info, bool):
-                out[str(path)] = info
-    dead = result.details.get("dead")
-    if isinstance(dead, Sequence) and not isinstance(dead, str):
-        for path in dead:
-            out[str(path)] = False
+    out = {n.path: n.reachable for n in result.details.coverage if n.reachable is not None}
+    out.update({p: False for p in result.details.dead_paths})
     return out
 
 
-def path_witness(result: Result | None, path: str) -> Mapping[str, Any] | None:
-    """The witness a coverage result gives for reaching ``path``, if any."""
-    w = path_info(result, path).get("witness")
-    return w if isinstance(w, Mapping) else None
-
-
-def path_info(result: Result | None, path: str) -> Mapping[str, Any]:
-    """Everything a coverage result records for ``path`` (reachable, witness, semantics, ...)."""
-    paths = result.details.get("paths") if result is not None else None
-    info = paths.get(path) if isinstance(paths, Mapping) else None
-    return info if isinstance(info, Mapping) else {}
-
-
-def _witness_text(w: Mapping[str, Any]) -> str:
-    parts = []
-    for k, v in w.items():
-        if isinstance(v, (list, tuple)):
-            v = "[" + ", ".join(f"{x:.4g}" if isinstance(x, float) else str(x) for x in v) + "]"
-        elif isinstance(v, float):
-            v = f"{v:.4g}"
-        parts.append(f"{k}={v}")
-    return " ".join(parts)
+def path_info(result: Result | None, path: str) -> NodeCoverage | None:
+    """What a coverage result records for ``path`` (reachable, witness, semantics, ...), if anything."""
+    if result is None or not isinstance(result.details, SmtDetails):
+        return None
+    return result.details.node(path)
 
 
 def _tree_blocks(name: str, tree: Tree, cov_result: Result | None, judgement: Judgement) -> list[Block]:
@@ -84,15 +57,15 @@ def _tree_blocks(name: str, tree: Tree, cov_result: Result | None, judgement: Ju
         assert isinstance(subtree(tree, path), Leaf)
         reach = cov.get(path)
         mark = Badge("reachable", "pass") if reach else Badge("dead", "fail") if reach is False else Badge("-", "neutral")
-        w = path_witness(cov_result, path)
-        semantics = path_info(cov_result, path).get("semantics")
+        info = path_info(cov_result, path)
+        w = info.witness if info is not None else None
         rows.append(
             (
                 (Code(path or "(root)"),),
                 (leaf.state.value,),
                 (mark,),
-                (str(semantics or ""),),
-                (Code(_witness_text(w)) if w else "",),
+                (info.semantics if info is not None else "",),
+                (Code(w.line(digits=4, sep=", ")) if w is not None else "",),
             )
         )
     blocks.append(
@@ -118,8 +91,8 @@ def _matrix(results: Sequence[Result], judgement: Judgement) -> list[Block]:
         statement = next(r.statement for r in results if r.id == i)
         row: list[Text] = [(Code(i),)]
         for v in variants:
-            r = cell.get((i, v))
-            row.append((verdict_badge(r, judgement),) if r else ("-",))
+            found = cell.get((i, v))
+            row.append((verdict_badge(found, judgement),) if found else ("-",))
         row.append((statement,))
         rows.append(tuple(row))
     blocks: list[Block] = [

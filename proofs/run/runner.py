@@ -92,7 +92,7 @@ def _result(ob: Obligation, outcome: Outcome, seconds: float) -> Result:
             ob.statement,
             None,
             "refuted without a witness: a toolkit bug",
-            dict(outcome.details),
+            outcome.details,
         )
     if ob.kind in ("fuzz", "sim") and verdict is Verdict.proved:
         return Result(
@@ -105,7 +105,7 @@ def _result(ob: Obligation, outcome: Outcome, seconds: float) -> Result:
             ob.statement,
             None,
             "a search claimed a proof: a toolkit bug",
-            dict(outcome.details),
+            outcome.details,
         )
     return Result(
         ob.id,
@@ -117,7 +117,7 @@ def _result(ob: Obligation, outcome: Outcome, seconds: float) -> Result:
         ob.statement,
         outcome.witness,
         outcome.message,
-        dict(outcome.details),
+        outcome.details,
     )
 
 

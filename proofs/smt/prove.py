@@ -9,9 +9,11 @@ that replays is ``refuted`` with its witness; a model that cannot be made to rep
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, cast
 
 from proofs.obligation import Outcome
+from proofs.records import Behaviour, Inputs, NodeCoverage, Point, SmtDetails, SmtWitness
 from proofs.results import Verdict
 from proofs.smt.claims import Encoding, Question, questions, reaches
 from proofs.smt.coverage import coverage
@@ -38,10 +40,48 @@ def encodings(prop: Property, params: Params) -> list[Encoding]:
     return out
 
 
-def witness_dict(question: Question, a: Answer) -> dict[str, object]:
+def smt_witness(question: Question, a: Answer) -> SmtWitness:
     """The reported witness: the inputs, what the controller does on them, and the semantics."""
     assert a.witness is not None
-    return {**a.witness.to_dict(), **question.describe(a.witness), "semantics": a.semantics}
+    return SmtWitness(a.witness.inputs(), behaviour(question.describe(a.witness)), a.semantics)
+
+
+def behaviour(described: Mapping[str, object]) -> Behaviour:
+    """What ``Question.describe`` reports, as a record (proofs.smt.claims builds the table)."""
+    return Behaviour(
+        state=str(described["state"]),
+        leaf=str(described["leaf"]),
+        claim=str(described.get("claim", "")),
+        mirrored_state=str(described.get("mirrored_state", "")),
+        property=str(described.get("property", "")),
+    )
+
+
+def _coverage_details(out: Outcome) -> Outcome:
+    """proofs.smt.coverage's outcome with its per-node table as typed details and witness."""
+    table = cast(Mapping[str, Any], out.details)
+    nodes = tuple(
+        NodeCoverage(
+            path=path,
+            reachable=info["reachable"],
+            state=str(info.get("state", "")),
+            semantics=str(info.get("semantics", "")),
+            witness=_inputs(info.get("witness")),
+            via=str(info.get("via", "")),
+            status=str(info.get("status", "")),
+        )
+        for path, info in table["paths"].items()
+    )
+    dead = tuple(table["dead"])
+    witness = SmtWitness(dead_paths=dead) if out.verdict is Verdict.refuted else None
+    return Outcome(out.verdict, witness, out.message, SmtDetails(questions=len(nodes), coverage=nodes, dead_paths=dead))
+
+
+def _inputs(w: Any) -> Inputs | None:
+    """A witness in ``Witness.to_dict`` form as Inputs."""
+    if w is None:
+        return None
+    return Inputs(tuple(float(x) for x in w["ranges"]), float(w["rho"]), Point.of(w.get("params", {})))
 
 
 Fallback = Callable[[Question, Answer], Answer]
@@ -64,34 +104,47 @@ def _universal(
             a = fallback(qu, a)
         if a.status == FOUND:
             msg = f"{qu.label}: violated in {_SEMANTICS_TEXT[a.semantics]}, replayed on the scalar and numpy controller"
-            return Outcome(Verdict.refuted, witness_dict(qu, a), msg + (f" ({a.note})" if a.note else ""))
+            details = SmtDetails(questions=len(qs), semantics=tuple(e.semantics for e in encs))
+            return Outcome(Verdict.refuted, smt_witness(qu, a), msg + (f" ({a.note})" if a.note else ""), details)
         if a.status == UNKNOWN:
             unknown.append(f"{qu.label}: {a.note}")
         elif a.status != ABSENT:
             return Outcome(
                 Verdict.error,
                 message=f"{qu.label}: {a.note}; no witness replays (toolkit bug)",
-                details={"unreplayed": a.unreplayed.to_dict() if a.unreplayed else None},
+                details=SmtDetails(
+                    questions=len(qs),
+                    semantics=tuple(e.semantics for e in encs),
+                    unreplayed=a.unreplayed.inputs() if a.unreplayed else None,
+                ),
             )
+    details = SmtDetails(questions=len(qs), semantics=tuple(e.semantics for e in encs))
     if unknown:
-        return Outcome(Verdict.unknown, message="; ".join(unknown))
+        return Outcome(Verdict.unknown, message="; ".join(unknown), details=details)
     sem = " and ".join(_SEMANTICS_TEXT[e.semantics] for e in encs)
-    return Outcome(Verdict.proved, message=f"unsat in {sem} ({len(qs)} question(s))")
+    return Outcome(Verdict.proved, message=f"unsat in {sem} ({len(qs)} question(s))", details=details)
 
 
 def _reach(prop: Property, tree: Tree, params: Params, deadline: float) -> Outcome:
     assert prop.state is not None
     qu = reaches(tree, prop.state)
-    a = ask(qu, encodings(prop, params), deadline)
+    encs = encodings(prop, params)
+    a = ask(qu, encs, deadline)
+    details = SmtDetails(
+        questions=1, semantics=tuple(e.semantics for e in encs), unreplayed=a.unreplayed.inputs() if a.unreplayed else None
+    )
     if a.status == FOUND:
-        return Outcome(Verdict.proved, witness_dict(qu, a), f"reached in {_SEMANTICS_TEXT[a.semantics]}, replayed")
+        return Outcome(Verdict.proved, smt_witness(qu, a), f"reached in {_SEMANTICS_TEXT[a.semantics]}, replayed", details)
     if a.status == ABSENT:
         return Outcome(
-            Verdict.refuted, {"unreachable": prop.state.value}, f"no input reaches {prop.state.value} (unsat in every semantics)"
+            Verdict.refuted,
+            SmtWitness(unreachable_state=prop.state.value),
+            f"no input reaches {prop.state.value} (unsat in every semantics)",
+            details,
         )
     if a.status == UNKNOWN:
-        return Outcome(Verdict.unknown, message=a.note)
-    return Outcome(Verdict.error, message=f"{a.note}; no witness replays (toolkit bug)")
+        return Outcome(Verdict.unknown, message=a.note, details=details)
+    return Outcome(Verdict.error, message=f"{a.note}; no witness replays (toolkit bug)", details=details)
 
 
 def _parametric(prop: Property, tree: Tree, params: Params, deadline: float) -> Outcome:
@@ -118,7 +171,7 @@ def decide(prop: Property, tree: Tree, params: Params, budget_s: float) -> Outco
         case "reach":
             return _reach(prop, tree, params, deadline)
         case "coverage":
-            return coverage(tree, encodings(prop, params), deadline)
+            return _coverage_details(coverage(tree, encodings(prop, params), deadline))
         case "parametric":
             return _parametric(prop, tree, params, deadline)
     return _universal(prop, tree, params, deadline)

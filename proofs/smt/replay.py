@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from nav_impl.compile import CompiledTree, compile_tree
+from proofs.records import Inputs, Point
 from spec.params import Params
 from spec.rules import Branch, Cond, Leaf, State, Tree
 
@@ -34,6 +35,10 @@ class Witness:
         if self.free_params:
             out["params"] = {k: getattr(self.params, k) for k in self.free_params}
         return out
+
+    def inputs(self) -> Inputs:
+        """The witness as the results record: readings, goal distance, chosen parameters."""
+        return Inputs(self.ranges, self.rho, Point.of({k: getattr(self.params, k) for k in self.free_params}))
 
     def mirrored(self) -> Witness:
         """The same world seen in a mirror: reading i becomes reading N-1-i."""

@@ -71,7 +71,7 @@ def _ask_one(question: Question, enc: Encoding, deadline: float) -> Answer:
 
 def ask(question: Question, encodings: Sequence[Encoding], deadline: float) -> Answer:
     """Ask ``question`` in each encoding in turn; the first replaying witness wins."""
-    answers = []
+    answers: list[Answer] = []
     for enc in encodings:
         a = _ask_one(question, enc, deadline)
         if a.status == FOUND:

@@ -2,8 +2,10 @@
 
 Each check lambdifies the sympy form and evaluates both on at least 1,000 points, among them
 every branch boundary (and the floats either side of it); the first point where they differ by
-more than rounding is the witness of a refutation. Agreement is with the equation as navproof
-reads it (``eq14_navproof``, ``eq16_sets_union``), which the implementation documents.
+more than rounding is the witness of a refutation. Agreement on every point is a sample, not a
+proof: it is reported ``not_refuted``, with the number of points and the sampled domain in the
+details. Agreement is with the equation as navproof reads it (``eq14_navproof``,
+``eq16_sets_union``), which the implementation documents.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from functools import partial
 from typing import Any
 
@@ -21,9 +24,10 @@ from nav_impl import geometry as G
 from nav_impl import regions as NR
 from nav_impl import velocity as NV
 from proofs.obligation import Obligation, Outcome
+from proofs.records import Point, Sampling, Span, SymbolicDetails
 from proofs.results import Verdict
 from proofs.symbolic.decide import Deadline, Step, budgeted, conclude, exact
-from proofs.symbolic.errata import Erratum
+from proofs.symbolic.errata import code, erratum
 from proofs.symbolic.partition import sector_sets
 from spec import equations as E
 from spec.params import Params
@@ -56,8 +60,17 @@ def _ulps(values: Sequence[float]) -> np.ndarray:
     return np.array(out, dtype=float)
 
 
-def compare(name: str, inputs: Arrays, got: Any, want: Any, angle: bool = False) -> Step:
-    """Equal within rounding at every point (angles modulo 2 pi); else the first differing point."""
+@dataclass(frozen=True)
+class Sample:
+    """One comparison's step and the points it compared on."""
+
+    step: Step
+    sampling: Sampling
+
+
+def compare(name: str, inputs: Arrays, got: Any, want: Any, angle: bool = False) -> Sample:
+    """Equal within rounding at every point (angles modulo 2 pi): not refuted; else refuted at
+    the first differing point."""
     got_t = got if isinstance(got, tuple) else (got,)
     want_t = want if isinstance(want, tuple) else (want,)
     n = max(np.size(v) for v in inputs.values())
@@ -72,16 +85,43 @@ def compare(name: str, inputs: Arrays, got: Any, want: Any, angle: bool = False)
             else:
                 same = (g == w) | (np.abs(g - w) <= ATOL + RTOL * np.abs(w))
                 bad |= ~same
+    sampling = Sampling(n, tuple(_span(k, v) for k, v in inputs.items()))
     if n < MIN_POINTS:
-        return (f"{name}: at least {MIN_POINTS} points", Verdict.unknown, None)
+        return Sample((f"{name}: at least {MIN_POINTS} points", Verdict.unknown, None), sampling)
     if not bad.any():
-        return (f"{name}: agrees on {n} points", Verdict.proved, None)
+        return Sample((f"{name}: agrees on {n} sampled points", Verdict.not_refuted, None), sampling)
     i = int(np.argmax(bad))
     witness: dict[str, Any] = {k: float(np.broadcast_to(v, (n,))[i]) for k, v in inputs.items()}
     for j, (g, w) in enumerate(zip(got_t, want_t)):
         witness[f"impl_{j}"] = float(np.broadcast_to(np.asarray(g, dtype=float), (n,))[i])
         witness[f"spec_{j}"] = float(np.broadcast_to(np.asarray(w, dtype=float), (n,))[i])
-    return (f"{name}: agrees on {n} points", Verdict.refuted, witness)
+    return Sample((f"{name}: agrees on {n} sampled points", Verdict.refuted, witness), sampling)
+
+
+def _span(name: str, values: np.ndarray) -> Span:
+    v = np.asarray(values, dtype=float).ravel()
+    finite = v[np.isfinite(v)]
+    low, high = (float(finite.min()), float(finite.max())) if finite.size else (math.nan, math.nan)
+    return Span(name, low, high, int(v.size - finite.size))
+
+
+def merged(samplings: Sequence[Sampling]) -> Sampling | None:
+    """One sampling for several comparisons: the fewest points any of them used, each input's
+    span over all of them."""
+    if not samplings:
+        return None
+    spans: dict[str, Span] = {}
+    for s in samplings:
+        for sp_ in s.domain:
+            old = spans.get(sp_.name)
+            spans[sp_.name] = sp_ if old is None else old.union(sp_)
+    return Sampling(min(s.points for s in samplings), tuple(spans.values()))
+
+
+def agree(items: Sequence[Sample | Step], message: str = "") -> Outcome:
+    """The outcome of comparisons (and plain steps): their conjunction, with the sampling."""
+    steps = [i.step if isinstance(i, Sample) else i for i in items]
+    return conclude(steps, sampling=merged([i.sampling for i in items if isinstance(i, Sample)]), message=message)
 
 
 def _rng(seed: int) -> np.random.Generator:
@@ -124,7 +164,7 @@ def check_eq3(dl: Deadline, params: Params, impl: Callable[..., tuple[np.ndarray
     x, y, delta = _sensor_columns(params)
     spec = _lambdify((E.d, E.x_s, E.y_s, E.delta), E.eq3(E.d, E.x_s, E.y_s, E.delta))
     dl.check()
-    return conclude(
+    return agree(
         [
             compare(
                 "sonar_points_body",
@@ -152,7 +192,7 @@ def check_eq5(
     clip = _lambdify((E.d, E.x_s, E.y_s, E.delta, rth), sp.Min(D, rth))
     pts = {"d": d.ravel(), "sensor": np.tile(np.arange(len(x)), len(d))}
     dl.check()
-    return conclude(
+    return agree(
         [
             compare("center_distance", pts, np.ravel(impl(d, params)), np.ravel(spec(d, x, y, delta))),
             compare(
@@ -186,7 +226,7 @@ def check_eq6(dl: Deadline, params: Params, impl: Callable[..., tuple] = G.senso
         "sensor": np.tile(np.arange(len(x)), len(pose)),
     }
     dl.check()
-    return conclude(
+    return agree(
         [
             compare("sensor_poses_world (position)", pts, got[:2], want[:2]),
             compare("sensor_poses_world (angle)", pts, got[2], want[2], angle=True),
@@ -209,7 +249,7 @@ def check_eq7(
     back = inverse(pose, *got)
     pts = {"X": pose[:, 0], "Y": pose[:, 1], "theta": pose[:, 2], "x_p": b[:, 0], "y_p": b[:, 1]}
     dl.check()
-    return conclude([compare("body_to_world", pts, got, want), compare("world_to_body undoes it", pts, back, (b[:, 0], b[:, 1]))])
+    return agree([compare("body_to_world", pts, got, want), compare("world_to_body undoes it", pts, back, (b[:, 0], b[:, 1]))])
 
 
 @budgeted
@@ -226,7 +266,7 @@ def check_eq8(dl: Deadline, params: Params, impl: Callable[..., tuple] = G.goal_
     pts = {"X": pose[:, 0], "Y": pose[:, 1], "theta": pose[:, 2], "X_F": goal[:, 0], "Y_F": goal[:, 1]}
     in_range = np.all([(a > -math.pi) & (a <= math.pi) for a in got[1:]])
     dl.check()
-    return conclude(
+    return agree(
         [
             compare("goal_polar rho", pts, got[0], want[0]),
             compare("goal_polar gamma, xi", pts, got[1:], want[1:], angle=True),
@@ -253,7 +293,7 @@ def check_eq9(dl: Deadline, params: Params, impl: Callable[..., Any] = NR.region
     cols = [D[:, i] for i in range(n)]
     pts = {f"D{i}": D[:, i] for i in range(n)}
     dl.check()
-    return conclude(
+    return agree(
         [
             compare(f"region_minima {name}", pts, getattr(got, attr), spec[key](*cols))
             for name, attr, key in (("D^L", "DL", "L"), ("D^C", "DC", "C"), ("D^R", "DR", "R"), ("D_min", "Dmin", "min"))
@@ -305,7 +345,7 @@ def check_eq10(dl: Deadline, params: Params, impl: Callable[[Params], Any] = NR.
     """IMPL-EQ-10: rectangle_distances' d-bar_1, d-bar_2 against Eq. 10 over 1,000+ (R, D_s)."""
     pts, got, want = _rect_rows(params, impl)
     dl.check()
-    return conclude([compare("rectangle_distances d-bar", pts, (got[:, 0], got[:, 1]), (want[:, 0], want[:, 1]))])
+    return agree([compare("rectangle_distances d-bar", pts, (got[:, 0], got[:, 1]), (want[:, 0], want[:, 1]))])
 
 
 @budgeted
@@ -313,7 +353,7 @@ def check_eq11(dl: Deadline, params: Params, impl: Callable[[Params], Any] = NR.
     """IMPL-EQ-11: rectangle_distances' oP-bar_1, oP-bar_2 against Eq. 11 over 1,000+ (R, D_s)."""
     pts, got, want = _rect_rows(params, impl)
     dl.check()
-    return conclude([compare("rectangle_distances oP-bar", pts, (got[:, 2], got[:, 3]), (want[:, 2], want[:, 3]))])
+    return agree([compare("rectangle_distances oP-bar", pts, (got[:, 2], got[:, 3]), (want[:, 2], want[:, 3]))])
 
 
 @budgeted
@@ -326,7 +366,7 @@ def check_eq12(dl: Deadline, params: Params, impl: Callable[[Params], float] = N
     spec = _lambdify((E.omega_max, E.v_max), E.eq12(E.omega_max, E.v_max))
     v, w = np.array(pairs).T
     dl.check()
-    return conclude([compare("phi0", {"v_max": v, "omega_max": w}, got, spec(w, v))])
+    return agree([compare("phi0", {"v_max": v, "omega_max": w}, got, spec(w, v))])
 
 
 def _plane(seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -355,7 +395,7 @@ def check_eq13(
     curvature = _lambdify((E.x_k, E.y_k), E.arc_curvature(E.x_k, E.y_k))
     pts = {"x_k": x, "y_k": y}
     dl.check()
-    return conclude(
+    return agree(
         [
             compare("arc_radius", pts, impl(x, y), radius(x, y)),
             compare("arc_curvature", pts, impl_curvature(x, y), curvature(x, y)),
@@ -369,7 +409,7 @@ def check_eq14(dl: Deadline, params: Params, impl: Callable[..., np.ndarray] = N
     x, y = _plane(12)
     spec = _lambdify((E.x_k, E.y_k), E.eq14_navproof(E.x_k, E.y_k))
     dl.check()
-    return conclude([compare("arc_heading", {"x_k": x, "y_k": y}, impl(x, y), spec(x, y))])
+    return agree([compare("arc_heading", {"x_k": x, "y_k": y}, impl(x, y), spec(x, y))])
 
 
 def _distances(params: Params, seed: int) -> np.ndarray:
@@ -383,7 +423,7 @@ def check_eq15(dl: Deadline, params: Params, impl: Callable[..., np.ndarray] = N
     d = _distances(params, 13)
     spec = _lambdify((E.d_obs, E.dmin_bar), E.eq15(E.d_obs, E.dmin_bar))
     dl.check()
-    return conclude([compare("speed_factor", {"d_obs": d}, impl(d, params), spec(d, params.dmin_bar_m))])
+    return agree([compare("speed_factor", {"d_obs": d}, impl(d, params), spec(d, params.dmin_bar_m))])
 
 
 def _headings(params: Params, seed: int) -> np.ndarray:
@@ -411,7 +451,7 @@ def check_eq16(
     d = np.resize(_distances(params, 17), len(x))
     vm, wm = params.v_max_mps, params.omega_max_radps
     dl.check()
-    return conclude(
+    return agree(
         [
             compare("eq16", {"phi_d": phi, "mu": mu}, impl(phi, mu, params), spec(phi, mu, vm, wm)),
             # The composition Eq. 14 -> 15 -> 16, evaluated stage by stage.
@@ -440,7 +480,7 @@ def check_arc(dl: Deadline, params: Params, impl: Callable[..., tuple] = NV.law_
     v, w = E.arc_law(E.x_k, E.y_k, E.eq15(E.d_obs, E.dmin_bar), E.v_max, E.omega_max)
     spec = _lambdify((E.x_k, E.y_k, E.d_obs, E.v_max, E.omega_max, E.dmin_bar), (v, w))
     dl.check()
-    return conclude(
+    return agree(
         [
             compare(
                 "law_arc",
@@ -476,23 +516,26 @@ def _at_all(
 ) -> Outcome:
     """One check at every selected configuration's parameters (distinct ones once)."""
     steps: list[Step] = []
+    samplings: list[Sampling] = []
     for names, p in params_list:
         with np.errstate(all="ignore"):  # the inputs include overflowing boundary points on purpose
             out = check(max(dl.budget_s - dl.elapsed_s, 0.1), params=p)
-        w = dict(out.witness) if out.witness else None
+        w = {c.name: c.value for c in out.witness} if isinstance(out.witness, Point) else None
         steps.append((f"at {names}'s parameters: {out.message}", out.verdict, w))
+        if isinstance(out.details, SymbolicDetails) and out.details.sampling is not None:
+            samplings.append(out.details.sampling)
     bad = next((w for _, v, w in steps if v is Verdict.refuted and w), None)
-    erratum = None
+    found = None
     if bad is not None:
         # Not the paper's erratum but navproof's: the implementation departs from the equation.
-        erratum = Erratum(
+        found = erratum(
             equation=f"{equation} (implementation)",
-            printed=what,
+            printed=code(what),
             finding=f"{what} gives {bad.get('impl_0')} where the sympy form gives {bad.get('spec_0')}",
             witness={k: v for k, v in bad.items() if isinstance(v, (int, float))},
             corrected=f"make {what} agree with spec.equations at the witness",
-        ).as_dict()
-    return conclude(steps, erratum=erratum)
+        )
+    return conclude(steps, erratum=found, sampling=merged(samplings))
 
 
 def requirements(params_by_config: Mapping[str, Params]) -> list[Obligation]:

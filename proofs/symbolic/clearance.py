@@ -15,7 +15,7 @@ import sympy as sp
 from proofs.obligation import Obligation, Outcome
 from proofs.results import Verdict
 from proofs.symbolic.decide import Deadline, Step, budgeted, conclude, exact, identity, value
-from proofs.symbolic.errata import Erratum
+from proofs.symbolic.errata import code, erratum
 from proofs.symbolic.motion import path, path_solves_eq2
 from spec.configs import Selected
 from spec.params import Params
@@ -68,9 +68,9 @@ def check_footprint(dl: Deadline, params: Params, paper: bool = True) -> Outcome
         ),
     ]
     diagonal = 2 * sp.sqrt((exact(params.length_m) / 2) ** 2 + (exact(params.width_m) / 2) ** 2)
-    erratum = None
+    found = None
     if not inside:
-        erratum = Erratum(
+        found = erratum(
             equation="Sec. 3.1 (R)" if paper else "parameters (R)",
             printed=f"R = {params.robot_radius_m:g} m, the radius of the minimum circle that contains the robot",
             finding=f"the {params.length_m:g} x {params.width_m:g} m footprint's corner ({float(a):g}, {float(h):g}) lies "
@@ -78,12 +78,14 @@ def check_footprint(dl: Deadline, params: Params, paper: bool = True) -> Outcome
             f"circle of radius R holds it (diagonal {float(value(diagonal, {})):.4f} m > 2R); the security "
             f"zone R + D_s still covers it, by {witness['zone_margin_m']:.4f} m",
             witness=witness,
-            corrected=f"R >= sqrt((l_1/2 + |offset|)^2 + (l_2/2)^2) = {float(value(reach, {})):.4f} m "
-            "(navproof's corrected configuration: R = 0.30 m)",
-        ).as_dict()
+            corrected=code(
+                f"R >= sqrt((l_1/2 + |offset|)^2 + (l_2/2)^2) = {float(value(reach, {})):.4f} m "
+                "(navproof's corrected configuration: R = 0.30 m)"
+            ),
+        )
     return conclude(
         steps,
-        erratum=erratum,
+        erratum=found,
         details={
             "margin_m": float(value(R - reach, {})),
             "zone_margin_m": witness["zone_margin_m"],
@@ -193,7 +195,7 @@ def check_step(dl: Deadline, params: Params, paper: bool = True) -> Outcome:
     details["v_max_limit_mps"] = v_limit
     if not holds and worst >= zone:
         steps.append(("no tested motion reaches R + D_s", Verdict.refuted, {**motion, "zone_m": float(zone)}))
-    erratum = None
+    found = None
     if paper:
         alt = exact(params.omega_max_radps)  # the OCR line reads "v_max = 0.523 rad/s, respectively"
         alt_reach, alt_motion = worst_swept(params, alt)
@@ -206,7 +208,7 @@ def check_step(dl: Deadline, params: Params, paper: bool = True) -> Outcome:
             "reach_at_alt_m": float(alt_reach),
         }
         verdict_word = "holds" if holds else "fails"
-        erratum = Erratum(
+        found = erratum(
             equation="Sec. 4.1 (v_max)",
             printed="The maximum translational and rotational velocities were set to v_max = 0.523 rad/s, respectively",
             finding=f"v_max is lost from the text; one period {verdict_word} at navproof's reading v_max = "
@@ -215,16 +217,16 @@ def check_step(dl: Deadline, params: Params, paper: bool = True) -> Outcome:
             f"reading) a corner reaches {float(alt_reach):.4f} m",
             witness=witness,
             corrected=f"state v_max <= {v_limit:.4f} m/s, or enlarge D_s so that the condition holds",
-        ).as_dict()
+        )
     elif any(v is Verdict.refuted for _, v, _ in steps):
-        erratum = Erratum(
+        found = erratum(
             equation="parameters (v_max, period, R, D_s)",
             printed=f"v_max = {params.v_max_mps:g} m/s, T = {params.period_s:g} s, R + D_s = {float(zone):g} m",
             finding=f"a corner of the footprint reaches {motion['reach_m']:.4f} m within one period",
             witness={**motion, "zone_m": float(zone)},
             corrected=f"v_max <= {v_limit:.4f} m/s at these R, D_s and footprint",
-        ).as_dict()
-    return conclude(steps, details=details, erratum=erratum)
+        )
+    return conclude(steps, details=details, erratum=found)
 
 
 def requirements(sel: Selected) -> list[Obligation]:

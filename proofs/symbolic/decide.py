@@ -18,6 +18,8 @@ from typing import Any
 import sympy as sp
 
 from proofs.obligation import Outcome
+from proofs.records import Erratum, Point, Sampling, SymbolicDetails
+from proofs.records import Step as StepRecord
 from proofs.results import Verdict
 
 #: Digits for exact evaluation of witnesses, and the size below which a value counts as zero.
@@ -144,18 +146,15 @@ def sample_points(symbols: Sequence[sp.Symbol], n: int = 40, seed: int = 3) -> l
 
 
 def floats(point: Mapping[Any, Any]) -> dict[str, Any]:
-    """A witness with string keys and plain float values (lists kept as lists of floats)."""
-    out: dict[str, Any] = {}
-    for k, v in point.items():
-        key = str(k)
-        if isinstance(v, (list, tuple)):
-            out[key] = [_plain(x) for x in v]
-        else:
-            out[key] = _plain(v)
-    return out
+    """A witness with string keys and plain float values (lists kept as lists, tables as tables)."""
+    return {str(k): _plain(v) for k, v in point.items()}
 
 
 def _plain(v: Any) -> Any:
+    if isinstance(v, Mapping):
+        return floats(v)
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
     if isinstance(v, (bool, str)) or v is None:
         return v
     if isinstance(v, int):
@@ -241,12 +240,15 @@ def limit(e: sp.Expr, var: sp.Symbol, end: sp.Expr, side: str) -> sp.Expr:
 
 
 def combine(verdicts: Iterable[Verdict]) -> Verdict:
-    """A conjunction's verdict: refuted if any part is, proved if all are, unknown otherwise."""
+    """A conjunction's verdict: refuted if any part is, proved if all are, not_refuted if every
+    part is proved or (sampled) not refuted, unknown otherwise."""
     vs = list(verdicts)
     if any(v is Verdict.refuted for v in vs):
         return Verdict.refuted
     if vs and all(v is Verdict.proved for v in vs):
         return Verdict.proved
+    if vs and all(v in (Verdict.proved, Verdict.not_refuted) for v in vs):
+        return Verdict.not_refuted
     return Verdict.unknown
 
 
@@ -258,22 +260,24 @@ def conclude(
     *,
     message: str = "",
     details: Mapping[str, Any] | None = None,
-    erratum: Mapping[str, Any] | None = None,
+    erratum: Erratum | None = None,
     witness: Mapping[Any, Any] | None = None,
+    sampling: Sampling | None = None,
 ) -> Outcome:
-    """An Outcome from named steps: their conjunction, the first refuting step's witness, every
-    step listed in ``details["steps"]`` and the erratum (if any) in ``details["erratum"]``."""
+    """An Outcome from named steps: their conjunction, the first refuting step's witness, and
+    typed details listing every step, the erratum (if any), the sampling (for a comparison on
+    sampled points) and the quantities in ``details`` (names carry units)."""
     verdict = combine(v for _, v, _ in steps)
     if witness is None and verdict is Verdict.refuted:
         witness = next(w for _, v, w in steps if v is Verdict.refuted)
-    listed = [{"step": name, "verdict": v.value, **({"witness": floats(w)} if w else {})} for name, v, w in steps]
-    out: dict[str, Any] = {"steps": listed, **(details or {})}
-    if erratum is not None:
-        out["erratum"] = dict(erratum)
+    listed = tuple(StepRecord(name, v, Point.of(floats(w)) if w else None) for name, v, w in steps)
+    out = SymbolicDetails(listed, erratum, sampling, Point.of(floats(details or {})))
+    if not message and verdict is Verdict.not_refuted and sampling is not None:
+        message = f"no disagreement in {len(steps)} step(s), {sampling.points} or more sampled points each: a sample, not a proof"
     if not message:
         failing = [name for name, v, _ in steps if v is not Verdict.proved]
         message = f"all {len(steps)} steps proved" if not failing else "not proved: " + "; ".join(failing)
-    return Outcome(verdict, floats(witness) if witness is not None else None, message, out)
+    return Outcome(verdict, Point.of(floats(witness)) if witness is not None else None, message, out)
 
 
 def settle(expr: sp.Basic) -> sp.Basic:

@@ -9,16 +9,19 @@ would do is computed beside it and becomes the erratum.
 from __future__ import annotations
 
 import functools
-from collections.abc import Callable, Sequence
+import math
+from collections.abc import Callable, Mapping, Sequence
 from functools import partial
+from typing import Any
 
 import mpmath
 import sympy as sp
 
 from proofs.obligation import Obligation, Outcome
+from proofs.records import Erratum
 from proofs.results import Verdict
 from proofs.symbolic.decide import DIGITS, Deadline, Step, budgeted, conclude, exact, identity, is_zero, never, value
-from proofs.symbolic.errata import Erratum, form
+from proofs.symbolic.errata import code, erratum, typeset
 from proofs.symbolic.motion import mu_steps
 from proofs.symbolic.pieces import (
     Piece,
@@ -135,7 +138,8 @@ def _pieces_cover(k: sp.Expr, dl: Deadline) -> list[Step]:
     sets = [_evaluated(s) for s in E.eq16_sets_union(sp.atan(rep))]
     sets.append(sp.Complement(sp.Interval(-sp.pi, sp.pi), sp.Union(*sets)))
     for b in range(4):
-        got = sp.Union(*[p.target.subs(k, rep) if not k.is_number else p.target for p in ps if p.branch == b])
+        targets = [p.target for p in ps if p.branch == b and p.target is not None]
+        got = sp.Union(*[t.subs(k, rep) if not k.is_number else t for t in targets])
         same = sp.Complement(got, sets[b]) is sp.S.EmptySet and sp.Complement(sets[b], got) is sp.S.EmptySet
         steps.append(
             (
@@ -196,10 +200,10 @@ def _printed_witness(kind: str, params: Params) -> dict[str, float]:
     return out
 
 
-def _reading_erratum(kind: str, params: Params, holds: str) -> dict:
+def _reading_erratum(kind: str, params: Params, holds: str) -> Erratum:
     """The erratum of a property that holds only with Eq. 16's intersections read as unions."""
     p0 = E.phi0
-    printed = "; ".join(form(s) for s in E.eq16_sets(p0)[1:])
+    printed = tuple(typeset(s) for s in E.eq16_sets(p0)[1:])
     consequence = {
         "partition": "branches 2 and 3 are empty, so every heading outside [-phi_0, phi_0] takes the 'otherwise' "
         "(backward) branch",
@@ -208,13 +212,13 @@ def _reading_erratum(kind: str, params: Params, holds: str) -> dict:
         "direction": "forward headings in (phi_0, pi/2] take the 'otherwise' branch and drive backward",
         "continuity": "v jumps from mu v_max to -mu v_max at phi_d = phi_0",
     }[kind]
-    return Erratum(
+    return erratum(
         equation="16",
         printed=printed,
         finding=f"the branch sets are printed as intersections, which are empty: {consequence}; {holds}",
         witness=_printed_witness(kind, params),
-        corrected="; ".join(form(s) for s in E.eq16_sets_union(p0)[1:]),
-    ).as_dict()
+        corrected=tuple(typeset(s) for s in E.eq16_sets_union(p0)[1:]),
+    )
 
 
 @budgeted
@@ -231,9 +235,7 @@ def check_partition(
     meant = _ordering(k, dl) + _partition_steps(k, E.eq16_sets_union, dl, "as meant") + _pieces_cover(k, dl)
     printed_steps = _partition_steps(k, printed, dl, "as printed")
     bad = any(v is not Verdict.proved for _, v, _ in printed_steps)
-    erratum = (
-        _reading_erratum("partition", params, "read as unions, the four sets partition [-pi, pi]") if bad and errata else None
-    )
+    found = _reading_erratum("partition", params, "read as unions, the four sets partition [-pi, pi]") if bad and errata else None
     if as_printed:
         steps, other = printed_steps, meant
         witness = _printed_witness("partition", params) if bad else None
@@ -244,7 +246,7 @@ def check_partition(
         steps,
         witness=witness if any(v is Verdict.refuted for _, v, _ in steps) else None,
         details={label: [{"step": n, "verdict": v.value} for n, v, _ in other]},
-        erratum=erratum,
+        erratum=found,
     )
 
 
@@ -280,7 +282,7 @@ def saturation_steps(ps: Sequence[Piece], k: sp.Expr, dl: Deadline) -> list[Step
     for cos(phi_d) > 0 and backward for cos(phi_d) < 0, within |v| <= mu v_max, |omega| <= mu omega_max,
     i.e. V = sign(cos phi_d) min(1, kappa_0 / |tan phi_d|) and W = V tan(phi_d) / kappa_0; the min
     switches exactly where |tan phi_d| = kappa_0, at +-phi_0 and +-(pi - phi_0)."""
-    steps = []
+    steps: list[Step] = []
     for p in ps:
         if p.var is None:
             continue  # +-pi/2, +-pi: continuity (EQ-16-CONTINUITY) ties them to their neighbours
@@ -297,7 +299,7 @@ def saturation_steps(ps: Sequence[Piece], k: sp.Expr, dl: Deadline) -> list[Step
     return steps
 
 
-def _piece_witness(steps: Sequence[Step], ps: Sequence[Piece], params: Params) -> dict | None:
+def _piece_witness(steps: Sequence[Step], ps: Sequence[Piece], params: Params) -> Mapping[Any, Any] | None:
     """Numbers for the first refuted piece step: the heading and command at ``params``."""
     for name, verdict, at in steps:
         if verdict is not Verdict.refuted:
@@ -310,7 +312,7 @@ def _piece_witness(steps: Sequence[Step], ps: Sequence[Piece], params: Params) -
     return None
 
 
-def _numbers_at(piece: Piece, point: dict, params: Params) -> dict[str, float]:
+def _numbers_at(piece: Piece, point: Mapping[Any, Any], params: Params) -> dict[str, float]:
     k = exact(params.omega_max_radps) / exact(params.v_max_mps)
     sub = {**point, k0: k}
     phi = value(piece.at.subs(sub), {})
@@ -339,7 +341,7 @@ def direction_steps(ps: Sequence[Piece], dl: Deadline, heading: bool = False) ->
     """On each piece: v cos(phi_d) >= 0 (moves toward phi_d's half-plane), and omega turns the
     direction of travel (the heading if v >= 0, the heading + pi if v < 0) toward phi_d; with
     ``heading``, omega is required to turn the heading itself toward phi_d instead."""
-    steps = []
+    steps: list[Step] = []
     for p in ps:
         dl.check()
         ahead = sp.sign(sp.simplify(p.V * sp.cos(p.at)))
@@ -384,11 +386,11 @@ def check_direction(dl: Deadline, k: sp.Expr = k0, params: Params = PAPER, law: 
             witness["travel_direction_rad"] = float(sp.pi) if witness["v_mps"] < 0 else 0.0
             break
     heading_ok = all(v is Verdict.proved for _, v, _ in heading)
-    erratum = None
+    found = None
     if witness is not None:
-        erratum = Erratum(
+        found = erratum(
             equation="16",
-            printed="branches 3-4: omega = mu v_max tan(sgn(phi_d) pi - phi_d), mu omega_max sgn(phi_d)",
+            printed=code("branches 3-4: omega = mu v_max tan(sgn(phi_d) pi - phi_d), mu omega_max sgn(phi_d)"),
             finding="on the backward branches omega turns the heading toward phi_d, so the direction of travel "
             "(heading + pi) turns away from it: read as the 'moving direction' of Sec. 3, the robot backs off "
             f"along a curve bending away from phi_d (a K-turn); as a heading the sign is right "
@@ -396,11 +398,11 @@ def check_direction(dl: Deadline, k: sp.Expr = k0, params: Params = PAPER, law: 
             witness=witness,
             corrected="backward branches: omega = -mu v_max tan(sgn(phi_d) pi - phi_d) and -mu omega_max sgn(phi_d) "
             "(or drive the circle: navproof's arc law)",
-        ).as_dict()
+        )
     return conclude(
         steps,
         witness=witness,
-        erratum=erratum,
+        erratum=found,
         details={"heading_reading": [{"step": n, "verdict": v.value} for n, v, _ in heading]},
     )
 
@@ -478,7 +480,7 @@ def arc_mismatch(
         "v_mps": float(v),
         "omega_radps": float(w),
         "r_eq13_m": float(r),
-        "r_commanded_m": float(v / w) if w != 0 else "inf",
+        "r_commanded_m": float(v / w) if w != 0 else math.inf,
     }
 
 
@@ -507,24 +509,26 @@ def check_arc(dl: Deadline, params: Params = PAPER, heading: Callable[[sp.Expr, 
     first = [f for f in found if abs(f["phi_d_rad"]) <= p0]
     one = Verdict.proved if is_zero(ratio, dl) else Verdict.refuted if first else Verdict.unknown
     steps.append(("branch 1: tan(phi_d) = 1/r", one, first[0] if one is Verdict.refuted else None))
-    erratum = None
+    record = None
     if found:
         w = found[0]
-        erratum = Erratum(
+        record = erratum(
             equation="16 with 13-14",
             printed="(v, omega) = (mu v_max, mu v_max tan(phi_d)), ... with phi_d of Eq. 14",
             finding=f"omega / v = tan(phi_d) is not the circle's curvature 1/r = 2 y_k/(x_k^2 + y_k^2) (it has no "
             f"length unit), and phi_d of Eq. 14 is the arrival heading, twice the bearing, which Eq. 16 treats "
             f"as a direction of travel: the point ({w['x_k']:.3g}, {w['y_k']:.3g}) gets phi_d = "
             f"{w['phi_d_rad']:.4g} rad and (v, omega) = ({w['v_mps']:.3g}, {w['omega_radps']:.3g}), a circle of "
-            f"radius {w['r_commanded_m'] if isinstance(w['r_commanded_m'], str) else round(w['r_commanded_m'], 3)}"
+            f"radius {round(w['r_commanded_m'], 3) if math.isfinite(w['r_commanded_m']) else w['r_commanded_m']}"
             f" m instead of {w['r_eq13_m']:.3g} m; {len(found)} of {len(arc_candidates())} test points miss",
             witness=w,
-            corrected="(v, omega) = sigma s (1, kappa), kappa = 2 y_k/(x_k^2 + y_k^2), "
-            "s = mu min(v_max, omega_max/|kappa|), sigma = +1 if x_k >= 0 else -1 (navproof's arc law)",
-        ).as_dict()
+            corrected=code(
+                "(v, omega) = sigma s (1, kappa), kappa = 2 y_k/(x_k^2 + y_k^2), "
+                "s = mu min(v_max, omega_max/|kappa|), sigma = +1 if x_k >= 0 else -1 (navproof's arc law)"
+            ),
+        )
     return conclude(
-        steps, erratum=erratum, details={"misses": found[:8], "tested": len(arc_candidates()), "branch_1_gap": sp.sstr(ratio)}
+        steps, erratum=record, details={"misses": found[:8], "tested": len(arc_candidates()), "branch_1_gap": sp.sstr(ratio)}
     )
 
 
@@ -543,7 +547,7 @@ STATEMENTS = {
 def audits() -> list[Obligation]:
     """Eq. 16 audited for every omega_max, v_max > 0 (witnesses at the paper's values)."""
     where = " (for all omega_max, v_max > 0)"
-    checks = {
+    checks: dict[str, Callable[[float], Outcome]] = {
         "EQ-16-PARTITION": partial(check_partition, as_printed=True),
         "EQ-16-BOUNDS": check_bounds,
         "EQ-16-DIRECTION": check_direction,
@@ -560,7 +564,7 @@ def requirements(sel: Selected) -> list[Obligation]:
     k = exact(p.omega_max_radps) / exact(p.v_max_mps)
     where = f" at {sel.config.name}'s parameters"
     # The reading (unions) is part of these statements, so only refutations carry errata here.
-    checks = {
+    checks: dict[str, Callable[[float], Outcome]] = {
         "EQ-16-PARTITION": partial(check_partition, k=k, params=p, as_printed=False, errata=False),
         "EQ-16-BOUNDS": partial(check_bounds, k=k, params=p, errata=False),
         "EQ-16-DIRECTION": partial(check_direction, k=k, params=p),

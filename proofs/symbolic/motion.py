@@ -15,10 +15,10 @@ from proofs.results import Verdict
 from proofs.symbolic.audit import audit
 from proofs.symbolic.decide import (
     Deadline,
+    Step,
     budgeted,
     conclude,
     exact,
-    floats,
     identity,
     is_zero,
     limit,
@@ -26,7 +26,7 @@ from proofs.symbolic.decide import (
     settle,
     value,
 )
-from proofs.symbolic.errata import Erratum, form
+from proofs.symbolic.errata import erratum, typeset
 from spec import equations as E
 from spec.params import PAPER
 
@@ -38,7 +38,7 @@ def path(v: sp.Expr, w: sp.Expr, t: sp.Expr) -> tuple[sp.Expr, sp.Expr, sp.Expr]
     return v / w * sp.sin(w * t), v / w * (1 - sp.cos(w * t)), w * t
 
 
-def path_solves_eq2(dl: Deadline) -> list[tuple[str, Verdict, dict | None]]:
+def path_solves_eq2(dl: Deadline) -> list[Step]:
     """Steps showing ``path`` solves Eq. 2 and starts at the origin with heading 0."""
     x, y, th = path(v, w, t)
     return [
@@ -78,11 +78,11 @@ def check_eq12(dl: Deadline, printed: Callable[..., sp.Expr] = E.eq12) -> Outcom
             },
         )
     )
-    erratum = None
+    found = None
     if verdict is Verdict.refuted:
-        erratum = Erratum(
+        found = erratum(
             equation="12",
-            printed=form(sp.Eq(E.phi0, p0)),
+            printed=typeset(sp.Eq(E.phi0, p0)),
             finding="omega_max / v_max is a curvature (1/m), not a pure number: phi_0, and with it which branch of "
             "Eq. 16 a heading takes, depends on the length unit; Eq. 16's omega = mu v_max tan(phi_d) "
             "likewise equates a rate with a speed",
@@ -90,7 +90,7 @@ def check_eq12(dl: Deadline, printed: Callable[..., sp.Expr] = E.eq12) -> Outcom
             corrected="switch on curvature, |kappa| <= kappa_0 = omega_max / v_max with "
             "kappa = 2 y_k / (x_k^2 + y_k^2) (navproof's arc law)",
         )
-    return conclude(steps, erratum=erratum.as_dict() if erratum else None)
+    return conclude(steps, erratum=found)
 
 
 @budgeted
@@ -161,29 +161,29 @@ def check_eq14(dl: Deadline, printed: Callable[..., sp.Expr] = E.eq14) -> Outcom
         "x_k = 0, y_k < 0": f"printed {float(value(side, {})):.6g} rad, the arrival heading pi; the same heading (mod 2 pi)",
         "origin": "undefined (r = 0/0); navproof takes 0",
     }
-    erratum = None
+    found = None
     off_axis = [w for n, v, w in steps if v is Verdict.refuted and not n.startswith("defined")]
     on_axis = [w for n, v, w in steps if v is Verdict.refuted and n.startswith("defined")]
-    corrected = form(sp.Eq(E.phi, E.heading_on_arc(E.x_k, E.y_k))) + " (= Eq. 14 off the x-axis, its limit on it)"
+    corrected = sp.sstr(sp.Eq(E.phi, E.heading_on_arc(E.x_k, E.y_k))) + " (= Eq. 14 off the x-axis, its limit on it)"
     if off_axis:
-        erratum = Erratum(
+        found = erratum(
             equation="14",
-            printed=form(printed(E.x_k, E.y_k)),
+            printed=typeset(printed(E.x_k, E.y_k)),
             finding="not the heading swept along the circle of Eq. 13 to (x_k, y_k)",
-            witness=floats(off_axis[0]),
+            witness=off_axis[0],
             corrected=corrected,
         )
     elif on_axis:
-        erratum = Erratum(
+        found = erratum(
             equation="14",
-            printed=form(printed(E.x_k, E.y_k)),
+            printed=typeset(printed(E.x_k, E.y_k)),
             finding="undefined on the x-axis (r = x_k^2/0), although its first case (y_k >= 0) includes it; its limit "
             "there is 0 for every x_k != 0, points straight behind included (the heading of a straight line), "
             "and everywhere phi_d is the arrival heading, twice the bearing of (x_k, y_k), not the bearing",
             witness=on_axis[0],
             corrected=corrected,
         )
-    return conclude(steps, details=details, erratum=erratum.as_dict() if erratum else None)
+    return conclude(steps, details=details, erratum=found)
 
 
 @budgeted

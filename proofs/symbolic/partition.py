@@ -15,7 +15,7 @@ from proofs.obligation import Obligation, Outcome
 from proofs.results import Verdict
 from proofs.symbolic.audit import audit
 from proofs.symbolic.decide import Deadline, budgeted, conclude, exact, identity, value
-from proofs.symbolic.errata import Erratum
+from proofs.symbolic.errata import code, erratum
 from spec import equations as E
 from spec.params import PAPER, Params
 from spec.regions import regions
@@ -120,17 +120,17 @@ def check_eq9(dl: Deadline, params: Params = PAPER, printed: Sequence[tuple[str,
         )
         corrections.append("sectors closed, boundary sensors (delta = +-pi/6) in both regions")
         witness = witness or {f"offset_{k}_rad": v for k, v in outside.items()}
-    erratum = None
+    found = None
     if findings:
         n, label, idx = wrong[0] if wrong else (1, printed[0][0], printed[0][1])
-        erratum = Erratum(
+        found = erratum(
             equation="9",
-            printed=f"D^{label}_min = min{{D_i : i = {', '.join(map(str, idx))}}} (line {n})",
+            printed=code(f"D^{label}_min = min{{D_i : i = {', '.join(map(str, idx))}}} (line {n})"),
             finding="; ".join(findings),
             witness=witness,
             corrected="; ".join(corrections),
         )
-    return conclude(steps, details=details, erratum=erratum.as_dict() if erratum else None)
+    return conclude(steps, details=details, erratum=found)
 
 
 def _conflict(printed: Sequence[tuple[str, tuple[int, ...]]], line: int) -> dict | None:

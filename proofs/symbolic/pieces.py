@@ -85,7 +85,7 @@ def covers(piece: Piece, k: sp.Expr, dl: Deadline) -> Step:
 
 def within_unit(piece: Piece, dl: Deadline) -> list[Step]:
     """|V| <= 1 and |W| <= 1 on the piece: the violated inequalities have no solution."""
-    steps = []
+    steps: list[Step] = []
     for name, e in (("|v| <= mu v_max", piece.V), ("|omega| <= mu omega_max", piece.W)):
         if piece.var is None:
             ok = bool(sp.Abs(e) <= 1)

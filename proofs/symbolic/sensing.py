@@ -14,7 +14,7 @@ from proofs.obligation import Obligation, Outcome
 from proofs.results import Verdict
 from proofs.symbolic.audit import audit
 from proofs.symbolic.decide import Deadline, budgeted, conclude, identity, value
-from proofs.symbolic.errata import Erratum, form
+from proofs.symbolic.errata import erratum, typeset
 from spec import equations as E
 
 
@@ -47,9 +47,9 @@ def check_eq4(dl: Deadline, printed: Callable[..., sp.Expr] = E.eq4) -> Outcome:
     c = sp.Rational(1, 10)
     point = {xp: sp.Integer(1), yp: sp.Integer(0)}
     from_centre = value(sp.Point2D(c, 0).distance(sp.Point2D(xp, yp)), point)
-    erratum = Erratum(
+    found = erratum(
         equation="4",
-        printed=form(sp.Eq(sp.Symbol("D_i") ** 2, printed(xp, yp))),
+        printed=typeset(sp.Eq(sp.Symbol("D_i") ** 2, printed(xp, yp))),
         finding="Eq. 4 measures from the body origin, which Sec. 2.1 puts at the rear-axle midpoint, while the text "
         "calls D_i the distance from the robot's centre; they agree only if the axle midpoint is the centre "
         "(navproof's reading: footprint_x_offset_m = 0, supported by R = l_1/2)",
@@ -62,9 +62,7 @@ def check_eq4(dl: Deadline, printed: Callable[..., sp.Expr] = E.eq4) -> Outcome:
         },
         corrected="D_i = |P_i - (c, 0)| with c the centre's offset from the body origin (c = 0 in navproof)",
     )
-    return conclude(
-        steps, erratum=erratum.as_dict(), message="holds as the distance from the body origin, read as the robot's centre"
-    )
+    return conclude(steps, erratum=found, message="holds as the distance from the body origin, read as the robot's centre")
 
 
 @budgeted
@@ -145,9 +143,9 @@ def check_eq8(
     g, t = sp.Integer(3), sp.Integer(-3)
     raw = printed_xi(g, t)
     wrapped = sp.atan2(sp.sin(raw), sp.cos(raw))
-    erratum = Erratum(
+    found = erratum(
         equation="8 (xi)",
-        printed=form(sp.Eq(sp.Symbol("xi"), printed_xi(sp.Symbol("gamma"), E.theta))),
+        printed=typeset(sp.Eq(sp.Symbol("xi"), printed_xi(sp.Symbol("gamma"), E.theta))),
         finding="gamma - theta is the goal bearing only modulo 2 pi: it ranges over (-2 pi, 2 pi), and a direction "
         "policy that clamps it to a sector turns the wrong way unless it is wrapped to (-pi, pi]",
         witness={
@@ -158,7 +156,7 @@ def check_eq8(
         },
         corrected="xi = atan2(sin(gamma - theta), cos(gamma - theta)), in (-pi, pi] (navproof wraps it)",
     )
-    return conclude(steps, erratum=erratum.as_dict(), message="holds with xi read modulo 2 pi")
+    return conclude(steps, erratum=found, message="holds with xi read modulo 2 pi")
 
 
 def audits() -> list[Obligation]:

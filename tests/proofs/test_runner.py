@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 
 from proofs.obligation import Obligation, Outcome
+from proofs.records import Behaviour, Inputs, SmtDetails, SmtWitness
 from proofs.results import Verdict
 from proofs.run.runner import run_all, run_one
 
@@ -44,9 +45,10 @@ def test_search_cannot_prove() -> None:
 
 def test_outcome_details_survive_the_process_boundary() -> None:
     """Witness and details computed in the child arrive intact in the Result."""
-    out = Outcome(Verdict.refuted, witness={"ranges": [0.1] * 8}, details={"n": 3})
+    witness = SmtWitness(Inputs((0.1,) * 8, 1.0), Behaviour("Forward", "EET"), "real")
+    out = Outcome(Verdict.refuted, witness=witness, details=SmtDetails(questions=3, semantics=("real",)))
     r = run_one(_ob(lambda b: out), budget_s=5)
-    assert r.verdict is Verdict.refuted and r.witness == {"ranges": [0.1] * 8} and r.details == {"n": 3}
+    assert r.verdict is Verdict.refuted and r.witness == witness and r.details == SmtDetails(questions=3, semantics=("real",))
 
 
 def test_run_all_reports_progress_before_and_after() -> None:

@@ -10,7 +10,8 @@ import pytest
 from nav_impl.sim.scenario import load_scenario
 from proofs.fuzz import obligations, paper_obligations
 from proofs.fuzz.campaign import Property, run_campaign
-from proofs.results import Result, Verdict, _jsonable
+from proofs.records import FuzzDetails, FuzzWitness, SimDetails
+from proofs.results import Result, Verdict
 from spec.configs import CONFIGS, select
 from spec.errors import InputError
 
@@ -22,8 +23,9 @@ def test_thin_poles_refute_no_collision(tmp_path: Path) -> None:
     out = run_campaign(
         "SIM-NO-COLLISION", CORRECTED, "ray", examples=20, seed=0, budget_s=120, save_dir=str(tmp_path), families=("poles",)
     )
-    assert out.verdict is Verdict.refuted and out.witness is not None and out.details["replayed"]
-    sc = load_scenario(tmp_path / out.witness["scenario"])
+    assert out.verdict is Verdict.refuted and isinstance(out.details, FuzzDetails) and out.details.replayed
+    assert isinstance(out.witness, FuzzWitness)
+    sc = load_scenario(tmp_path / out.witness.scenario)
     ep = sc.run()
     assert sc.expected is not None and ep.outcome == sc.expected.outcome == "collision"
     assert ep.digest() == sc.expected.digest
@@ -33,7 +35,8 @@ def test_a_search_that_finds_nothing_is_not_refuted() -> None:
     """A property no episode can fail ends not_refuted with the number of examples tried, never proved."""
     never = Property("SIM-NEVER", "never fails", False, lambda ep, f: False, lambda ep, f: 0.0)
     out = run_campaign(never, CORRECTED, "ray", examples=4, seed=1, budget_s=60, save_dir=None, families=("clutter",))
-    assert out.verdict is Verdict.not_refuted and out.details["examples"] == 4 and "not a proof" in out.message
+    assert out.verdict is Verdict.not_refuted and isinstance(out.details, FuzzDetails)
+    assert out.details.examples == 4 and "not a proof" in out.message
 
 
 def test_counterexample_without_save_dir_is_embedded() -> None:
@@ -41,8 +44,8 @@ def test_counterexample_without_save_dir_is_embedded() -> None:
     out = run_campaign(
         "SIM-NO-COLLISION", CORRECTED, "ray", examples=20, seed=0, budget_s=120, save_dir=None, families=("poles",)
     )
-    assert out.verdict is Verdict.refuted and out.details["replayed"]
-    assert out.details["scenario_document"]["expected"]["outcome"] == "collision"
+    assert out.verdict is Verdict.refuted and isinstance(out.details, FuzzDetails) and out.details.replayed
+    assert json.loads(out.details.scenario_json)["expected"]["outcome"] == "collision"
 
 
 def test_obligations_per_configuration_and_sensor() -> None:
@@ -66,10 +69,10 @@ def test_paper_experiment_details() -> None:
     [ob] = paper_obligations(select("corrected"))
     out = ob.check(60.0)
     r = Result(ob.id, ob.kind, ob.variant, ob.role, out.verdict, 0.0, ob.statement, out.witness, out.message, out.details)
-    d = r.to_json()["details"]
-    assert {"time_s", "final_pose", "min_clearance_m", "paper_time_s", "paper_final_pose", "series"} <= set(d)
-    assert d["paper_time_s"] == 72.0 and d["paper_final_pose"] == [5.466, 3.496, 3.066]
-    assert len(d["series"]["t"]) <= 300 and len(json.dumps(_jsonable(d))) < 60_000
+    d = r.details
+    assert isinstance(d, SimDetails) and d.time_s > 0 and len(d.final_pose) == 3 and d.min_clearance_m >= 0
+    assert d.paper_time_s == 72.0 and d.paper_final_pose == (5.466, 3.496, 3.066)
+    assert len(d.series.t_s) <= 300 and len(json.dumps(r.to_json()["details"])) < 60_000
     assert r.verdict in (Verdict.refuted, Verdict.not_refuted)
 
 
@@ -78,6 +81,7 @@ def test_paper_experiment_details() -> None:
 def test_default_campaign_refutes_corrected_with_the_ray_model(prop: str, tmp_path: Path) -> None:
     """The full default campaign (100 examples, every family) refutes corrected under the ray model, replayably."""
     out = run_campaign(prop, CORRECTED, "ray", examples=100, seed=0, budget_s=600, save_dir=str(tmp_path))
-    assert out.verdict is Verdict.refuted and out.details["replayed"]
-    sc = load_scenario(tmp_path / out.witness["scenario"])
+    assert out.verdict is Verdict.refuted and isinstance(out.details, FuzzDetails) and out.details.replayed
+    assert isinstance(out.witness, FuzzWitness)
+    sc = load_scenario(tmp_path / out.witness.scenario)
     assert sc.expected is not None and sc.run().digest() == sc.expected.digest

@@ -3,12 +3,28 @@
 from __future__ import annotations
 
 import io
-from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
 
 import pytest
 
+from nav_impl.sim.deadlock import Limits
+from proofs.records import (
+    Behaviour,
+    Details,
+    EpisodeLimits,
+    FuzzDetails,
+    FuzzWitness,
+    Inputs,
+    Obstacle,
+    Point,
+    Series,
+    SimDetails,
+    SimWitness,
+    SmtWitness,
+    SonarSetup,
+    Tally,
+    Witness,
+)
 from proofs.report.evidence import Budget, Evidence
 from proofs.results import Result, RunResults, Verdict
 from proofs.run.acceptance import Acceptance, judge
@@ -26,14 +42,65 @@ def result(
     variant: str | None = "corrected",
     role: str = "requirement",
     statement: str = "a claim",
-    witness: Mapping[str, Any] | None = None,
+    witness: Witness | None = None,
     message: str = "",
-    details: Mapping[str, Any] | None = None,
+    details: Details | None = None,
 ) -> Result:
     """A Result built by hand, for tests of rendering and judging only."""
     if verdict is Verdict.refuted and witness is None:
-        witness = {"ranges": [0.1] * 8}
-    return Result(id_, kind, variant, role, verdict, 0.5, statement, witness, message, dict(details or {}))
+        witness = WITNESS[kind]
+    return Result(id_, kind, variant, role, verdict, 0.5, statement, witness, message, details)
+
+
+#: A witness of each kind, for hand-built refutations.
+WITNESS: dict[str, Witness] = {
+    "symbolic": Point.of({"x": 1.0}),
+    "smt": SmtWitness(Inputs((0.1,) * 8, 1.0), Behaviour("Forward", "EET"), "real"),
+    "fuzz": FuzzWitness("x.json", "clutter", "collision", 3.5, (1.0, 2.0, 0.5), "Forward", 4, 0.0, obstacle="2:circle"),
+    "sim": SimWitness("paper.json", "deadlock", 30.0, (1.0, 2.0, 0.5), "stalled"),
+}
+
+
+def fuzz_details(examples: int = 40, sensor: str = "ray", scenario_file: str = "") -> FuzzDetails:
+    """Details of a hand-built campaign."""
+    return FuzzDetails(
+        property="SIM-NO-COLLISION",
+        sensor=sensor,
+        sonar=SonarSetup(sensor, 0.0, 1.5, 0.0, 0.0, 0.0, 0.0),
+        seed=0,
+        examples=examples,
+        shrink_episodes=0,
+        outcomes=(Tally("reached", examples),),
+        families=(Tally("clutter", examples),),
+        min_clearance_m=0.1,
+        limits=EpisodeLimits(**Limits().to_dict()),
+        scenario_file=scenario_file,
+    )
+
+
+def sim_details(digest: str, sensor: str = "ray") -> SimDetails:
+    """Details of a hand-built paper experiment."""
+    return SimDetails(
+        outcome="reached",
+        reason="goal",
+        time_s=70.0,
+        paper_time_s=72.0,
+        final_pose=(5.5, 3.5, 3.0),
+        paper_final_pose=(5.466, 3.496, 3.066),
+        final_distance_to_target_m=0.0,
+        min_clearance_m=0.1,
+        ticks=700,
+        sensor=sensor,
+        variant="corrected",
+        law="arc",
+        policy="sector",
+        series=Series((0.0,), (0.0,), (0.0,), (0.0,), (0.0,), (0.0,), ("Forward",)),
+        sonar_points_m=(),
+        world=(Obstacle("circle", ((1.0, 1.0),), 0.1),),
+        start=(0.0, 0.0, 0.0),
+        goal=(5.5, 3.5),
+        digest=digest,
+    )
 
 
 def evidence(results: list[Result], acceptances: tuple[Acceptance, ...] = ()) -> Evidence:

@@ -9,7 +9,9 @@ from pathlib import Path
 import pytest
 
 from proofs.cli import main
+from proofs.records import FuzzWitness
 from proofs.results import RunResults
+from proofs.schema import encode
 
 SECTIONS = ("summary", "ledger", "equations", "supervisor", "falsification", "experiment", "run")
 
@@ -26,6 +28,17 @@ def test_results_json_is_the_run(real_run) -> None:
     ev, out = real_run
     back = RunResults.from_json(json.loads((out / "results.json").read_text()))
     assert [(r.id, r.variant, r.verdict) for r in back.results] == [(r.id, r.variant, r.verdict) for r in ev.run.results]
+
+
+def test_results_json_round_trips_every_record(real_run) -> None:
+    """results.json reads back as the same typed witness and details for every obligation (nan compared as text)."""
+    ev, out = real_run
+    back = RunResults.from_json(json.loads((out / "results.json").read_text()))
+
+    def records(rs: tuple) -> list:
+        return [(type(r.witness), encode(r.witness), type(r.details), encode(r.details)) for r in rs]
+
+    assert records(back.results) == records(ev.run.results)
 
 
 def test_every_kind_ran(real_run) -> None:
@@ -52,7 +65,7 @@ def test_counterexamples_are_published_and_named(real_run) -> None:
     """Every refuted campaign's scenario file is in the report folder and named in report.html."""
     ev, out = real_run
     html = (out / "report.html").read_text()
-    files = [r.witness["scenario"] for r in ev.run.results if r.kind == "fuzz" and r.witness]
+    files = [r.witness.scenario for r in ev.run.results if isinstance(r.witness, FuzzWitness)]
     assert all((out / "scenarios" / f).is_file() and f"scenarios/{f}" in html for f in files)
 
 

@@ -62,8 +62,9 @@ def test_abandoned_staging_of_a_dead_process_is_removed(tmp_path: Path) -> None:
 
 def test_relocate_points_results_at_the_published_folder(tmp_path: Path) -> None:
     """A result naming a staged scenario file names the published path instead."""
+    from proofs.records import FuzzDetails
     from proofs.results import Verdict
-    from tests.proofs.report.conftest import result
+    from tests.proofs.report.conftest import fuzz_details, result
 
     staging = Staging(tmp_path)
     staged = str(staging.path / "scenarios" / "x.json")
@@ -73,9 +74,9 @@ def test_relocate_points_results_at_the_published_folder(tmp_path: Path) -> None
             Verdict.refuted,
             kind="fuzz",
             message=f"saved to {staged}",
-            details={"scenario_file": staged, "nested": [staged]},
+            details=fuzz_details(scenario_file=staged),
         )
     )
     staging.discard()
     final = str(tmp_path / "scenarios" / "x.json")
-    assert r.message == f"saved to {final}" and r.details == {"scenario_file": final, "nested": [final]}
+    assert r.message == f"saved to {final}" and isinstance(r.details, FuzzDetails) and r.details.scenario_file == final

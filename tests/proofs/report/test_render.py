@@ -5,32 +5,37 @@ from __future__ import annotations
 import re
 from html.parser import HTMLParser
 
+import sympy as sp
+
+from proofs.records import NodeCoverage, SmtDetails, SymbolicDetails
 from proofs.report.assemble import build_document
 from proofs.report.document import Code, Math
-from proofs.report.equations import formula
+from proofs.report.equations import formulas
 from proofs.report.html import render_html
 from proofs.report.markdown import render_markdown
 from proofs.results import Verdict
-from tests.proofs.report.conftest import evidence, result
+from proofs.symbolic.errata import code, erratum, prose, typeset
+from tests.proofs.report.conftest import evidence, fuzz_details, result, sim_details
 
 SECTIONS = ("summary", "ledger", "equations", "supervisor", "falsification", "experiment", "run")
 
-ERRATUM = {
-    "equation": "Eq. 10",
-    "printed": "(R + D_s - y_1)/sin(delta_1)",
-    "finding": "holds only for y_1 < R",
-    "witness": {"y_1": 0.3},
-    "corrected": "d_1 = (R + D_s - y_1)/sin(delta_1)",
-}
+R, D_s, y_1, delta_1, d_1 = sp.symbols("R D_s y_1 delta_1 d_1")
+ERRATUM = erratum(
+    "Eq. 10",
+    (R + D_s - y_1) / sp.sin(delta_1),
+    "holds only for y_1 < R",
+    {"y_1": 0.3},
+    sp.Eq(d_1, (R + D_s - y_1) / sp.sin(delta_1)),
+)
 
 
 def _results() -> list:
     return [
-        result("EQ-10", Verdict.refuted, kind="symbolic", variant=None, role="audit", details={"erratum": ERRATUM}),
+        result("EQ-10", Verdict.refuted, kind="symbolic", variant=None, role="audit", details=SymbolicDetails(erratum=ERRATUM)),
         result("SUP-PAUSE-ZONE", Verdict.refuted, variant="printed", role="audit"),
         result("SUP-PAUSE-ZONE", Verdict.proved),
-        result("SUP-BRANCH-COVERAGE", details={"paths": {"": {"reachable": True}, "ET": {"reachable": False}}}),
-        result("SIM-NO-COLLISION", Verdict.not_refuted, kind="fuzz", details={"examples": 40, "sonar": "ray"}),
+        result("SUP-BRANCH-COVERAGE", details=SmtDetails(coverage=(NodeCoverage("", True), NodeCoverage("ET", False)))),
+        result("SIM-NO-COLLISION", Verdict.not_refuted, kind="fuzz", details=fuzz_details(40, "ray")),
     ]
 
 
@@ -96,9 +101,11 @@ def test_erratum_formulas_become_mathml() -> None:
     assert errata.count("<math") == 2 and "holds only for y_1 &lt; R" in errata
 
 
-def test_unreadable_formula_stays_text() -> None:
-    """A formula sympy cannot parse (or that is not plain arithmetic) is shown as code, not evaluated."""
-    assert isinstance(formula("__import__('os')"), Code) and isinstance(formula("x**2 + 1"), Math)
+def test_notation_stays_code_and_formulas_become_math() -> None:
+    """A form given as ASCII notation is shown as code, a sympy formula as MathML, a sentence as text."""
+    x = sp.Symbol("x")
+    assert isinstance(formulas((code("__import__('os')"),))[0], Code) and isinstance(formulas((typeset(x**2 + 1),))[0], Math)
+    assert formulas((prose("read it as a union"),)) == ("read it as a union",)
 
 
 def test_replay_that_differs_is_not_plotted() -> None:
@@ -107,6 +114,6 @@ def test_replay_that_differs_is_not_plotted() -> None:
     from proofs.report.plots import experiment_figures
     from spec.configs import CONFIGS
 
-    r = result("SIM-PAPER-EXPERIMENT", Verdict.not_refuted, kind="sim", details={"digest": "not-this-run", "sensor": "ray"})
+    r = result("SIM-PAPER-EXPERIMENT", Verdict.not_refuted, kind="sim", details=sim_details("not-this-run"))
     (out,) = experiment_figures([r], {"corrected": CONFIGS["corrected"]})
     assert isinstance(out, Note) and "digest differs" in out.content[0]

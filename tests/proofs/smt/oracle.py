@@ -16,6 +16,7 @@ import numpy as np
 from nav_impl.compile import compile_tree
 from nav_impl.geometry import eq5_constants
 from nav_impl.regions import param_values
+from proofs.records import SmtWitness
 from spec.params import Params
 from spec.regions import regions
 from spec.rules import State, Tree
@@ -79,11 +80,14 @@ def _violated(pid: str, s: State, q: Mapping[str, Any], rho: float) -> bool:
     raise AssertionError(pid)
 
 
-def shows_violation(pid: str, tree: Tree, params: Params, witness: Mapping[str, Any]) -> bool:
+def shows_violation(pid: str, tree: Tree, params: Params, witness: SmtWitness | None) -> bool:
     """Whether the witness of a refuted safety property shows the violation in both forms."""
-    ranges, rho = [float(x) for x in witness["ranges"]], float(witness["rho"])
+    assert witness is not None and witness.inputs is not None
+    ranges, rho = [float(x) for x in witness.inputs.ranges_m], float(witness.inputs.rho_m)
     if pid == "SUP-PARAMETRIC":
-        return shows_violation(witness["property"], tree, params.replace(**witness["params"]), witness)
+        assert witness.behaviour is not None
+        chosen = {c.name: c.value for c in witness.inputs.params}
+        return shows_violation(witness.behaviour.property, tree, params.replace(**chosen), witness)
     a = forms(tree, params, ranges, rho)
     if pid == "SUP-MIRROR":
         b = forms(tree, params, ranges[::-1], rho)

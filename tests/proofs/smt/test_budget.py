@@ -44,4 +44,6 @@ def test_paper_variants_are_audits_beside_corrected(tmp_path: Path, capsys) -> N
         ("prose", "audit", "refuted"),
         ("corrected", "requirement", "proved"),
     }
-    assert "verdict matrix" in text and all(isinstance(x, float) for o in obs if o["witness"] for x in o["witness"]["ranges"])
+    assert "verdict matrix" in text and all(
+        isinstance(x, float) for o in obs if o["witness"] for x in o["witness"]["inputs"]["ranges_m"]
+    )

@@ -11,6 +11,7 @@ import pytest
 from nav_impl.compile import CompiledTree
 from nav_impl.controller import compiled
 from proofs.obligation import Outcome
+from proofs.records import SmtDetails, SmtWitness
 from proofs.smt.evaluate import double_leaf, real_leaf, real_margins
 from spec.configs import CONFIGS
 from spec.params import Params
@@ -28,10 +29,12 @@ UNIFORM = 200  # readings for the real-semantics comparison (each costs exact al
 def _witnesses(outcome: Get, variant: str) -> Iterator[tuple[list[float], float]]:
     for p in CATALOGUE:
         out = outcome(p.id, variant)
-        found = [out.witness] + [info.get("witness") for info in out.details.get("paths", {}).values()]
+        found = [out.witness.inputs if isinstance(out.witness, SmtWitness) else None]
+        if isinstance(out.details, SmtDetails):
+            found += [n.witness for n in out.details.coverage]
         for w in found:
-            if w and "ranges" in w and "params" not in w:
-                yield list(w["ranges"]), float(w["rho"])
+            if w is not None and not w.params.coordinates:
+                yield list(w.ranges_m), w.rho_m
 
 
 def _threshold_vectors(params: Params, rng: np.random.Generator) -> Iterator[list[float]]:

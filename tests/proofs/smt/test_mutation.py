@@ -7,6 +7,7 @@ import pytest
 
 from nav_impl.compile import compile_tree
 from proofs.mutation import OPERATORS, find, mutants
+from proofs.records import SmtDetails, SmtWitness
 from proofs.results import Verdict
 from proofs.smt.prove import decide
 from spec.params import CORRECTED
@@ -66,7 +67,7 @@ def test_reach_mutant_refuted_and_never_seen(pid: str) -> None:
     m = find(TREE, *BREAKS[pid])
     state = BY_ID[pid].state
     out = decide(BY_ID[pid], m.tree, CORRECTED, BUDGET_S)
-    assert out.verdict is Verdict.refuted and out.witness == {"unreachable": state.value}
+    assert out.verdict is Verdict.refuted and out.witness == SmtWitness(unreachable_state=state.value)
     assert not np.any(compile_tree(m.tree, CORRECTED).batch_states(random_batch(CORRECTED, 5000, seed=5)) == state.code)
 
 
@@ -74,7 +75,7 @@ def test_coverage_mutant_lists_its_dead_leaf() -> None:
     """A contradictory comparison leaves a dead leaf, which coverage lists and no sampled input takes."""
     m = find(TREE, *BREAKS["SUP-BRANCH-COVERAGE"])
     out = decide(BY_ID["SUP-BRANCH-COVERAGE"], m.tree, CORRECTED, BUDGET_S)
-    assert out.verdict is Verdict.refuted and out.details["dead"] == ["EEETET"]
+    assert out.verdict is Verdict.refuted and isinstance(out.details, SmtDetails) and out.details.dead_paths == ("EEETET",)
     c = compile_tree(m.tree, CORRECTED)
     taken = {c.leaf_paths[i] for i in c.batch(random_batch(CORRECTED, 20_000, seed=6))}
     assert "EEETET" not in taken
@@ -93,4 +94,6 @@ def test_parametric_mutant_is_safe_at_the_configuration() -> None:
     m = find(TREE, *BREAKS["SUP-PARAMETRIC"])
     assert decide(BY_ID["SUP-PAUSE-GOAL"], m.tree, CORRECTED, BUDGET_S).verdict is Verdict.proved
     w = decide(BY_ID["SUP-PARAMETRIC"], m.tree, CORRECTED, BUDGET_S).witness
-    assert w["property"] == "SUP-PAUSE-GOAL" and w["params"]["robot_radius_m"] < CORRECTED.goal_tol_m
+    assert isinstance(w, SmtWitness) and w.behaviour is not None and w.inputs is not None
+    radius = w.inputs.params["robot_radius_m"]
+    assert w.behaviour.property == "SUP-PAUSE-GOAL" and isinstance(radius, float) and radius < CORRECTED.goal_tol_m

@@ -8,6 +8,7 @@ import pytest
 
 from nav_impl.compile import compile_tree
 from proofs.obligation import Outcome
+from proofs.records import SmtDetails, SmtWitness
 from proofs.results import Verdict
 from spec.configs import CONFIGS
 from spec.properties import CATALOGUE
@@ -43,8 +44,8 @@ def test_refutation_witness_replays(outcome: Get, variant: str, pid: str) -> Non
     """Every refutation's witness is a sonar vector in [0, range_max] that shows the violation on both forms."""
     cfg = CONFIGS[variant]
     w = outcome(pid, variant).witness
-    assert w is not None and len(w["ranges"]) == len(cfg.params.sensors)
-    assert all(0.0 <= x <= cfg.params.range_max_m for x in w["ranges"]) and w["rho"] >= 0.0
+    assert isinstance(w, SmtWitness) and w.inputs is not None and len(w.inputs.ranges_m) == len(cfg.params.sensors)
+    assert all(0.0 <= x <= cfg.params.range_max_m for x in w.inputs.ranges_m) and w.inputs.rho_m >= 0.0
     assert shows_violation(pid, supervisor_tree(cfg.variant, cfg.params), cfg.params, w)
 
 
@@ -54,8 +55,9 @@ def test_reach_witness_replays(outcome: Get, variant: str, state: State) -> None
     """Each SUP-REACH proof carries a realisable witness on which both forms choose that state."""
     cfg = CONFIGS[variant]
     w = outcome(f"SUP-REACH-{state.value.upper()}", variant).witness
-    assert w is not None and all(0.0 <= x <= cfg.params.range_max_m for x in w["ranges"])
-    assert forms(supervisor_tree(cfg.variant, cfg.params), cfg.params, w["ranges"], w["rho"]) == (state, state)
+    assert isinstance(w, SmtWitness) and w.inputs is not None
+    assert all(0.0 <= x <= cfg.params.range_max_m for x in w.inputs.ranges_m)
+    assert forms(supervisor_tree(cfg.variant, cfg.params), cfg.params, list(w.inputs.ranges_m), w.inputs.rho_m) == (state, state)
 
 
 @pytest.mark.parametrize("variant", list(CONFIGS))
@@ -64,32 +66,38 @@ def test_coverage_details_name_every_node(outcome: Get, variant: str) -> None:
     cfg = CONFIGS[variant]
     tree = supervisor_tree(cfg.variant, cfg.params)
     details = outcome("SUP-BRANCH-COVERAGE", variant).details
-    assert set(details["paths"]) == {p for p, _ in nodes(tree)}
+    assert isinstance(details, SmtDetails) and {n.path for n in details.coverage} == {p for p, _ in nodes(tree)}
     c = compile_tree(tree, cfg.params)
-    for path, info in details["paths"].items():
-        if info["reachable"]:
-            w = info["witness"]
-            assert c.leaf_paths[c.scalar(list(w["ranges"]), w["rho"])].startswith(path), path
-    assert details["dead"] == [p for p, i in details["paths"].items() if i["reachable"] is False]
+    for n in details.coverage:
+        if n.reachable:
+            assert n.witness is not None
+            assert c.leaf_paths[c.scalar(list(n.witness.ranges_m), n.witness.rho_m)].startswith(n.path), n.path
+    assert details.dead_paths == tuple(n.path for n in details.coverage if n.reachable is False)
 
 
 def test_prose_dead_branch_is_option1_right_turn(outcome: Get) -> None:
     """The prose's dead branch is Option 1's TurnRight (D^C < D-bar is below the security zone)."""
     cfg = CONFIGS["prose"]
     tree = supervisor_tree("prose", cfg.params)
-    dead = outcome("SUP-BRANCH-COVERAGE", "prose").details["dead"]
-    assert dead == ["EETTTET"] and subtree(tree, "EETTTET").state is State.TurnRight
+    details = outcome("SUP-BRANCH-COVERAGE", "prose").details
+    assert (
+        isinstance(details, SmtDetails)
+        and details.dead_paths == ("EETTTET",)
+        and subtree(tree, "EETTTET").state is State.TurnRight
+    )
 
 
 def test_guard_branch_is_covered_by_an_invalid_reading(outcome: Get) -> None:
     """The fail-safe branch is covered (in double semantics) by a vector with a NaN or infinite reading."""
-    info = outcome("SUP-BRANCH-COVERAGE", "corrected").details["paths"]["T"]
-    assert info["reachable"] and info["semantics"] == "double"
-    assert any(not (0.0 <= x < float("inf")) for x in info["witness"]["ranges"])
+    details = outcome("SUP-BRANCH-COVERAGE", "corrected").details
+    info = details.node("T") if isinstance(details, SmtDetails) else None
+    assert info is not None and info.reachable and info.semantics == "double" and info.witness is not None
+    assert any(not (0.0 <= x < float("inf")) for x in info.witness.ranges_m)
 
 
 def test_corrected_leaves_all_reachable(outcome: Get) -> None:
     """Every leaf of the corrected tree is reachable: no dead rule in navproof's own design."""
     tree = supervisor_tree("corrected", CONFIGS["corrected"].params)
-    paths = outcome("SUP-BRANCH-COVERAGE", "corrected").details["paths"]
-    assert all(paths[p]["reachable"] for p, _ in leaves(tree))
+    details = outcome("SUP-BRANCH-COVERAGE", "corrected").details
+    assert isinstance(details, SmtDetails)
+    assert all((n := details.node(p)) is not None and n.reachable for p, _ in leaves(tree))

@@ -61,8 +61,8 @@ def test_ignoring_omega_max_breaks_the_bounds() -> None:
 
 def test_the_lateral_jump_is_recorded(outcome: Callable[..., Outcome]) -> None:
     """ARC-CONTINUITY records that v changes sign across x_k = 0 at (0, 1)."""
-    jump = outcome("ARC-CONTINUITY", "corrected").details["jump_at_x_k_0"]
-    assert jump["v_mps"] > 0 > jump["v_just_behind_mps"]
+    q = outcome("ARC-CONTINUITY", "corrected").details.quantities
+    assert q["jump_at_x_k_0.v_mps"] > 0 > q["jump_at_x_k_0.v_just_behind_mps"]
 
 
 def test_a_policy_that_steers_sideways_breaks_continuity() -> None:

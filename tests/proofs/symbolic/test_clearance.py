@@ -42,7 +42,7 @@ def test_the_faster_reading_of_v_max_is_refuted() -> None:
 
 def test_v_max_limit_is_where_the_bound_meets_the_zone(outcome: Callable[..., Outcome]) -> None:
     """The reported largest v_max puts the reach bound exactly on R + D_s."""
-    details = outcome("STEP-CLEARANCE", "printed").details
+    details = outcome("STEP-CLEARANCE", "printed").details.quantities
     bound = clearance.reach_bound_sq(PAPER, sp.Float(details["v_max_limit_mps"], 30))
     assert math.isclose(math.sqrt(float(bound)), details["zone_m"], rel_tol=1e-9)
 
@@ -67,4 +67,4 @@ def test_swept_distance_matches_the_path_of_eq2() -> None:
 
 def test_corrected_meets_the_omega_free_condition(outcome: Callable[..., Outcome]) -> None:
     """At corrected's parameters even the omega-free disc condition rho + v_max T < R + D_s holds."""
-    assert outcome("STEP-CLEARANCE", "corrected").details["disc_condition"]["holds"] is True
+    assert outcome("STEP-CLEARANCE", "corrected").details.quantities["disc_condition.holds"] is True

@@ -15,13 +15,13 @@ from spec.params import PAPER
 
 
 def _verdicts(out: Outcome, prefix: str) -> set[str]:
-    return {s["verdict"] for s in out.details["steps"] if s["step"].startswith(prefix)}
+    return {s.verdict.value for s in out.details.steps if s.name.startswith(prefix)}
 
 
 def test_printed_sets_leave_branches_2_and_3_empty(outcome: Callable[..., Outcome]) -> None:
     """As printed, EQ-16-PARTITION is refuted because branches 2 and 3 are empty."""
     out = outcome("EQ-16-PARTITION")
-    failed = {s["step"] for s in out.details["steps"] if s["verdict"] == "refuted"}
+    failed = {s.name for s in out.details.steps if s.verdict is Verdict.refuted}
     assert out.verdict is Verdict.refuted and failed == {
         "as printed: branch 2 set is non-empty",
         "as printed: branch 3 set is non-empty",
@@ -50,7 +50,7 @@ def test_bounds_hold_on_every_branch(outcome: Callable[..., Outcome]) -> None:
 
 def test_printed_reading_breaks_the_bounds(outcome: Callable[..., Outcome]) -> None:
     """The bounds erratum shows |v| far above v_max near phi_d = pi under the printed intersections."""
-    w = outcome("EQ-16-BOUNDS").details["erratum"]["witness"]
+    w = outcome("EQ-16-BOUNDS").details.erratum.witness
     assert abs(w["v_mps"]) > 10 * PAPER.v_max_mps
 
 
@@ -75,7 +75,11 @@ def test_direction_fails_only_on_the_backward_branches(outcome: Callable[..., Ou
 
 def test_direction_holds_when_read_as_a_heading(outcome: Callable[..., Outcome]) -> None:
     """Read as 'omega turns the heading toward phi_d', every direction step is proved."""
-    assert {s["verdict"] for s in outcome("EQ-16-DIRECTION").details["heading_reading"]} == {"proved"}
+    assert {
+        c.value
+        for c in outcome("EQ-16-DIRECTION").details.quantities
+        if c.name.startswith("heading_reading[") and c.name.endswith(".verdict")
+    } == {"proved"}
 
 
 def test_continuity_holds_at_every_boundary(outcome: Callable[..., Outcome]) -> None:

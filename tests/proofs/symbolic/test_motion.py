@@ -12,7 +12,7 @@ from proofs.symbolic import motion
 
 
 def _step(out: Outcome, prefix: str) -> list[str]:
-    return [s["verdict"] for s in out.details["steps"] if s["step"].startswith(prefix)]
+    return [s.verdict.value for s in out.details.steps if s.name.startswith(prefix)]
 
 
 def test_phi0_depends_on_the_length_unit(outcome: Callable[..., Outcome]) -> None:
@@ -51,8 +51,8 @@ def test_eq14_fails_only_on_the_x_axis(outcome: Callable[..., Outcome]) -> None:
 
 def test_eq14_limit_on_the_axis_is_zero_behind_too(outcome: Callable[..., Outcome]) -> None:
     """Approaching (-1, 0) from either side, Eq. 14 tends to 0, not pi."""
-    behind = outcome("EQ-14").details["x_axis"][0]
-    assert behind["x_k"] == -1.0 and behind["limit_from_above"] == behind["limit_from_below"] == 0.0
+    q = outcome("EQ-14").details.quantities
+    assert q["x_axis[0].x_k"] == -1.0 and q["x_axis[0].limit_from_above"] == q["x_axis[0].limit_from_below"] == 0.0
 
 
 def test_eq14_with_a_wrong_sign_is_refuted_off_the_axis() -> None:

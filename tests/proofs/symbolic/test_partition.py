@@ -35,8 +35,8 @@ def test_eq9_derivation_matches_spec_regions() -> None:
 
 def test_shared_sensors_sit_just_inside_the_side_sectors(outcome: Callable[..., Outcome]) -> None:
     """Sensors 2 and 5 are 4.0e-4 rad from the +-pi/6 boundary, on the side sectors' side."""
-    off = outcome("EQ-9").details["boundary_offsets_rad"]
-    assert 3.9e-4 < off["sensor_2"] < 4.1e-4 and -4.1e-4 < off["sensor_5"] < -3.9e-4
+    q = outcome("EQ-9").details.quantities
+    assert 3.9e-4 < q["boundary_offsets_rad.sensor_2"] < 4.1e-4 and -4.1e-4 < q["boundary_offsets_rad.sensor_5"] < -3.9e-4
 
 
 def test_eq10_and_eq11_are_proved(outcome: Callable[..., Outcome]) -> None:

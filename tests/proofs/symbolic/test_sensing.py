@@ -55,11 +55,11 @@ def test_wrong_variants_are_refuted(name: str) -> None:
 
 def test_eq4_records_the_centre_reading(outcome: Callable[..., Outcome]) -> None:
     """EQ-4 holds only with the body origin read as the robot's centre, and says so in an erratum."""
-    e = outcome("EQ-4").details["erratum"]
-    assert e["witness"]["D_eq4_m"] != e["witness"]["D_from_centre_m"]
+    e = outcome("EQ-4").details.erratum
+    assert e.witness["D_eq4_m"] != e.witness["D_from_centre_m"]
 
 
 def test_eq8_records_that_xi_needs_wrapping(outcome: Callable[..., Outcome]) -> None:
     """EQ-8's erratum shows gamma - theta leaving (-pi, pi] (gamma = 3, theta = -3 gives 6)."""
-    w = outcome("EQ-8").details["erratum"]["witness"]
+    w = outcome("EQ-8").details.erratum.witness
     assert w["xi_printed_rad"] == 6.0 and -3.15 < w["xi_wrapped_rad"] < 3.15

@@ -1,0 +1,451 @@
+"""The typed details and witnesses a result carries, one pair per kind of obligation.
+
+Each producer (symbolic checks, the z3 prover, the campaigns, the paper experiment) builds these
+frozen objects where it decides; every renderer reads their fields. ``proofs.schema`` turns them
+into JSON and back and derives the published JSON Schema from these very classes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from proofs.results import Verdict
+
+#: One named value: a number (non-finite allowed), a flag, a text (a symbolic value that holds for
+#: all parameters, a name) or a vector of numbers.
+Value = bool | float | str | tuple[float | str, ...]
+
+
+@dataclass(frozen=True)
+class Coordinate:
+    """One named value of a point; the name carries the unit (``x_p_m``, ``theta_rad``)."""
+
+    name: str
+    value: Value
+
+
+@dataclass(frozen=True)
+class Point:
+    """Named values: a witness point of a symbolic check, or the quantities a check computed."""
+
+    coordinates: tuple[Coordinate, ...] = ()
+
+    @staticmethod
+    def of(values: Mapping[Any, Any]) -> Point:
+        """A point from name -> value (nested mappings flattened to ``outer.inner`` names)."""
+        return Point(tuple(_coordinates("", values)))
+
+    def __iter__(self) -> Iterator[Coordinate]:
+        return iter(self.coordinates)
+
+    def __len__(self) -> int:
+        return len(self.coordinates)
+
+    def __getitem__(self, name: str) -> Value:
+        for c in self.coordinates:
+            if c.name == name:
+                return c.value
+        raise KeyError(name)
+
+    def names(self) -> tuple[str, ...]:
+        """The names of the values, in order."""
+        return tuple(c.name for c in self.coordinates)
+
+    def get(self, name: str) -> Value | None:
+        """The value named ``name``, if the point has it."""
+        return next((c.value for c in self.coordinates if c.name == name), None)
+
+    def line(self, digits: int = 6, sep: str = ",") -> str:
+        """``name=value`` pairs in one line, numbers to ``digits`` significant digits."""
+        return " ".join(f"{c.name}={value_line(c.value, digits, sep)}" for c in self.coordinates)
+
+
+def value_line(v: object, digits: int = 6, sep: str = ",") -> str:
+    """One value in one short line (floats to ``digits`` significant digits, vectors bracketed)."""
+    if isinstance(v, (list, tuple)):
+        return "[" + sep.join(value_line(x, digits, sep) for x in v) + "]"
+    if isinstance(v, float):
+        return f"{v:.{digits}g}"
+    return str(v)
+
+
+def _coordinates(prefix: str, values: Mapping[Any, Any]) -> Iterator[Coordinate]:
+    for k, v in values.items():
+        name = f"{prefix}{k}"
+        if isinstance(v, Mapping):
+            yield from _coordinates(name + ".", v)
+        elif isinstance(v, (list, tuple)) and any(isinstance(x, Mapping) for x in v):
+            for i, x in enumerate(v):
+                yield from (
+                    _coordinates(f"{name}[{i}].", x) if isinstance(x, Mapping) else iter([Coordinate(f"{name}[{i}]", _value(x))])
+                )
+        else:
+            yield Coordinate(name, _value(v))
+
+
+def _value(v: Any) -> Value:
+    if isinstance(v, bool) or isinstance(v, str):
+        return v
+    if isinstance(v, (list, tuple)):
+        return tuple(x if isinstance(x, str) else _number(x) for x in v)
+    if v is None:
+        return "none"
+    return _number(v)
+
+
+def _number(v: Any) -> float | str:
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return str(v)  # a symbolic value (sympy text) that has no number
+
+
+# --- symbolic ------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Step:
+    """One named step of a symbolic check, its verdict and (when it refutes) its witness."""
+
+    name: str
+    verdict: Verdict
+    witness: Point | None = None
+
+
+@dataclass(frozen=True)
+class Formula:
+    """A printed or corrected form: its text, and its presentation MathML when it is a formula.
+
+    ``prose`` marks text that reads as a sentence (shown as text, not as code).
+    """
+
+    text: str
+    mathml: str = ""
+    prose: bool = False
+
+
+@dataclass(frozen=True)
+class Erratum:
+    """One finding about the paper: what it prints, what is wrong, the numbers, the correction."""
+
+    equation: str
+    printed: tuple[Formula, ...]
+    finding: str
+    witness: Point
+    corrected: tuple[Formula, ...]
+
+    def __post_init__(self) -> None:
+        assert self.witness.coordinates, "an erratum needs a numeric witness"
+        for c in self.witness:
+            assert _numeric(c.value), (c.name, c.value)
+
+
+def _numeric(v: Value) -> bool:
+    if isinstance(v, tuple):
+        return all(_numeric(x) for x in v)
+    if isinstance(v, str):  # non-finite floats travel as "inf"/"nan", as in the results schema
+        return v in ("inf", "-inf", "nan")
+    return isinstance(v, float) and not isinstance(v, bool)
+
+
+@dataclass(frozen=True)
+class Span:
+    """The range one input was sampled over (its finite values), and how many were not finite."""
+
+    name: str
+    low: float
+    high: float
+    non_finite: int = 0
+
+    def union(self, other: Span) -> Span:
+        """The span of both samples of the same input."""
+        assert other.name == self.name, (self.name, other.name)
+        lows = [x for x in (self.low, other.low) if x == x]  # nan: no finite value in that sample
+        highs = [x for x in (self.high, other.high) if x == x]
+        return Span(
+            self.name,
+            min(lows) if lows else self.low,
+            max(highs) if highs else self.high,
+            self.non_finite + other.non_finite,
+        )
+
+
+@dataclass(frozen=True)
+class Sampling:
+    """A comparison on sampled points (a sample, not a proof): the fewest points any one
+    comparison used, and the span of each input over the samples."""
+
+    points: int
+    domain: tuple[Span, ...]
+
+    def line(self) -> str:
+        """``N points, x in [a, b], ...`` in one line."""
+        spans = ", ".join(
+            f"{s.name} in [{s.low:.4g}, {s.high:.4g}]" + (f" (+{s.non_finite} non-finite)" if s.non_finite else "")
+            for s in self.domain
+        )
+        return f"at least {self.points} sampled points per comparison" + (f": {spans}" if spans else "")
+
+
+@dataclass(frozen=True)
+class SymbolicDetails:
+    """What a symbolic check did: its steps, its erratum, its sampling (when it only sampled) and
+    the quantities it computed on the way (names carry units)."""
+
+    steps: tuple[Step, ...] = ()
+    erratum: Erratum | None = None
+    sampling: Sampling | None = None
+    quantities: Point = field(default_factory=Point)
+
+
+# --- smt -----------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Inputs:
+    """One controller input: raw readings (Table 1 order), goal distance, chosen parameters."""
+
+    ranges_m: tuple[float, ...]
+    rho_m: float
+    params: Point = field(default_factory=Point)  # parameters a parametric encoding chose
+
+    def line(self, digits: int = 6, sep: str = ",") -> str:
+        """The input in one line."""
+        out = f"ranges_m={value_line(self.ranges_m, digits, sep)} rho_m={value_line(self.rho_m, digits)}"
+        return out + (f" {self.params.line(digits, sep)}" if self.params.coordinates else "")
+
+
+@dataclass(frozen=True)
+class Behaviour:
+    """What the compiled controller does on an input: state and leaf path, and what the question
+    needed to show (the claim violated, the mirrored input's state, the lifted property)."""
+
+    state: str
+    leaf: str
+    claim: str = ""
+    mirrored_state: str = ""
+    property: str = ""
+
+    def line(self) -> str:
+        """The behaviour in one line."""
+        parts = [("claim", self.claim), ("property", self.property), ("state", self.state), ("leaf", self.leaf)]
+        parts.append(("mirrored_state", self.mirrored_state))
+        return " ".join(f"{k}={v}" for k, v in parts if v or k == "leaf")
+
+
+@dataclass(frozen=True)
+class SmtWitness:
+    """A replayed input (with its behaviour and semantics), or the unreachable state, or dead paths."""
+
+    inputs: Inputs | None = None
+    behaviour: Behaviour | None = None
+    semantics: str = ""
+    unreachable_state: str = ""
+    dead_paths: tuple[str, ...] = ()
+
+    def line(self) -> str:
+        """The witness in one line."""
+        if self.inputs is not None:
+            b = f" {self.behaviour.line()}" if self.behaviour is not None else ""
+            return f"{self.inputs.line()}{b} semantics={self.semantics}"
+        if self.unreachable_state:
+            return f"unreachable={self.unreachable_state}"
+        return f"dead=[{','.join(self.dead_paths)}]"
+
+
+@dataclass(frozen=True)
+class NodeCoverage:
+    """Whether a node of the rule tree is reachable (None: undecided), with a replayed witness."""
+
+    path: str
+    reachable: bool | None
+    state: str = ""  # a leaf's state ("" for a branch)
+    semantics: str = ""
+    witness: Inputs | None = None
+    via: str = ""  # for a branch: the leaf whose witness reaches it
+    status: str = ""  # for an undecided leaf: the solver's answer (unknown, unrealisable)
+
+
+@dataclass(frozen=True)
+class SmtDetails:
+    """What the prover asked: questions, semantics, per-node coverage, and an unreplayed model."""
+
+    questions: int = 0
+    semantics: tuple[str, ...] = ()
+    coverage: tuple[NodeCoverage, ...] = ()
+    dead_paths: tuple[str, ...] = ()
+    unreplayed: Inputs | None = None
+
+    def node(self, path: str) -> NodeCoverage | None:
+        """The coverage record of the node at ``path``, if there is one."""
+        return next((n for n in self.coverage if n.path == path), None)
+
+
+# --- fuzz ----------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Tally:
+    """How many episodes ended one way (an outcome) or drew one world family."""
+
+    name: str
+    count: int
+
+
+@dataclass(frozen=True)
+class SonarSetup:
+    """The sonar model a campaign read the world with (nav_impl.sim.sonar.SonarModel's fields)."""
+
+    model: str
+    aperture_rad: float
+    critical_angle_rad: float
+    noise_std_m: float
+    dropout_prob: float
+    invalid_prob: float
+    min_range_m: float
+
+
+@dataclass(frozen=True)
+class EpisodeLimits:
+    """When an episode stops and counts as deadlocked (nav_impl.sim.deadlock.Limits's fields)."""
+
+    time_limit_s: float
+    stall_s: float
+    still_v_mps: float
+    still_omega_radps: float
+    progress_window_s: float
+    progress_m: float
+    contact_tol_m: float
+
+
+@dataclass(frozen=True)
+class FuzzDetails:
+    """What a campaign searched: property, sonar, seed, counts, closest call, the saved scenario."""
+
+    property: str
+    sensor: str
+    sonar: SonarSetup
+    seed: int
+    examples: int
+    shrink_episodes: int
+    outcomes: tuple[Tally, ...]
+    families: tuple[Tally, ...]
+    min_clearance_m: float
+    limits: EpisodeLimits
+    infeasible_worlds: int | None = None
+    scenario_file: str = ""  # where the counterexample was saved
+    scenario_json: str = ""  # the counterexample's scenario document, when it was not saved
+    replayed: bool | None = None  # whether the saved counterexample replays bit for bit
+
+
+@dataclass(frozen=True)
+class FuzzWitness:
+    """A shrunk counterexample: its scenario file and how its episode ended."""
+
+    scenario: str
+    family: str
+    outcome: str
+    time_s: float
+    pose: tuple[float, ...]
+    state: str
+    obstacles: int
+    min_clearance_m: float
+    obstacle: str = ""  # "index:type" of the obstacle hit, for a collision
+    reason: str = ""  # why the episode ended, for anything but a collision
+    feasible: bool | None = None  # whether the goal is reachable at all, where the property needs it
+
+    def line(self) -> str:
+        """The counterexample in one line."""
+        parts: list[tuple[str, object]] = [
+            ("scenario", self.scenario),
+            ("family", self.family),
+            ("outcome", self.outcome),
+            ("time_s", self.time_s),
+            ("pose", self.pose),
+            ("state", self.state),
+            ("obstacles", self.obstacles),
+            ("min_clearance_m", self.min_clearance_m),
+        ]
+        parts += [(k, v) for k, v in (("obstacle", self.obstacle), ("reason", self.reason)) if v]
+        if self.feasible is not None:
+            parts.append(("feasible", self.feasible))
+        return " ".join(f"{k}={value_line(v)}" for k, v in parts)
+
+
+# --- sim -----------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Series:
+    """Downsampled time series of an episode, for Fig. 7-like plots."""
+
+    t_s: tuple[float, ...]
+    x_m: tuple[float, ...]
+    y_m: tuple[float, ...]
+    heading_rad: tuple[float, ...]
+    v_mps: tuple[float, ...]
+    omega_radps: tuple[float, ...]
+    state: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """One obstacle of a world: a segment (two points), a polygon (its vertices) or a circle
+    (its centre and radius)."""
+
+    type: str
+    points_m: tuple[tuple[float, float], ...]
+    radius_m: float | None = None
+
+
+@dataclass(frozen=True)
+class SimDetails:
+    """One simulated episode of the paper's experiment, beside the paper's numbers."""
+
+    outcome: str
+    reason: str
+    time_s: float
+    paper_time_s: float
+    final_pose: tuple[float, float, float]
+    paper_final_pose: tuple[float, float, float]
+    final_distance_to_target_m: float
+    min_clearance_m: float
+    ticks: int
+    sensor: str
+    variant: str
+    law: str
+    policy: str
+    series: Series
+    sonar_points_m: tuple[tuple[float, float], ...]
+    world: tuple[Obstacle, ...]
+    start: tuple[float, float, float]
+    goal: tuple[float, float]
+    digest: str
+
+
+@dataclass(frozen=True)
+class SimWitness:
+    """How the experiment's episode ended when it did not reach the target."""
+
+    scenario: str
+    outcome: str
+    time_s: float
+    final_pose: tuple[float, float, float]
+    reason: str
+
+    def line(self) -> str:
+        """The outcome in one line."""
+        return (
+            f"scenario={self.scenario} outcome={self.outcome} time_s={value_line(self.time_s)} "
+            f"final_pose={value_line(self.final_pose)} reason={self.reason}"
+        )
+
+
+Details = SymbolicDetails | SmtDetails | FuzzDetails | SimDetails
+Witness = Point | SmtWitness | FuzzWitness | SimWitness
+
+#: The details and witness class of each kind of obligation.
+DETAILS: dict[str, type] = {"symbolic": SymbolicDetails, "smt": SmtDetails, "fuzz": FuzzDetails, "sim": SimDetails}
+WITNESSES: dict[str, type] = {"symbolic": Point, "smt": SmtWitness, "fuzz": FuzzWitness, "sim": SimWitness}
