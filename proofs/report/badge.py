@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from proofs.render.table import verdict_text
 from proofs.report.document import Badge
 from proofs.results import Result, Verdict
 from proofs.run.acceptance import Judgement
@@ -19,10 +20,10 @@ def tone(result: Result, judgement: Judgement) -> str:
 
 
 def label(result: Result, judgement: Judgement) -> str:
-    """The verdict word, marked when an acceptance covers it."""
+    """The verdict word, marked when an acceptance covers it or when it rests on samples only."""
     if judgement.acceptance_for(result) is not None:
         return f"{result.verdict.value} (accepted)"
-    return result.verdict.value
+    return verdict_text(result)
 
 
 def verdict_badge(result: Result, judgement: Judgement) -> Badge:

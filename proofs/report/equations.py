@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from proofs.records import Erratum, Formula, SymbolicDetails
+from proofs.records import Erratum, Formula, Sampling, SymbolicDetails
 from proofs.report.badge import config_name, note, verdict_badge
 from proofs.report.document import Block, Code, Inline, Math, Para, Section, Strong, Table, Text
 from proofs.report.evidence import Evidence
@@ -25,6 +25,39 @@ def formulas(forms: Sequence[Formula]) -> Text:
             out.append("; ")
         out.append(Math(f'<math display="inline">{f.mathml}</math>', f.text) if f.mathml else f.text if f.prose else Code(f.text))
     return tuple(out)
+
+
+def _sampled_section(sampled: Sequence[tuple[Result, Sampling]], ev: Evidence) -> Section:
+    """The implementation checks that rest on samples: how many points, over which spans."""
+    rows = tuple(
+        (
+            (Code(r.id),),
+            (config_name(r),),
+            (verdict_badge(r, ev.judgement),),
+            (str(s.points),),
+            (Code(", ".join(f"{d.name} in [{d.low:.4g}, {d.high:.4g}]" for d in s.domain)),),
+        )
+        for r, s in sampled
+    )
+    return Section(
+        "sampled",
+        "Sampled comparisons",
+        (
+            Para(
+                (
+                    "These checks evaluate nav_impl and the sympy form of its equation on the same points, among "
+                    "them every branch boundary and the floats either side of it. Agreement on every point is "
+                    "reported not_refuted: a sample, not a proof; one disagreement refutes, with the point.",
+                )
+            ),
+            Table(
+                ("obligation", "configuration", "verdict", "points (fewest per comparison)", "sampled span of each input"),
+                rows,
+                caption="Comparisons on sampled points",
+                numeric=(3,),
+            ),
+        ),
+    )
 
 
 def erratum_of(result: Result) -> Erratum | None:
@@ -87,5 +120,8 @@ def equations_section(ev: Evidence) -> Section:
         cards.append(Table(("", ""), card, caption=f"{'Eq. ' if eq[:1].isdigit() else ''}{eq} ({config_name(r)})"))
     if not errata:
         cards = [Para(("No obligation of this run produced an erratum.",))]
+    sampled = [(r, r.details.sampling) for r in sym if isinstance(r.details, SymbolicDetails) and r.details.sampling]
+    if sampled:
+        blocks.append(_sampled_section(sampled, ev))
     blocks.append(Section("errata", "Errata", tuple(cards)))
     return Section("equations", "Equations and errata", tuple(blocks))

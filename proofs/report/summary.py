@@ -13,7 +13,8 @@ from proofs.results import KINDS, Result, Verdict
 KIND_MEANING = {
     "symbolic": "sympy derivations of the paper's equations from the geometry and kinematics, compared "
     "with the printed forms; proved means the identity holds for every value of its symbols "
-    "(within the stated assumptions).",
+    "(within the stated assumptions). The implementation checks (IMPL-*) compare nav_impl with the "
+    "equations on sampled points: not_refuted (sampled) means no disagreement there, not a proof.",
     "smt": "z3 over every input of the rule tree (raw sonar readings and goal distance); proved means no "
     "input violates the property, refuted comes with a realisable sonar vector that replays "
     "through the executable controller.",
@@ -148,7 +149,7 @@ def _residual(ev: Evidence) -> list[Block]:
                 )
             )
         )
-    searched = [r for r in results if r.verdict is Verdict.not_refuted]
+    searched = [r for r in results if r.verdict is Verdict.not_refuted and r.kind != "symbolic"]
     if searched:
         blocks.append(
             Para(
@@ -157,6 +158,18 @@ def _residual(ev: Evidence) -> list[Block]:
                     "in the examples tried, which bounds nothing beyond them (see ",
                     Link("Assumption ledger", "#ledger"),
                     ").",
+                )
+            )
+        )
+    sampled = [r for r in results if r.verdict is Verdict.not_refuted and r.kind == "symbolic"]
+    if sampled:
+        blocks.append(
+            Para(
+                (
+                    f"{len(sampled)} implementation check(s) are not_refuted (sampled): nav_impl agrees with the "
+                    "equations on every sampled point (counts and spans in ",
+                    Link("Equations and errata", "#sampled"),
+                    "), which is not a proof that it agrees everywhere.",
                 )
             )
         )

@@ -535,7 +535,11 @@ def _at_all(
             witness={k: v for k, v in bad.items() if isinstance(v, (int, float))},
             corrected=f"make {what} agree with spec.equations at the witness",
         )
-    return conclude(steps, erratum=found, sampling=merged(samplings))
+    sampling = merged(samplings)
+    message = ""
+    if sampling is not None and all(v is Verdict.not_refuted for _, v, _ in steps):
+        message = f"no disagreement at {len(steps)} parameter set(s), {sampling.line()}: a sample, not a proof"
+    return conclude(steps, erratum=found, sampling=sampling, message=message)
 
 
 def requirements(params_by_config: Mapping[str, Params]) -> list[Obligation]:

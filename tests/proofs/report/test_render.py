@@ -7,7 +7,7 @@ from html.parser import HTMLParser
 
 import sympy as sp
 
-from proofs.records import NodeCoverage, SmtDetails, SymbolicDetails
+from proofs.records import NodeCoverage, Sampling, SmtDetails, Span, SymbolicDetails
 from proofs.report.assemble import build_document
 from proofs.report.document import Code, Math
 from proofs.report.equations import formulas
@@ -117,3 +117,14 @@ def test_replay_that_differs_is_not_plotted() -> None:
     r = result("SIM-PAPER-EXPERIMENT", Verdict.not_refuted, kind="sim", details=sim_details("not-this-run"))
     (out,) = experiment_figures([r], {"corrected": CONFIGS["corrected"]})
     assert isinstance(out, Note) and "digest differs" in out.content[0]
+
+
+def test_sampled_check_is_shown_as_sampled_never_proved() -> None:
+    """An IMPL-* result decided on samples is badged 'not_refuted (sampled)' and listed with its points and spans."""
+    sampling = Sampling(1200, (Span("d_m", 0.0, 5.0),))
+    r = result("IMPL-EQ-5", Verdict.not_refuted, kind="symbolic", variant=None, details=SymbolicDetails(sampling=sampling))
+    md = render_markdown(build_document(evidence([r])))
+    rows = [line for line in md.splitlines() if line.startswith("| `IMPL-EQ-5` |")]
+    assert rows and all("not\\_refuted (sampled)" in row and "**proved**" not in row for row in rows)
+    sampled = md.split('id="sampled"')[1]
+    assert "| 1200 |" in sampled and "`d_m in [0, 5]`" in sampled
