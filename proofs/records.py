@@ -32,6 +32,10 @@ class Point:
 
     coordinates: tuple[Coordinate, ...] = ()
 
+    def __post_init__(self) -> None:
+        names = [c.name for c in self.coordinates]
+        assert len(set(names)) == len(names), names  # JSON writes a point as an object of its names
+
     @staticmethod
     def of(values: Mapping[Any, Any]) -> Point:
         """A point from name -> value (nested mappings flattened to ``outer.inner`` names)."""

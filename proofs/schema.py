@@ -22,7 +22,7 @@ from functools import cache
 from importlib import resources
 from typing import Any
 
-from proofs.records import DETAILS, WITNESSES
+from proofs.records import DETAILS, WITNESSES, Coordinate, Point, Value
 from proofs.results import KINDS, ROLES, Result, RunResults, Verdict, _jsonable
 from spec.errors import InputError
 
@@ -36,7 +36,10 @@ _NONFINITE = ("inf", "-inf", "nan")
 
 
 def encode(x: Any) -> Any:
-    """The JSON value of a record (dataclass), enum, number, text, flag or tuple of them."""
+    """The JSON value of a record (dataclass), enum, number, text, flag or tuple of them; a Point
+    is an object of its named values, in order (as the witnesses of symbolic checks always were)."""
+    if isinstance(x, Point):
+        return {c.name: encode(c.value) for c in x.coordinates}
     if dataclasses.is_dataclass(x) and not isinstance(x, type):
         return {f.name: encode(getattr(x, f.name)) for f in dataclasses.fields(x)}
     if isinstance(x, enum.Enum):
@@ -109,6 +112,9 @@ def decode(tp: Any, data: Any, where: str) -> Any:
                 return tuple(decode(args[0], v, f"{where}[{i}]") for i, v in enumerate(data))
             if len(args) == len(data):
                 return tuple(decode(a, v, f"{where}[{i}]") for i, (a, v) in enumerate(zip(args, data)))
+    elif tp is Point:
+        if isinstance(data, Mapping):
+            return Point(tuple(Coordinate(str(k), decode(Value, v, f"{where}.{k}")) for k, v in data.items()))
     elif dataclasses.is_dataclass(tp):
         if isinstance(data, Mapping):
             return _decode_record(tp, data, where)
@@ -308,6 +314,14 @@ def _schema(tp: Any, defs: dict[str, Any]) -> dict[str, Any]:
         if len(args) == 2 and args[1] is Ellipsis:
             return {"type": "array", "items": _schema(args[0], defs)}
         return {"type": "array", "prefixItems": [_schema(a, defs) for a in args], "minItems": len(args), "maxItems": len(args)}
+    if tp is Point:
+        if "Point" not in defs:
+            defs["Point"] = {
+                "type": "object",
+                "description": " ".join((Point.__doc__ or "").split()) + " Written as an object of named values, in order.",
+                "additionalProperties": _schema(Value, defs),
+            }
+        return {"$ref": "#/$defs/Point"}
     assert isinstance(tp, type) and dataclasses.is_dataclass(tp), tp
     name = tp.__name__
     if name not in defs:
