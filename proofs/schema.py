@@ -129,9 +129,9 @@ def _decode_union(members: tuple[Any, ...], data: Any, where: str) -> Any:
             or (isinstance(data, bool) and m is bool)
             or (isinstance(data, (int, float)) and not isinstance(data, bool) and m in (int, float))
             or (isinstance(data, str) and (m is str or (m is float and data in _NONFINITE)))
+            or (isinstance(data, str) and isinstance(m, type) and issubclass(m, enum.Enum))
             or (isinstance(data, list) and typing.get_origin(m) is tuple)
             or (isinstance(data, Mapping) and dataclasses.is_dataclass(m))
-            or (isinstance(m, type) and issubclass(m, enum.Enum))
         ):
             if isinstance(data, int) and not isinstance(data, bool) and m is float and int in members:
                 continue
