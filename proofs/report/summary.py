@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from proofs.report.badge import config_name, note, verdict_badge
-from proofs.report.document import Badge, Block, Bullets, Code, Link, Note, Para, Section, Strong, Table, Text
+from proofs.report.document import Badge, Block, Bullets, Code, Inline, Link, Note, Para, Section, Strong, Table, Text
 from proofs.report.evidence import Evidence
 from proofs.results import KINDS, Result, Verdict
 
@@ -13,7 +13,8 @@ from proofs.results import KINDS, Result, Verdict
 KIND_MEANING = {
     "symbolic": "sympy derivations of the paper's equations from the geometry and kinematics, compared "
     "with the printed forms; proved means the identity holds for every value of its symbols "
-    "(within the stated assumptions).",
+    "(within the stated assumptions). The implementation checks (IMPL-*) compare nav_impl with the "
+    "equations on sampled points: not_refuted (sampled) means no disagreement there, not a proof.",
     "smt": "z3 over every input of the rule tree (raw sonar readings and goal distance); proved means no "
     "input violates the property, refuted comes with a realisable sonar vector that replays "
     "through the executable controller.",
@@ -38,7 +39,7 @@ OUT_OF_SCOPE = (
 def _counts_table(results: Sequence[Result]) -> Table:
     kinds = [k for k in KINDS if any(r.kind == k for r in results)]
     verdicts = [v for v in Verdict if any(r.verdict is v for r in results)]
-    rows = []
+    rows: list[tuple[Text, ...]] = []
     for k in kinds:
         rs = [r for r in results if r.kind == k]
         rows.append(
@@ -49,14 +50,13 @@ def _counts_table(results: Sequence[Result]) -> Table:
                 (str(sum(r.role == "requirement" for r in rs)),),
             )
         )
-    rows.append(
-        (
-            (Strong("all"),),
-            *((Strong(str(sum(r.verdict is v for r in results))),) for v in verdicts),
-            (Strong(str(len(results))),),
-            (Strong(str(sum(r.role == "requirement" for r in results))),),
-        )
+    total: tuple[Text, ...] = (
+        (Strong("all"),),
+        *((Strong(str(sum(r.verdict is v for r in results))),) for v in verdicts),
+        (Strong(str(len(results))),),
+        (Strong(str(sum(r.role == "requirement" for r in results))),),
     )
+    rows.append(total)
     n = len(verdicts)
     return Table(
         ("kind", *(v.value for v in verdicts), "total", "requirements"),
@@ -149,7 +149,7 @@ def _residual(ev: Evidence) -> list[Block]:
                 )
             )
         )
-    searched = [r for r in results if r.verdict is Verdict.not_refuted]
+    searched = [r for r in results if r.verdict is Verdict.not_refuted and r.kind != "symbolic"]
     if searched:
         blocks.append(
             Para(
@@ -158,6 +158,18 @@ def _residual(ev: Evidence) -> list[Block]:
                     "in the examples tried, which bounds nothing beyond them (see ",
                     Link("Assumption ledger", "#ledger"),
                     ").",
+                )
+            )
+        )
+    sampled = [r for r in results if r.verdict is Verdict.not_refuted and r.kind == "symbolic"]
+    if sampled:
+        blocks.append(
+            Para(
+                (
+                    f"{len(sampled)} implementation check(s) are not_refuted (sampled): nav_impl agrees with the "
+                    "equations on every sampled point (counts and spans in ",
+                    Link("Equations and errata", "#sampled"),
+                    "), which is not a proof that it agrees everywhere.",
                 )
             )
         )
@@ -175,8 +187,8 @@ def _residual(ev: Evidence) -> list[Block]:
     return blocks
 
 
-def _join(items: Sequence[Code]) -> list[object]:
-    out: list[object] = []
+def _join(items: Sequence[Code]) -> list[Inline]:
+    out: list[Inline] = []
     for i, x in enumerate(items):
         if i:
             out.append(", ")
