@@ -1,30 +1,43 @@
 """The ``navproof`` command: ``main(argv) -> int`` with one module per subcommand.
 
-Exit codes: 0 every selected requirement holds, 1 some does not, 2 a usage or input error
-(one line on stderr, never a traceback).
+Each subcommand module registers its parser with light imports only and imports the heavy layers
+(z3, sympy, numpy, hypothesis, rich) in its handler, so ``--help`` and ``--version`` start fast.
+Exit codes: 0 every selected requirement holds, 1 some does not, 2 a usage or input error (one
+line on stderr, never a traceback), 130 interrupted or terminated.
 """
 
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from collections.abc import Sequence
-from typing import NoReturn
+from types import FrameType
+from typing import Any, NoReturn
 
 from proofs import __version__
 from spec.errors import NavproofError
 
 
+class _Formatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Help that shows an option's default wherever it has one worth showing."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        if action.default is None or action.default is False or action.default == []:
+            return action.help
+        return super()._get_help_string(action)
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse with one-line errors and exit code 2."""
+    """argparse with one-line errors, exit code 2 and defaults in the help."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", _Formatter)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
-        self.exit(
-            2,
-            f"navproof: error: {message} (see 'navproof {self.prog.split()[-1]} --help')\n"
-            if " " in self.prog
-            else f"navproof: error: {message} (see 'navproof --help')\n",
-        )
+        command = f"navproof {self.prog.split()[-1]}" if " " in self.prog else "navproof"
+        self.exit(2, f"navproof: error: {message} (see '{command} --help')\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -33,10 +46,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     parser = _Parser(prog="navproof", description="Verification toolkit for the region-partition sonar controller.")
     parser.add_argument("--version", action="version", version=f"navproof {__version__}")
+    parser.set_defaults(func=None)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for module in (decide, prove, check, fuzz, replay, simulate):
         module.register(sub)
     return parser
+
+
+def _terminated(signum: int, frame: FrameType | None) -> NoReturn:
+    raise KeyboardInterrupt
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -46,9 +64,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(list(argv) if argv is not None else None)
     except SystemExit as exc:
         return int(exc.code or 0)
-    if not getattr(args, "func", None):
+    if args.func is None:
         parser.print_help(sys.stderr)
         return 2
+    # A terminated command unwinds like an interrupted one: staging removed, lanes stopped.
+    previous = signal.signal(signal.SIGTERM, _terminated)
     try:
         return int(args.func(args))
     except NavproofError as exc:
@@ -59,3 +79,5 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 1
+    finally:
+        signal.signal(signal.SIGTERM, previous)

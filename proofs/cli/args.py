@@ -1,8 +1,11 @@
-"""Argument parsers shared by several subcommands: number lists, params files, variants."""
+"""Arguments shared by several subcommands: number lists, params files, deferred choices."""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterator, Sequence
+from functools import cached_property
+from typing import overload
 
 from spec.errors import InputError
 from spec.params import Params, load_params
@@ -33,3 +36,41 @@ def finite_list(text: str, name: str, count: int) -> list[float]:
 def params_arg(path: str | None, base: Params) -> Params:
     """Params from ``--params FILE`` over ``base``, or ``base`` itself."""
     return base if path is None else load_params(path, base)
+
+
+class DeferredChoices(Sequence[str]):
+    """argparse choices read only when argparse needs them (to check a value or print a
+    subcommand's help), so that registering the parser imports nothing heavy. Give the argument
+    a ``metavar``: argparse formats the metavar (from the choices, without one) at registration."""
+
+    def __init__(self, read: Callable[[], Sequence[str]]) -> None:
+        self._read = read
+
+    @cached_property
+    def _choices(self) -> tuple[str, ...]:
+        return tuple(self._read())
+
+    @overload
+    def __getitem__(self, i: int) -> str: ...
+
+    @overload
+    def __getitem__(self, i: slice) -> Sequence[str]: ...
+
+    def __getitem__(self, i: int | slice) -> str | Sequence[str]:
+        return self._choices[i]
+
+    def __len__(self) -> int:
+        return len(self._choices)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._choices)
+
+    def __contains__(self, value: object) -> bool:
+        return value in self._choices
+
+
+def sonar_models() -> tuple[str, ...]:
+    """The simulator's sonar model names (importing the simulator, hence numpy)."""
+    from nav_impl.sim.sonar import SONAR_MODELS
+
+    return SONAR_MODELS

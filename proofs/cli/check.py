@@ -12,51 +12,36 @@ from __future__ import annotations
 import argparse
 import os
 import shlex
-import signal
 import sys
 import time
 from collections.abc import Sequence
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
-from proofs import __version__
-from proofs.cli.prove import environment, params_document, selection
-from proofs.obligation import Obligation, select_obligations
-from proofs.render.progress import Progress, clock
-from proofs.render.table import summary_line
-from proofs.report import write_report
-from proofs.report.evidence import Budget, Evidence
-from proofs.report.publish import Staging
-from proofs.results import KINDS, RunResults
-from proofs.run.acceptance import DEFAULT_FILE, Acceptance, judge, load_acceptances
-from proofs.run.catalogue import proof_obligations
-from proofs.run.lanes import run_lanes
-from spec.configs import SELECTIONS, Selected
+from proofs.run.acceptance import DEFAULT_FILE
+from spec.configs import SELECTIONS
 from spec.errors import InputError
-from spec.supervisor import supervisor_tree
 
-#: Sonar models the campaigns search with when the simulator does not list its own.
-_FALLBACK_SENSORS = ("ray", "cone", "specular")
+if TYPE_CHECKING:
+    from proofs.obligation import Obligation
+    from proofs.report.evidence import Budget, Evidence
+    from proofs.run.acceptance import Acceptance
+    from spec.configs import Selected
 
 
 def budgets(fast: bool, seed: int, jobs: int) -> Budget:
     """The CI budget (``fast``) or the thorough default, both sized for two cores."""
-    sensors = _sensors()
+    from nav_impl.sim.sonar import SONAR_MODELS
+    from proofs.report.evidence import Budget
+
+    sensors = SONAR_MODELS
     if fast:
         return Budget("fast", proof_timeout_s=60.0, search_timeout_s=120.0, examples=50, seed=seed, sensors=sensors, jobs=jobs)
     return Budget("thorough", proof_timeout_s=120.0, search_timeout_s=300.0, examples=300, seed=seed, sensors=sensors, jobs=jobs)
 
 
-def _sensors() -> tuple[str, ...]:
-    try:
-        from nav_impl.sim.sonar import SONAR_MODELS
-    except ImportError:
-        return _FALLBACK_SENSORS
-    return tuple(SONAR_MODELS)
-
-
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the subcommand."""
     p = sub.add_parser(
         "check",
@@ -67,42 +52,39 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--fast", action="store_true", help="the CI budget (a few minutes on 2 cores)")
     p.add_argument(
         "--variant",
-        choices=list(SELECTIONS),
+        choices=SELECTIONS,
         default="all",
-        help="configurations (default all: corrected as requirements, the paper's audited beside it)",
+        help="configurations (all: corrected as requirements, the paper's audited beside it)",
     )
-    p.add_argument("--out", default="reports", metavar="DIR", help="report folder (default reports/)")
+    p.add_argument("--out", default="reports", metavar="DIR", help="report folder")
     p.add_argument("--params", metavar="FILE", help="TOML parameter file over each configuration's parameters")
-    p.add_argument("--accept", metavar="FILE", help=f"accepted findings (TOML; default {DEFAULT_FILE} when it exists)")
+    p.add_argument("--accept", metavar="FILE", help=f"accepted findings (TOML; {DEFAULT_FILE} when it exists)")
     p.add_argument("--only", nargs="+", default=[], metavar="PATTERN", help="only obligation ids matching a pattern")
-    p.add_argument("--seed", type=int, default=0, help="seed of every falsification campaign (default 0)")
+    p.add_argument("--seed", type=int, default=0, help="seed of every falsification campaign")
     p.add_argument(
         "--jobs",
         type=int,
         default=min(os.cpu_count() or 1, 2),
         metavar="N",
-        help="parallel worker lanes (default: cores, at most 2)",
+        help="parallel worker lanes (default: %(default)s, the cores up to 2)",
     )
     p.set_defaults(func=run)
 
 
 def obligations(sel: Sequence[Selected], budget: Budget, save_dir: Path) -> list[Obligation]:
     """Every obligation of the selected configurations, from every backend."""
-    found = list(proof_obligations(sel))
-    try:
-        from proofs import fuzz
-    except ImportError:  # the falsification package is not installed in this checkout
-        return found
-    campaigns, experiment = getattr(fuzz, "obligations", None), getattr(fuzz, "paper_obligations", None)
-    if campaigns is not None:
-        found.extend(campaigns(sel, examples=budget.examples, seed=budget.seed, sensors=budget.sensors, save_dir=str(save_dir)))
-    if experiment is not None:
-        found.extend(experiment(sel))
-    return found
+    from proofs.run.catalogue import proof_obligations, search_obligations
+
+    return [
+        *proof_obligations(sel),
+        *search_obligations(sel, examples=budget.examples, seed=budget.seed, sensors=budget.sensors, save_dir=str(save_dir)),
+    ]
 
 
 def acceptances_arg(path: str | None) -> tuple[tuple[Acceptance, ...], str | None]:
     """The acceptances of ``--accept FILE``, or of the project file when it exists, and their file."""
+    from proofs.run.acceptance import load_acceptances
+
     if path is None:
         if not Path(DEFAULT_FILE).is_file():
             return (), None
@@ -128,6 +110,16 @@ def execute(
     progress_stream: TextIO | None = None,
 ) -> Evidence:
     """Run a check and publish its report; returns the evidence the report was rendered from."""
+    from proofs.obligation import select_obligations
+    from proofs.render.progress import Progress
+    from proofs.report import write_report
+    from proofs.report.evidence import Evidence
+    from proofs.report.publish import Staging
+    from proofs.run.acceptance import judge
+    from proofs.run.record import run_record
+    from proofs.run.runner import run as run_obligations
+    from spec.supervisor import supervisor_tree
+
     started = datetime.now(UTC).strftime("%Y-%m-%d %H:%M:%S UTC")
     t0 = time.monotonic()
     staging = Staging(out_dir)
@@ -135,38 +127,34 @@ def execute(
         obs = select_obligations(obligations(sel, budget, staging.path / "scenarios"), only)
         if not obs:
             raise InputError(f"only={list(only)!r}: no obligation matches")
-        progress = Progress(progress_stream or sys.stderr, len(obs))
-        progress.message(f"navproof check ({budget.name}): {len(obs)} obligations on {budget.jobs} lane(s)")
-        order = _run_order(obs)
-        ran = run_lanes(
-            order,
-            lambda ob: budget.proof_timeout_s if ob.kind in ("symbolic", "smt") else budget.search_timeout_s,
-            budget.jobs,
-            progress.started,
-            progress.finished,
-            progress.tick,
-        )
-        by_ob = {id(ob): r for ob, r in zip(order, ran)}
-        # Counterexamples were saved in the staging folder; results name where they will be.
-        results = tuple(staging.relocate(by_ob[id(ob)]) for ob in obs)
-        run = RunResults(results, params_document(sel), __version__, environment())
-        ev = Evidence(
-            run=run,
-            judgement=judge(results, acceptances),
-            acceptances=acceptances,
-            accept_file=accept_path,
-            trees={s.config.name: supervisor_tree(s.config.variant, s.config.params) for s in sel},
-            budget=budget,
-            selection=selection_name,
-            only=tuple(only),
-            command=command,
-            started_utc=started,
-            wall_seconds=time.monotonic() - t0,
-        )
-        progress.message(f"writing the report to {out_dir}")
-        write_report(ev, staging.path)
-        staging.publish()
-        progress.close()
+        with Progress(progress_stream or sys.stderr, len(obs)) as progress:
+            progress.message(f"navproof check ({budget.name}): {len(obs)} obligations on {budget.jobs} lane(s)")
+            order = _run_order(obs)
+            ran = run_obligations(
+                order,
+                lambda ob: budget.proof_timeout_s if ob.kind in ("symbolic", "smt") else budget.search_timeout_s,
+                budget.jobs,
+                progress,
+            )
+            by_ob = {id(ob): r for ob, r in zip(order, ran)}
+            # Counterexamples were saved in the staging folder; results name where they will be.
+            results = tuple(staging.relocate(by_ob[id(ob)]) for ob in obs)
+            ev = Evidence(
+                run=run_record(results, sel),
+                judgement=judge(results, acceptances),
+                acceptances=acceptances,
+                accept_file=accept_path,
+                trees={s.config.name: supervisor_tree(s.config.variant, s.config.params) for s in sel},
+                budget=budget,
+                selection=selection_name,
+                only=tuple(only),
+                command=command,
+                started_utc=started,
+                wall_seconds=time.monotonic() - t0,
+            )
+            progress.message(f"writing the report to {out_dir}")
+            write_report(ev, staging.path)
+            staging.publish()
         return ev
     finally:
         staging.discard()
@@ -184,23 +172,19 @@ def _command(args: argparse.Namespace) -> str:
     return " ".join(shlex.quote(w) for w in words)
 
 
-def _terminated(*_: object) -> None:
-    raise KeyboardInterrupt
-
-
 def run(args: argparse.Namespace) -> int:
     """Execute ``check``."""
+    from proofs.render.progress import clock
+    from proofs.render.table import summary_line
+    from proofs.results import KINDS
+    from proofs.run.selection import select_configs
+
     if args.jobs < 1:
         raise InputError(f"jobs={args.jobs!r}: must be at least 1")
-    sel = selection(args.variant, args.params)
+    sel = select_configs(args.variant, args.params)
     budget = budgets(args.fast, args.seed, args.jobs)
     acceptances, accept_path = acceptances_arg(args.accept)
-    # A terminated run unwinds like an interrupted one: staging removed, lanes stopped.
-    previous = signal.signal(signal.SIGTERM, _terminated)
-    try:
-        ev = execute(sel, budget, args.out, acceptances, accept_path, args.only, args.variant, _command(args))
-    finally:
-        signal.signal(signal.SIGTERM, previous)
+    ev = execute(sel, budget, args.out, acceptances, accept_path, args.only, args.variant, _command(args))
     results = ev.run.results
     j = ev.judgement
     # summary_line counts failing requirements before acceptances; say both.

@@ -5,14 +5,17 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from typing import TYPE_CHECKING
 
-from nav_impl.controller import Controller, Decision
 from proofs.cli.args import finite_list, float_list, params_arg
-from proofs.results import _jsonable
 from spec.configs import CONFIGS
+from spec.errors import InputError
+
+if TYPE_CHECKING:
+    from nav_impl.controller import Decision
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the subcommand."""
     p = sub.add_parser(
         "decide",
@@ -31,13 +34,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``decide``."""
+    from nav_impl.controller import Controller
+
     cfg = CONFIGS[args.variant]
     params = params_arg(args.params, cfg.params)
     ranges = float_list(args.ranges, "ranges", len(params.sensors))
     ctl = Controller(cfg.variant, params, law=args.law or cfg.law, policy_name=cfg.policy)
     if args.goal is None and args.pose is not None:
-        from spec.errors import InputError
-
         raise InputError(f"pose={args.pose!r}: --pose needs --goal")
     if args.goal is not None:
         goal = finite_list(args.goal, "goal", 2)
@@ -51,6 +54,7 @@ def run(args: argparse.Namespace) -> int:
 
 def as_json(dec: Decision, variant: str) -> dict[str, object]:
     """The decision as the documented JSON object (NaN for invalid readings becomes null)."""
+    from proofs.results import _jsonable
 
     def num(x: float) -> float | None:
         return x if math.isfinite(x) else (None if math.isnan(x) else _jsonable(x))

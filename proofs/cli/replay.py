@@ -10,13 +10,8 @@ from __future__ import annotations
 import argparse
 import json
 
-from nav_impl.sim.scenario import load_scenario
-from proofs.cli.simulate import episode_json, episode_text
-from proofs.fuzz.figure import episode_figure
-from proofs.render.atomic import write_text_atomic
 
-
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the subcommand."""
     p = sub.add_parser(
         "replay",
@@ -31,6 +26,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``replay``."""
+    from nav_impl.sim.scenario import load_scenario
+    from proofs.fuzz.figure import episode_figure
+    from proofs.render.atomic import write_text_atomic
+    from proofs.render.episode import episode_json, episode_text
+
     sc = load_scenario(args.file)
     ep = sc.run()
     exp = sc.expected

@@ -18,13 +18,12 @@ from proofs.obligation import Obligation, Outcome
 from spec.configs import Selected
 from spec.errors import InputError
 
-#: Told (obligation id, variant, examples done, examples planned) as a campaign goes.
-ExampleProgress = Callable[[str, str, int, int], None]
+#: Told (examples done, examples planned) as a campaign goes, in the campaign's process.
+ExampleProgress = Callable[[int, int], None]
 
 
 def _campaign_check(
     prop_id: str,
-    ob_id: str,
     sel: Selected,
     sensor: str,
     examples: int,
@@ -33,9 +32,8 @@ def _campaign_check(
     progress: ExampleProgress | None,
     budget_s: float,
 ) -> Outcome:
-    tell = (lambda done, total: progress(ob_id, sel.config.name, done, total)) if progress else None
     return run_campaign(
-        prop_id, sel.config, sensor, examples=examples, seed=seed, budget_s=budget_s, save_dir=save_dir, progress=tell
+        prop_id, sel.config, sensor, examples=examples, seed=seed, budget_s=budget_s, save_dir=save_dir, progress=progress
     )
 
 
@@ -61,7 +59,7 @@ def obligations(
         for sensor in sensors:
             for prop in PROPERTIES.values():
                 ob_id = f"{prop.id}-{sensor.upper()}"
-                check = partial(_campaign_check, prop.id, ob_id, sel, sensor, examples, seed, save_dir, progress)
+                check = partial(_campaign_check, prop.id, sel, sensor, examples, seed, save_dir, progress)
                 out.append(
                     Obligation(
                         id=ob_id,

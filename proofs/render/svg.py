@@ -14,9 +14,12 @@ scripts: every attribute is inline so that the output survives being pasted anyw
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from xml.sax.saxutils import escape
+
+#: Data coordinate to pixel coordinate along one axis.
+_Scale = Callable[[float], float]
 
 PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f")
 
@@ -270,7 +273,7 @@ class Axes:
         out.append("</g>")
         return "\n".join(out)
 
-    def _draw(self, m: _Mark, X, Y, scale: float, left: float, pw: float) -> list[str]:
+    def _draw(self, m: _Mark, X: _Scale, Y: _Scale, scale: float, left: float, pw: float) -> list[str]:
         st = m.style
         if m.kind == "line":
             runs, cur = [], []
@@ -316,11 +319,12 @@ class Axes:
         x, y = m.data
         if not (_finite(x) and _finite(y)):
             return []
-        out = [_symbol(st["shape"], X(x), Y(y), float(st["size"]), str(st["color"]))]  # type: ignore[arg-type]
+        size = st["size"]
+        assert isinstance(size, (int, float)), size
+        out = [_symbol(str(st["shape"]), X(x), Y(y), float(size), str(st["color"]))]
         if st["text"]:
             out.append(
-                f'<text x="{_f(X(x) + st["size"] + 3)}" y="{_f(Y(y) - st["size"] - 2)}" font-weight="bold">'
-                f"{escape(str(st['text']))}</text>"
+                f'<text x="{_f(X(x) + size + 3)}" y="{_f(Y(y) - size - 2)}" font-weight="bold">{escape(str(st["text"]))}</text>'
             )
         return out
 
@@ -367,12 +371,12 @@ def _symbol(shape: str, x: float, y: float, s: float, color: str) -> str:
             f'<path d="M{_f(x - s)} {_f(y - s)}L{_f(x + s)} {_f(y + s)}M{_f(x - s)} {_f(y + s)}L{_f(x + s)} {_f(y - s)}"'
             f' stroke="{color}" stroke-width="2.5"/>'
         )
-    pts = []
+    star = []
     for k in range(10):
         r = s * (1.0 if k % 2 == 0 else 0.45)
         a = -math.pi / 2 + k * math.pi / 5
-        pts.append(f"{_f(x + r * math.cos(a))},{_f(y + r * math.sin(a))}")
-    return f'<polygon points="{" ".join(pts)}" fill="{color}" stroke="#000000"/>'
+        star.append(f"{_f(x + r * math.cos(a))},{_f(y + r * math.sin(a))}")
+    return f'<polygon points="{" ".join(star)}" fill="{color}" stroke="#000000"/>'
 
 
 def figure(panels: Sequence[Axes], columns: int = 1, title: str = "", ids: str = "p") -> str:

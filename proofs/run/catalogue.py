@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from proofs.obligation import Obligation
+from proofs.run.runner import report_progress
 from spec.configs import Selected
 
 
@@ -14,3 +15,14 @@ def proof_obligations(selected: Sequence[Selected]) -> list[Obligation]:
     from proofs.symbolic import obligations as symbolic_obligations
 
     return [*symbolic_obligations(selected), *smt_obligations(selected)]
+
+
+def search_obligations(
+    selected: Sequence[Selected], *, examples: int, seed: int, sensors: Sequence[str], save_dir: str | None
+) -> list[Obligation]:
+    """Falsification campaigns (hypothesis) per sonar model, and the paper's experiment with the
+    first of ``sensors``: what ``navproof fuzz`` runs. Campaigns report their examples to the runner."""
+    from proofs.fuzz import obligations, paper_obligations
+
+    campaigns = obligations(selected, examples=examples, seed=seed, sensors=sensors, save_dir=save_dir, progress=report_progress)
+    return [*campaigns, *paper_obligations(selected, sensor=sensors[0])]

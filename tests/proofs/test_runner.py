@@ -1,16 +1,26 @@
-"""The obligation runner: budgets give unknown, crashes give error, never a false proof."""
+"""The obligation runner: budgets give unknown, crashes give error, never a false proof, and the
+display hears every obligation start and end, and a check's progress, in the main process."""
 
 from __future__ import annotations
 
+import os
 import time
+from collections.abc import Callable
+
+import pytest
 
 from proofs.obligation import Obligation, Outcome
-from proofs.results import Verdict
-from proofs.run.runner import run_all, run_one
+from proofs.results import Result, Verdict
+from proofs.run import runner
+from proofs.run.runner import report_progress, run, run_one
 
 
-def _ob(check, kind: str = "smt") -> Obligation:
+def _ob(check: Callable[[float], Outcome], kind: str = "smt") -> Obligation:
     return Obligation(id="T-1", kind=kind, statement="test claim", role="requirement", variant="corrected", check=check)
+
+
+def _crashes(budget_s: float) -> Outcome:
+    raise ZeroDivisionError("division by zero")
 
 
 def _sleeps(budget_s: float) -> Outcome:
@@ -18,16 +28,48 @@ def _sleeps(budget_s: float) -> Outcome:
     return Outcome(Verdict.proved)
 
 
-def test_overrun_is_unknown_not_proved() -> None:
+class _Recorder:
+    """A display that writes down what it is told, with the process it was told in."""
+
+    def __init__(self) -> None:
+        self.events: list[tuple[object, ...]] = []
+
+    def started(self, ob: Obligation) -> None:
+        self.events.append(("started", ob.id, os.getpid()))
+
+    def advanced(self, ob: Obligation, done: int, total: int) -> None:
+        self.events.append(("advanced", ob.id, done, total, os.getpid()))
+
+    def finished(self, ob: Obligation, result: Result) -> None:
+        self.events.append(("finished", ob.id, result.verdict, os.getpid()))
+
+    def tick(self) -> None:
+        pass
+
+
+def _counts(budget_s: float) -> Outcome:
+    for done in (1, 2, 3):
+        report_progress(done, 3)
+    return Outcome(Verdict.not_refuted, details={"examples": 3})
+
+
+def test_overrun_is_unknown_not_proved(monkeypatch: pytest.MonkeyPatch) -> None:
     """A check that overruns its budget is killed and reported unknown with the time spent."""
+    monkeypatch.setattr(runner, "GRACE_S", 0.1)
     r = run_one(_ob(_sleeps), budget_s=0.2)
     assert r.verdict is Verdict.unknown and "timeout" in r.message and r.seconds >= 0.2
 
 
 def test_crash_is_error() -> None:
     """An exception inside a check becomes an error verdict naming the exception."""
-    r = run_one(_ob(lambda b: 1 / 0), budget_s=5)
+    r = run_one(_ob(_crashes), budget_s=5)
     assert r.verdict is Verdict.error and "ZeroDivisionError" in r.message
+
+
+def test_dead_check_process_is_error() -> None:
+    """A check process that dies without answering is an error, not a timeout."""
+    r = run_one(_ob(lambda b: os._exit(3)), budget_s=30)
+    assert r.verdict is Verdict.error and "exit code 3" in r.message
 
 
 def test_refutation_without_witness_is_error() -> None:
@@ -49,8 +91,25 @@ def test_outcome_details_survive_the_process_boundary() -> None:
     assert r.verdict is Verdict.refuted and r.witness == {"ranges": [0.1] * 8} and r.details == {"n": 3}
 
 
-def test_run_all_reports_progress_before_and_after() -> None:
-    """The progress callback sees each obligation once before (None) and once after (a Result)."""
-    seen = []
-    run_all([_ob(lambda b: Outcome(Verdict.proved))], 5, progress=lambda ob, i, n, r: seen.append(r is None))
-    assert seen == [True, False]
+def test_display_hears_start_progress_and_end_in_this_process() -> None:
+    """A serial run tells the display, here, that the check started, each progress report, and the end."""
+    shown = _Recorder()
+    [r] = run([_ob(_counts)], lambda ob: 10.0, jobs=1, display=shown)
+    here = os.getpid()
+    assert r.verdict is Verdict.not_refuted and shown.events == [
+        ("started", "T-1", here),
+        ("advanced", "T-1", 1, 3, here),
+        ("advanced", "T-1", 2, 3, here),
+        ("advanced", "T-1", 3, 3, here),
+        ("finished", "T-1", Verdict.not_refuted, here),
+    ]
+
+
+def test_progress_outside_the_runner_is_ignored() -> None:
+    """A check called directly, not under the runner, may report progress to no one."""
+    assert _counts(1.0).verdict is Verdict.not_refuted
+
+
+def test_no_obligations_is_no_results() -> None:
+    """An empty run starts no lane and returns no result."""
+    assert run([], lambda ob: 1.0, jobs=2) == []

@@ -38,7 +38,7 @@ def result(
 
 def evidence(results: list[Result], acceptances: tuple[Acceptance, ...] = ()) -> Evidence:
     """Evidence around hand-built results, with the real trees and parameters of every configuration."""
-    from proofs.cli.prove import environment, params_document
+    from proofs.run.record import environment, params_document
 
     sel = select("all")
     run = RunResults(tuple(results), params_document(sel), "0.1.0", environment())

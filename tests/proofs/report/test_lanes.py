@@ -1,19 +1,23 @@
-"""Parallel lanes: results come back in obligation order, and a crash stays one error result."""
+"""Parallel lanes: results come back in obligation order, a crash stays one error result, and a
+lane that dies costs only the obligation it was running."""
 
 from __future__ import annotations
 
+import os
+import signal
 import time
+from collections.abc import Callable
 
 from proofs.obligation import Obligation, Outcome
-from proofs.results import Verdict
-from proofs.run.lanes import run_lanes
+from proofs.results import Result, Verdict
+from proofs.run.runner import run
 
 
-def _ob(i: int, check) -> Obligation:
+def _ob(i: int, check: Callable[[float], Outcome]) -> Obligation:
     return Obligation(f"T-{i}", "smt", "claim", "requirement", "corrected", check)
 
 
-def _slow_first(i: int):
+def _slow_first(i: int) -> Callable[[float], Outcome]:
     def check(budget_s: float) -> Outcome:
         time.sleep(0.3 if i == 0 else 0.0)
         return Outcome(Verdict.proved, message=str(i))
@@ -21,16 +25,51 @@ def _slow_first(i: int):
     return check
 
 
+def _crashes(budget_s: float) -> Outcome:
+    raise ZeroDivisionError("division by zero")
+
+
+def _kills_its_lane(budget_s: float) -> Outcome:
+    os.kill(os.getppid(), signal.SIGKILL)  # the check's parent is the lane running it
+    time.sleep(5)  # the orphaned check lives on a while, so the lane's death must be seen without it
+    return Outcome(Verdict.proved)
+
+
+class _Finished:
+    def __init__(self) -> None:
+        self.ids: list[str] = []
+
+    def started(self, ob: Obligation) -> None:
+        pass
+
+    def advanced(self, ob: Obligation, done: int, total: int) -> None:
+        pass
+
+    def finished(self, ob: Obligation, result: Result) -> None:
+        self.ids.append(result.id)
+
+    def tick(self) -> None:
+        pass
+
+
 def test_results_in_obligation_order() -> None:
     """With two lanes and a slow first obligation, results still come back in input order."""
     obs = [_ob(i, _slow_first(i)) for i in range(4)]
-    seen: list[str] = []
-    out = run_lanes(obs, lambda ob: 10.0, 2, lambda ob: None, lambda ob, r: seen.append(r.id))
-    assert [r.message for r in out] == ["0", "1", "2", "3"] and sorted(seen) == [f"T-{i}" for i in range(4)]
+    shown = _Finished()
+    out = run(obs, lambda ob: 10.0, jobs=2, display=shown)
+    assert [r.message for r in out] == ["0", "1", "2", "3"] and sorted(shown.ids) == [f"T-{i}" for i in range(4)]
 
 
 def test_crash_is_one_error() -> None:
     """A check that raises is an error result; the other obligations still run."""
-    obs = [_ob(0, lambda b: 1 / 0), _ob(1, _slow_first(1))]
-    out = run_lanes(obs, lambda ob: 10.0, 2, lambda ob: None, lambda ob, r: None)
+    obs = [_ob(0, _crashes), _ob(1, _slow_first(1))]
+    out = run(obs, lambda ob: 10.0, jobs=2)
     assert [r.verdict for r in out] == [Verdict.error, Verdict.proved]
+
+
+def test_dead_lane_is_one_error_and_the_run_goes_on() -> None:
+    """A lane killed mid-check gives its obligation an error result; a new lane runs the rest."""
+    obs = [_ob(0, _kills_its_lane), *(_ob(i, _slow_first(i)) for i in (1, 2))]
+    out = run(obs, lambda ob: 10.0, jobs=1)
+    assert [r.verdict for r in out] == [Verdict.error, Verdict.proved, Verdict.proved]
+    assert "worker lane died" in out[0].message

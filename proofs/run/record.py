@@ -1,0 +1,46 @@
+"""The record of a run: its results with the parameters and software versions that produced them."""
+
+from __future__ import annotations
+
+import platform
+from collections.abc import Sequence
+
+from proofs import __version__
+from proofs.results import Result, RunResults
+from spec.configs import Selected
+
+
+def params_document(sel: Sequence[Selected]) -> dict[str, object]:
+    """The parameters of every selected configuration, for the results file."""
+    return {
+        s.config.name: {
+            "variant": s.config.variant,
+            "law": s.config.law,
+            "policy": s.config.policy,
+            "role": s.role,
+            **s.config.params.to_dict(),
+        }
+        for s in sel
+    }
+
+
+def environment() -> dict[str, str]:
+    """Versions of everything that produced the evidence."""
+    import hypothesis
+    import numpy
+    import sympy
+    import z3
+
+    return {
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "sympy": sympy.__version__,
+        "hypothesis": hypothesis.__version__,
+        "platform": platform.platform(),
+        "z3": z3.get_version_string(),
+    }
+
+
+def run_record(results: Sequence[Result], sel: Sequence[Selected]) -> RunResults:
+    """The results of a run over ``sel``, with its parameters and this environment."""
+    return RunResults(tuple(results), params_document(sel), __version__, environment())
