@@ -3,7 +3,13 @@
 from __future__ import annotations
 
 import json
+import os
+import signal
+import subprocess
+import sys
+import time
 import xml.etree.ElementTree as ET
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -14,6 +20,7 @@ from proofs.results import RunResults
 SECTIONS = ("summary", "ledger", "equations", "supervisor", "falsification", "experiment", "run")
 
 
+@pytest.mark.slow
 def test_report_files_are_written(real_run) -> None:
     """The run publishes report.html, report.md, results.json and junit.xml and no staging folder."""
     _, out = real_run
@@ -21,6 +28,7 @@ def test_report_files_are_written(real_run) -> None:
     assert not [p for p in out.iterdir() if p.name.startswith(".")]
 
 
+@pytest.mark.slow
 def test_results_json_is_the_run(real_run) -> None:
     """results.json reads back as the same obligations and verdicts the run judged."""
     ev, out = real_run
@@ -28,12 +36,14 @@ def test_results_json_is_the_run(real_run) -> None:
     assert [(r.id, r.variant, r.verdict) for r in back.results] == [(r.id, r.variant, r.verdict) for r in ev.run.results]
 
 
+@pytest.mark.slow
 def test_every_kind_ran(real_run) -> None:
     """The small run has symbolic, SMT, falsification and simulation results, all decided."""
     ev, _ = real_run
     assert {r.kind for r in ev.run.results} == {"symbolic", "smt", "fuzz", "sim"}
 
 
+@pytest.mark.slow
 def test_junit_counts_agree_with_exit_code(real_run) -> None:
     """JUnit has a failure or error exactly when the run's exit code is 1."""
     ev, out = real_run
@@ -42,12 +52,14 @@ def test_junit_counts_agree_with_exit_code(real_run) -> None:
     assert (failed > 0) == (ev.exit_code == 1)
 
 
+@pytest.mark.slow
 def test_markdown_has_every_section(real_run) -> None:
     """report.md carries every section of the report."""
     md = (real_run[1] / "report.md").read_text()
     assert all(f'<a id="{s}"></a>' in md for s in SECTIONS)
 
 
+@pytest.mark.slow
 def test_counterexamples_are_published_and_named(real_run) -> None:
     """Every refuted campaign's scenario file is in the report folder and named in report.html."""
     ev, out = real_run
@@ -102,43 +114,37 @@ def _live(pgid: int) -> list[int]:
     return out
 
 
-def _group_alive(pgid: int) -> list[int]:
-    """The live processes of a group once killed ones have had a moment to be reaped."""
-    import time
+def _wait_for(condition: Callable[[], bool], timeout_s: float) -> bool:
+    """Poll ``condition`` until it holds or ``timeout_s`` has passed; whether it held."""
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.05)
+    return True
 
-    for _ in range(100):
-        if not _live(pgid):
-            return []
-        time.sleep(0.1)
-    return _live(pgid)
 
-
+@pytest.mark.slow
 def test_terminated_run_keeps_previous_report_and_stops(tmp_path: Path) -> None:
     """SIGTERM mid-run exits 130, removes the staging folder, keeps the old report and leaves no process."""
-    import os
-    import signal
-    import subprocess
-    import sys
-    import time
-
     (tmp_path / "report.html").write_text("previous")
+    argv = ["check", "--fast", "--jobs", "2", "--out", str(tmp_path), "--only", "SIM-NO-COLLISION-*"]
     proc = subprocess.Popen(
-        [sys.executable, "-m", "proofs.cli", "check", "--fast", "--out", str(tmp_path), "--only", "SIM-NO-COLLISION-*"],
+        [sys.executable, "-m", "proofs.cli", *argv],
         start_new_session=True,
         stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
     )
     try:
-        for _ in range(600):  # wait until the run is under way: its staging folder exists
-            if any(p.name.startswith(".navproof-staging-") for p in tmp_path.iterdir()):
-                break
-            time.sleep(0.05)
-        time.sleep(1.0)  # let the lanes start their campaigns
-        assert len(_live(proc.pid)) > 1  # the run and its lanes
+        # Under way: the staging folder exists and the run, two lanes and a campaign are alive.
+        assert _wait_for(lambda: any(p.name.startswith(".navproof-staging-") for p in tmp_path.iterdir()), 120)
+        assert _wait_for(lambda: len(_live(proc.pid)) >= 4, 120)
         proc.send_signal(signal.SIGTERM)
-        assert proc.wait(timeout=60) == 130
+        _, err = proc.communicate(timeout=120)
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
-    assert _group_alive(proc.pid) == [] and [p.name for p in tmp_path.iterdir()] == ["report.html"]
+    assert proc.returncode == 130 and "Traceback" not in err
+    assert _wait_for(lambda: not _live(proc.pid), 30) and [p.name for p in tmp_path.iterdir()] == ["report.html"]
     assert (tmp_path / "report.html").read_text() == "previous"

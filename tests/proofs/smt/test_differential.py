@@ -71,6 +71,7 @@ def _controller(variant: str) -> CompiledTree:
     return compiled(CONFIGS[variant].variant, CONFIGS[variant].params)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("variant", list(CONFIGS))
 def test_double_term_agrees_with_both_forms(outcome: Get, variant: str) -> None:
     """On >3,000 inputs per variant (thresholds, ties, invalid readings, every witness) the double term picks
