@@ -19,7 +19,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pytestmark = pytest.mark.slow
+# The browser reads the small real check's report; with test_check.py's tests of the same run
+# these stay on one xdist worker (--dist loadgroup), so the run is made once.
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("real_run")]
 
 CHROMIUM = "/usr/bin/chromium"
 FLAGS = (

@@ -15,13 +15,18 @@ from pathlib import Path
 import pytest
 
 from proofs.cli import main
+from proofs.report.evidence import Evidence
 from proofs.results import RunResults
+
+#: The tests of the small real run (here and in test_browser.py) share one xdist worker, which makes it once.
+ONE_WORKER = pytest.mark.xdist_group("real_run")
 
 SECTIONS = ("summary", "ledger", "equations", "supervisor", "falsification", "experiment", "run")
 
 
 @pytest.mark.slow
-def test_report_files_are_written(real_run) -> None:
+@ONE_WORKER
+def test_report_files_are_written(real_run: tuple[Evidence, Path]) -> None:
     """The run publishes report.html, report.md, results.json and junit.xml and no staging folder."""
     _, out = real_run
     assert {"report.html", "report.md", "results.json", "junit.xml"} <= {p.name for p in out.iterdir()}
@@ -29,7 +34,8 @@ def test_report_files_are_written(real_run) -> None:
 
 
 @pytest.mark.slow
-def test_results_json_is_the_run(real_run) -> None:
+@ONE_WORKER
+def test_results_json_is_the_run(real_run: tuple[Evidence, Path]) -> None:
     """results.json reads back as the same obligations and verdicts the run judged."""
     ev, out = real_run
     back = RunResults.from_json(json.loads((out / "results.json").read_text()))
@@ -37,14 +43,16 @@ def test_results_json_is_the_run(real_run) -> None:
 
 
 @pytest.mark.slow
-def test_every_kind_ran(real_run) -> None:
+@ONE_WORKER
+def test_every_kind_ran(real_run: tuple[Evidence, Path]) -> None:
     """The small run has symbolic, SMT, falsification and simulation results, all decided."""
     ev, _ = real_run
     assert {r.kind for r in ev.run.results} == {"symbolic", "smt", "fuzz", "sim"}
 
 
 @pytest.mark.slow
-def test_junit_counts_agree_with_exit_code(real_run) -> None:
+@ONE_WORKER
+def test_junit_counts_agree_with_exit_code(real_run: tuple[Evidence, Path]) -> None:
     """JUnit has a failure or error exactly when the run's exit code is 1."""
     ev, out = real_run
     root = ET.parse(out / "junit.xml").getroot()
@@ -53,14 +61,16 @@ def test_junit_counts_agree_with_exit_code(real_run) -> None:
 
 
 @pytest.mark.slow
-def test_markdown_has_every_section(real_run) -> None:
+@ONE_WORKER
+def test_markdown_has_every_section(real_run: tuple[Evidence, Path]) -> None:
     """report.md carries every section of the report."""
     md = (real_run[1] / "report.md").read_text()
     assert all(f'<a id="{s}"></a>' in md for s in SECTIONS)
 
 
 @pytest.mark.slow
-def test_counterexamples_are_published_and_named(real_run) -> None:
+@ONE_WORKER
+def test_counterexamples_are_published_and_named(real_run: tuple[Evidence, Path]) -> None:
     """Every refuted campaign's scenario file is in the report folder and named in report.html."""
     ev, out = real_run
     html = (out / "report.html").read_text()
