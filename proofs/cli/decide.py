@@ -22,11 +22,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="decide one step for raw sonar readings",
         description="Run a supervisor variant on one raw sonar vector (Table 1 order).",
     )
-    p.add_argument("--variant", choices=list(CONFIGS), default="corrected")
+    p.add_argument("--variant", choices=list(CONFIGS), default="corrected", help="configuration")
     p.add_argument("--ranges", required=True, help="raw readings d0,d1,...,d7 in metres")
     p.add_argument("--goal", help="goal X,Y in the world frame (m)")
     p.add_argument("--pose", help="robot pose X,Y,THETA (m, m, rad); default 0,0,0")
-    p.add_argument("--params", help="TOML parameter file over the variant's parameters")
+    p.add_argument("--params", metavar="FILE", help="TOML parameter file over the variant's parameters")
     p.add_argument("--law", choices=["eq16", "arc"], help="velocity law (default: the variant's)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)

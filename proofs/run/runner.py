@@ -253,4 +253,4 @@ def run(obligations: Sequence[Obligation], budget_of: BudgetOf, jobs: int = 1, d
             if proc.is_alive():
                 proc.terminate()
             proc.join(5.0)
-    return [r if r is not None else _lost(ob, "not run: every worker lane died") for ob, r in zip(obligations, results)]
+    return [r if r is not None else _lost(ob, "not run: its worker lane died first") for ob, r in zip(obligations, results)]
