@@ -36,6 +36,9 @@ GRACE_S = 2.0
 #: Longest wait of the main process between two ``Display.tick`` calls.
 TICK_S = 1.0
 
+#: The signals that stop a run: Ctrl-C and termination.
+_STOP_SIGNALS = {signal.SIGINT, signal.SIGTERM}
+
 
 class Display(Protocol):
     """What the runner tells about a run as it goes, always in the main process."""
@@ -184,6 +187,8 @@ def _lane(obligations: Sequence[Obligation], budget_of: BudgetOf, counter: Synch
     # Ctrl-C reaches the whole process group; the main process alone answers it (by stopping
     # the lanes), so that no lane or check prints a traceback.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # Blocked since the fork (see run); a stop that came meanwhile is delivered now, to _stop.
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, _STOP_SIGNALS)
     try:
         while True:
             with counter.get_lock():
@@ -211,9 +216,16 @@ def run(obligations: Sequence[Obligation], budget_of: BudgetOf, jobs: int = 1, d
         recv, send = ctx.Pipe(duplex=False)
         # Not daemonic: a lane forks the check processes, which daemons may not.
         proc = ctx.Process(target=_lane, args=(obligations, budget_of, counter, send))
-        proc.start()
+        # A lane must never run this process's handlers (the CLI's raise KeyboardInterrupt, a
+        # traceback in a lane), so it starts with the stop signals blocked until its own are set.
+        # Blocked here too until the lane is registered, so that a stop cannot leave it unstopped.
+        mask = signal.pthread_sigmask(signal.SIG_BLOCK, _STOP_SIGNALS)
+        try:
+            proc.start()
+            lanes[recv] = (proc, [])
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, mask)
         send.close()
-        lanes[recv] = (proc, [])
 
     try:
         for _ in range(min(jobs, len(obligations))):

@@ -3,10 +3,14 @@ lane that dies costs only the obligation it was running."""
 
 from __future__ import annotations
 
+import multiprocessing.util
 import os
 import signal
 import time
 from collections.abc import Callable
+from types import FrameType
+
+import pytest
 
 from proofs.obligation import Obligation, Outcome
 from proofs.results import Result, Verdict
@@ -73,3 +77,23 @@ def test_dead_lane_is_one_error_and_the_run_goes_on() -> None:
     out = run(obs, lambda ob: 10.0, jobs=1)
     assert [r.verdict for r in out] == [Verdict.error, Verdict.proved, Verdict.proved]
     assert "worker lane died" in out[0].message
+
+
+def _interrupted(signum: int, frame: FrameType | None) -> None:
+    raise KeyboardInterrupt
+
+
+def test_stop_while_lanes_start_prints_no_traceback(monkeypatch: pytest.MonkeyPatch, capfd: pytest.CaptureFixture[str]) -> None:
+    """Lanes stopped while still starting neither run the caller's handlers nor print a traceback."""
+    # Every lane is still inside multiprocessing's start-up when the run is interrupted.
+    monkeypatch.setattr(multiprocessing.util, "_close_stdin", lambda: time.sleep(1.0))
+    previous = {s: signal.signal(s, _interrupted) for s in (signal.SIGTERM, signal.SIGALRM)}
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.2)
+        with pytest.raises(KeyboardInterrupt):
+            run([_ob(i, _slow_first(i)) for i in range(4)], lambda ob: 10.0, jobs=2)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+    assert "Traceback" not in capfd.readouterr().err
