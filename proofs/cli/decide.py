@@ -5,25 +5,28 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from typing import TYPE_CHECKING
 
-from nav_impl.controller import Controller, Decision
 from proofs.cli.args import finite_list, float_list, params_arg
-from proofs.results import _jsonable
 from spec.configs import CONFIGS
+from spec.errors import InputError
+
+if TYPE_CHECKING:
+    from nav_impl.controller import Decision
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the subcommand."""
     p = sub.add_parser(
         "decide",
         help="decide one step for raw sonar readings",
         description="Run a supervisor variant on one raw sonar vector (Table 1 order).",
     )
-    p.add_argument("--variant", choices=list(CONFIGS), default="corrected")
+    p.add_argument("--variant", choices=list(CONFIGS), default="corrected", help="configuration")
     p.add_argument("--ranges", required=True, help="raw readings d0,d1,...,d7 in metres")
     p.add_argument("--goal", help="goal X,Y in the world frame (m)")
     p.add_argument("--pose", help="robot pose X,Y,THETA (m, m, rad); default 0,0,0")
-    p.add_argument("--params", help="TOML parameter file over the variant's parameters")
+    p.add_argument("--params", metavar="FILE", help="TOML parameter file over the variant's parameters")
     p.add_argument("--law", choices=["eq16", "arc"], help="velocity law (default: the variant's)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
@@ -31,13 +34,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``decide``."""
+    from nav_impl.controller import Controller
+
     cfg = CONFIGS[args.variant]
     params = params_arg(args.params, cfg.params)
     ranges = float_list(args.ranges, "ranges", len(params.sensors))
     ctl = Controller(cfg.variant, params, law=args.law or cfg.law, policy_name=cfg.policy)
     if args.goal is None and args.pose is not None:
-        from spec.errors import InputError
-
         raise InputError(f"pose={args.pose!r}: --pose needs --goal")
     if args.goal is not None:
         goal = finite_list(args.goal, "goal", 2)
@@ -51,6 +54,7 @@ def run(args: argparse.Namespace) -> int:
 
 def as_json(dec: Decision, variant: str) -> dict[str, object]:
     """The decision as the documented JSON object (NaN for invalid readings becomes null)."""
+    from proofs.results import _jsonable
 
     def num(x: float) -> float | None:
         return x if math.isfinite(x) else (None if math.isnan(x) else _jsonable(x))

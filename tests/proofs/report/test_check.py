@@ -3,34 +3,50 @@
 from __future__ import annotations
 
 import json
+import os
+import signal
+import subprocess
+import sys
+import time
 import xml.etree.ElementTree as ET
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 
 from proofs.cli import main
 from proofs.records import FuzzWitness
+from proofs.report.evidence import Evidence
 from proofs.results import RunResults
 from proofs.schema import encode
+
+#: The tests of the small real run (here and in test_browser.py) share one xdist worker, which makes it once.
+ONE_WORKER = pytest.mark.xdist_group("real_run")
 
 SECTIONS = ("summary", "ledger", "equations", "supervisor", "falsification", "experiment", "run")
 
 
-def test_report_files_are_written(real_run) -> None:
+@pytest.mark.slow
+@ONE_WORKER
+def test_report_files_are_written(real_run: tuple[Evidence, Path]) -> None:
     """The run publishes report.html, report.md, results.json and junit.xml and no staging folder."""
     _, out = real_run
     assert {"report.html", "report.md", "results.json", "junit.xml"} <= {p.name for p in out.iterdir()}
     assert not [p for p in out.iterdir() if p.name.startswith(".")]
 
 
-def test_results_json_is_the_run(real_run) -> None:
+@pytest.mark.slow
+@ONE_WORKER
+def test_results_json_is_the_run(real_run: tuple[Evidence, Path]) -> None:
     """results.json reads back as the same obligations and verdicts the run judged."""
     ev, out = real_run
     back = RunResults.from_json(json.loads((out / "results.json").read_text()))
     assert [(r.id, r.variant, r.verdict) for r in back.results] == [(r.id, r.variant, r.verdict) for r in ev.run.results]
 
 
-def test_results_json_round_trips_every_record(real_run) -> None:
+@pytest.mark.slow
+@ONE_WORKER
+def test_results_json_round_trips_every_record(real_run: tuple[Evidence, Path]) -> None:
     """results.json reads back as the same typed witness and details for every obligation (nan compared as text)."""
     ev, out = real_run
     back = RunResults.from_json(json.loads((out / "results.json").read_text()))
@@ -41,13 +57,17 @@ def test_results_json_round_trips_every_record(real_run) -> None:
     assert records(back.results) == records(ev.run.results)
 
 
-def test_every_kind_ran(real_run) -> None:
+@pytest.mark.slow
+@ONE_WORKER
+def test_every_kind_ran(real_run: tuple[Evidence, Path]) -> None:
     """The small run has symbolic, SMT, falsification and simulation results, all decided."""
     ev, _ = real_run
     assert {r.kind for r in ev.run.results} == {"symbolic", "smt", "fuzz", "sim"}
 
 
-def test_junit_counts_agree_with_exit_code(real_run) -> None:
+@pytest.mark.slow
+@ONE_WORKER
+def test_junit_counts_agree_with_exit_code(real_run: tuple[Evidence, Path]) -> None:
     """JUnit has a failure or error exactly when the run's exit code is 1."""
     ev, out = real_run
     root = ET.parse(out / "junit.xml").getroot()
@@ -55,13 +75,17 @@ def test_junit_counts_agree_with_exit_code(real_run) -> None:
     assert (failed > 0) == (ev.exit_code == 1)
 
 
-def test_markdown_has_every_section(real_run) -> None:
+@pytest.mark.slow
+@ONE_WORKER
+def test_markdown_has_every_section(real_run: tuple[Evidence, Path]) -> None:
     """report.md carries every section of the report."""
     md = (real_run[1] / "report.md").read_text()
     assert all(f'<a id="{s}"></a>' in md for s in SECTIONS)
 
 
-def test_counterexamples_are_published_and_named(real_run) -> None:
+@pytest.mark.slow
+@ONE_WORKER
+def test_counterexamples_are_published_and_named(real_run: tuple[Evidence, Path]) -> None:
     """Every refuted campaign's scenario file is in the report folder and named in report.html."""
     ev, out = real_run
     html = (out / "report.html").read_text()
@@ -115,43 +139,37 @@ def _live(pgid: int) -> list[int]:
     return out
 
 
-def _group_alive(pgid: int) -> list[int]:
-    """The live processes of a group once killed ones have had a moment to be reaped."""
-    import time
+def _wait_for(condition: Callable[[], bool], timeout_s: float) -> bool:
+    """Poll ``condition`` until it holds or ``timeout_s`` has passed; whether it held."""
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.05)
+    return True
 
-    for _ in range(100):
-        if not _live(pgid):
-            return []
-        time.sleep(0.1)
-    return _live(pgid)
 
-
+@pytest.mark.slow
 def test_terminated_run_keeps_previous_report_and_stops(tmp_path: Path) -> None:
     """SIGTERM mid-run exits 130, removes the staging folder, keeps the old report and leaves no process."""
-    import os
-    import signal
-    import subprocess
-    import sys
-    import time
-
     (tmp_path / "report.html").write_text("previous")
+    argv = ["check", "--fast", "--jobs", "2", "--out", str(tmp_path), "--only", "SIM-NO-COLLISION-*"]
     proc = subprocess.Popen(
-        [sys.executable, "-m", "proofs.cli", "check", "--fast", "--out", str(tmp_path), "--only", "SIM-NO-COLLISION-*"],
+        [sys.executable, "-m", "proofs.cli", *argv],
         start_new_session=True,
         stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
     )
     try:
-        for _ in range(600):  # wait until the run is under way: its staging folder exists
-            if any(p.name.startswith(".navproof-staging-") for p in tmp_path.iterdir()):
-                break
-            time.sleep(0.05)
-        time.sleep(1.0)  # let the lanes start their campaigns
-        assert len(_live(proc.pid)) > 1  # the run and its lanes
+        # Under way: the staging folder exists and the run, two lanes and a campaign are alive.
+        assert _wait_for(lambda: any(p.name.startswith(".navproof-staging-") for p in tmp_path.iterdir()), 120)
+        assert _wait_for(lambda: len(_live(proc.pid)) >= 4, 120)
         proc.send_signal(signal.SIGTERM)
-        assert proc.wait(timeout=60) == 130
+        _, err = proc.communicate(timeout=120)
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
-    assert _group_alive(proc.pid) == [] and [p.name for p in tmp_path.iterdir()] == ["report.html"]
+    assert proc.returncode == 130 and "Traceback" not in err
+    assert _wait_for(lambda: not _live(proc.pid), 30) and [p.name for p in tmp_path.iterdir()] == ["report.html"]
     assert (tmp_path / "report.html").read_text() == "previous"
