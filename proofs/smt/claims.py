@@ -9,11 +9,12 @@ proof); for reachability and coverage they ask for the behaviour itself (sat is 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Protocol
 
 import z3
 
+from proofs.records import Behaviour
 from proofs.smt.replay import Witness, holds, replay
 from proofs.smt.term import TreeTerm
 from spec.properties import BY_ID, Never, Property
@@ -30,13 +31,13 @@ class Search:
 
 
 class Encoding(Protocol):
-    """What a semantics offers the property encodings (``RealEncoding``, ``DoubleEncoding``)."""
+    """What a semantics offers the property encodings (``RealEncoding``, ``DoubleEncoding``): the
+    tree as terms at the input point or at its mirror image (made on first use, so a formula is
+    built before the constraints are read), its side constraints, and models made into witnesses."""
 
     semantics: str
-    point: object
-    mirror: object
 
-    def terms(self, tree: Tree, point: object | None = None) -> list[TreeTerm]: ...
+    def terms(self, tree: Tree, mirrored: bool = False) -> list[TreeTerm]: ...
     def constraints(self) -> list[z3.BoolRef]: ...
     def concretize(self, model: z3.ModelRef, search: Search) -> tuple[Witness | None, list[z3.BoolRef]]: ...
 
@@ -48,12 +49,12 @@ class Question:
     label: str
     formula: Callable[[Encoding], z3.BoolRef]
     shows: Callable[[Witness], bool]
-    describe: Callable[[Witness], dict[str, object]]  # what the witness does, for the report
+    describe: Callable[[Witness], Behaviour]  # what the witness does, for the report
 
 
-def _states(tree: Tree, w: Witness) -> dict[str, object]:
+def _states(tree: Tree, w: Witness) -> Behaviour:
     r = replay(tree, w)
-    return {"state": r.scalar_state.value, "leaf": r.scalar_leaf}
+    return Behaviour(r.scalar_state.value, r.scalar_leaf)
 
 
 def never(tree: Tree, claim: Never) -> Question:
@@ -65,7 +66,7 @@ def never(tree: Tree, claim: Never) -> Question:
     def shows(w: Witness) -> bool:
         return holds(claim.when, w) and replay(tree, w).both(lambda s: s in claim.states)
 
-    return Question(claim.label, formula, shows, lambda w: {"claim": claim.label, **_states(tree, w)})
+    return Question(claim.label, formula, shows, lambda w: replace(_states(tree, w), claim=claim.label))
 
 
 def reaches(tree: Tree, state: State) -> Question:
@@ -169,7 +170,7 @@ def mirror_breaks(tree: Tree) -> Question:
 
     def formula(enc: Encoding) -> z3.BoolRef:
         out = []
-        for t, tm in zip(enc.terms(tree), enc.terms(tree, enc.mirror)):
+        for t, tm in zip(enc.terms(tree), enc.terms(tree, mirrored=True)):
             out.append(z3.Or([z3.And(t.is_state(s), z3.Not(tm.is_state(s.mirrored))) for s in State]))
         return z3.And(out)
 
@@ -177,8 +178,8 @@ def mirror_breaks(tree: Tree) -> Question:
         a, b = replay(tree, w), replay(tree, w.mirrored())
         return b.scalar_state is not a.scalar_state.mirrored and b.batch_state is not a.batch_state.mirrored
 
-    def describe(w: Witness) -> dict[str, object]:
-        return {**_states(tree, w), "mirrored_state": replay(tree, w.mirrored()).scalar_state.value}
+    def describe(w: Witness) -> Behaviour:
+        return replace(_states(tree, w), mirrored_state=replay(tree, w.mirrored()).scalar_state.value)
 
     return Question("mirror", formula, shows, describe)
 
@@ -186,8 +187,8 @@ def mirror_breaks(tree: Tree) -> Question:
 def _lifted(qu: Question, pid: str) -> Question:
     """``qu`` asked as part of the parametric version of property ``pid``."""
 
-    def describe(w: Witness) -> dict[str, object]:
-        return {**qu.describe(w), "property": pid}
+    def describe(w: Witness) -> Behaviour:
+        return replace(qu.describe(w), property=pid)
 
     return Question(f"{pid}/{qu.label}", qu.formula, qu.shows, describe)
 

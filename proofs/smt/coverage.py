@@ -1,57 +1,61 @@
 """SUP-BRANCH-COVERAGE: which nodes of the rule tree some realisable input reaches, with witnesses.
 
 A node is reachable exactly when some leaf below it is, so z3 is asked once per leaf, and each
-branch inherits the first witness of a leaf below it. ``details`` carries, per node path (as
-``spec.rules.nodes`` names them), whether it is reachable and its witness, plus the dead paths,
-so the report can print the tree as pseudocode with per-branch coverage.
+branch inherits the first witness of a leaf below it. The details carry one ``NodeCoverage`` per
+node path (as ``spec.rules.nodes`` names them) and the dead paths, so the report can print the
+tree as pseudocode with per-branch coverage.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
 
 from proofs.obligation import Outcome
+from proofs.records import NodeCoverage, SmtDetails, SmtWitness
 from proofs.results import Verdict
 from proofs.smt.claims import Encoding, takes
 from proofs.smt.solve import ABSENT, FOUND, UNKNOWN, Answer, ask
 from spec.rules import Tree, leaves, nodes
 
 
+def _leaf(path: str, state: str, a: Answer) -> NodeCoverage:
+    """A leaf's coverage from z3's answer for it (reachable only with a replayed witness)."""
+    if a.status == FOUND:
+        assert a.witness is not None
+        return NodeCoverage(path, True, state, a.semantics, a.witness.inputs())
+    if a.status == ABSENT:
+        return NodeCoverage(path, False, state)
+    return NodeCoverage(path, None, state, status=a.status)
+
+
+def _branch(path: str, below: Sequence[NodeCoverage]) -> NodeCoverage:
+    """A branch's coverage from the leaves below it: the first reached one lends its witness."""
+    hit = next((n for n in below if n.reachable), None)
+    if hit is not None:
+        return NodeCoverage(path, True, witness=hit.witness, via=hit.path)
+    undecided = any(n.reachable is None for n in below)
+    return NodeCoverage(path, None if undecided else False)
+
+
 def coverage(tree: Tree, encs: Sequence[Encoding], deadline: float) -> Outcome:
     """Decide reachability of every leaf and derive every branch; proved iff nothing is dead."""
-    per_leaf: dict[str, dict[str, Any]] = {}
+    per_leaf: dict[str, NodeCoverage] = {}
     troubles: list[tuple[str, Answer]] = []  # leaves neither reached nor proved dead
     for path, leaf in leaves(tree):
-        qu = takes(tree, path)
-        a = ask(qu, encs, deadline)
-        entry: dict[str, Any] = {"reachable": None, "state": leaf.state.value, "witness": None}
-        if a.status == FOUND:
-            assert a.witness is not None
-            entry.update(reachable=True, semantics=a.semantics, witness=a.witness.to_dict())
-        elif a.status == ABSENT:
-            entry["reachable"] = False
-        else:
+        a = ask(takes(tree, path), encs, deadline)
+        per_leaf[path] = _leaf(path, leaf.state.value, a)
+        if a.status not in (FOUND, ABSENT):
             troubles.append((path, a))
-            entry["status"] = a.status
-        per_leaf[path] = entry
-    paths: dict[str, dict[str, Any]] = {}
-    for path, _node in nodes(tree):
-        if path in per_leaf:
-            paths[path] = per_leaf[path]
-            continue
-        below = [(p, e) for p, e in per_leaf.items() if p.startswith(path)]
-        hit = next(((p, e) for p, e in below if e["reachable"]), None)
-        if hit:
-            paths[path] = {"reachable": True, "witness": hit[1]["witness"], "via": hit[0]}
-        else:
-            undecided = any(e["reachable"] is None for _, e in below)
-            paths[path] = {"reachable": None if undecided else False, "witness": None}
-    dead = [p for p, e in paths.items() if e["reachable"] is False]
-    details = {"paths": paths, "dead": dead}
-    n = len(paths)
+    table = tuple(
+        per_leaf[path] if path in per_leaf else _branch(path, [n for p, n in per_leaf.items() if p.startswith(path)])
+        for path, _node in nodes(tree)
+    )
+    dead = tuple(n.path for n in table if n.reachable is False)
+    details = SmtDetails(questions=len(per_leaf), semantics=tuple(e.semantics for e in encs), coverage=table, dead_paths=dead)
+    n = len(table)
     if dead:
-        return Outcome(Verdict.refuted, {"dead": dead}, f"{len(dead)} of {n} nodes dead: {', '.join(dead)}", details)
+        message = f"{len(dead)} of {n} nodes dead: {', '.join(dead)}"
+        return Outcome(Verdict.refuted, SmtWitness(dead_paths=dead), message, details)
     if troubles:
         unknown = all(a.status == UNKNOWN for _, a in troubles)
         message = "; ".join(f"{path}: {a.status} ({a.note})" for path, a in troubles)

@@ -275,9 +275,9 @@ class DoubleEncoding:
             self._mirror = mirrored_point(self.point, self.params, self.domain, "m_")
         return self._mirror
 
-    def terms(self, tree: Tree, point: DoublePoint | None = None) -> list[TreeTerm]:
-        """The tree at a point, once per form whose ``min`` can differ."""
-        p = point or self.point
+    def terms(self, tree: Tree, mirrored: bool = False) -> list[TreeTerm]:
+        """The tree at the point (or its mirror), once per form whose ``min`` can differ."""
+        p = self.mirror if mirrored else self.point
         return [TreeTerm(tree, DoubleArithmetic(p, self.values, f, self._bounded)) for f in self.flavours]
 
     def constraints(self) -> list[z3.BoolRef]:

@@ -9,11 +9,10 @@ that replays is ``refuted`` with its witness; a model that cannot be made to rep
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Mapping, Sequence
-from typing import Any, cast
+from collections.abc import Callable, Sequence
 
 from proofs.obligation import Outcome
-from proofs.records import Behaviour, Inputs, NodeCoverage, Point, SmtDetails, SmtWitness
+from proofs.records import SmtDetails, SmtWitness
 from proofs.results import Verdict
 from proofs.smt.claims import Encoding, Question, questions, reaches
 from proofs.smt.coverage import coverage
@@ -43,45 +42,7 @@ def encodings(prop: Property, params: Params) -> list[Encoding]:
 def smt_witness(question: Question, a: Answer) -> SmtWitness:
     """The reported witness: the inputs, what the controller does on them, and the semantics."""
     assert a.witness is not None
-    return SmtWitness(a.witness.inputs(), behaviour(question.describe(a.witness)), a.semantics)
-
-
-def behaviour(described: Mapping[str, object]) -> Behaviour:
-    """What ``Question.describe`` reports, as a record (proofs.smt.claims builds the table)."""
-    return Behaviour(
-        state=str(described["state"]),
-        leaf=str(described["leaf"]),
-        claim=str(described.get("claim", "")),
-        mirrored_state=str(described.get("mirrored_state", "")),
-        property=str(described.get("property", "")),
-    )
-
-
-def _coverage_details(out: Outcome) -> Outcome:
-    """proofs.smt.coverage's outcome with its per-node table as typed details and witness."""
-    table = cast(Mapping[str, Any], out.details)
-    nodes = tuple(
-        NodeCoverage(
-            path=path,
-            reachable=info["reachable"],
-            state=str(info.get("state", "")),
-            semantics=str(info.get("semantics", "")),
-            witness=_inputs(info.get("witness")),
-            via=str(info.get("via", "")),
-            status=str(info.get("status", "")),
-        )
-        for path, info in table["paths"].items()
-    )
-    dead = tuple(table["dead"])
-    witness = SmtWitness(dead_paths=dead) if out.verdict is Verdict.refuted else None
-    return Outcome(out.verdict, witness, out.message, SmtDetails(questions=len(nodes), coverage=nodes, dead_paths=dead))
-
-
-def _inputs(w: Any) -> Inputs | None:
-    """A witness in ``Witness.to_dict`` form as Inputs."""
-    if w is None:
-        return None
-    return Inputs(tuple(float(x) for x in w["ranges"]), float(w["rho"]), Point.of(w.get("params", {})))
+    return SmtWitness(a.witness.inputs(), question.describe(a.witness), a.semantics)
 
 
 Fallback = Callable[[Question, Answer], Answer]
@@ -171,7 +132,7 @@ def decide(prop: Property, tree: Tree, params: Params, budget_s: float) -> Outco
         case "reach":
             return _reach(prop, tree, params, deadline)
         case "coverage":
-            return _coverage_details(coverage(tree, encodings(prop, params), deadline))
+            return coverage(tree, encodings(prop, params), deadline)
         case "parametric":
             return _parametric(prop, tree, params, deadline)
     return _universal(prop, tree, params, deadline)

@@ -315,9 +315,9 @@ class RealEncoding:
             self._mirror = mirrored_point(self.point, self.params, self.env, "m_")
         return self._mirror
 
-    def terms(self, tree: Tree, point: RealPoint | None = None) -> list[TreeTerm]:
-        """The tree at a point; one term (reals have no NaN, so scalar and numpy coincide)."""
-        return [TreeTerm(tree, RealArithmetic(point or self.point, self.env, self.params))]
+    def terms(self, tree: Tree, mirrored: bool = False) -> list[TreeTerm]:
+        """The tree at the point (or its mirror); one term (reals have no NaN, so scalar and numpy coincide)."""
+        return [TreeTerm(tree, RealArithmetic(self.mirror if mirrored else self.point, self.env, self.params))]
 
     def constraints(self) -> list[z3.BoolRef]:
         """Side constraints of every point made so far and of the parameters."""

@@ -10,7 +10,6 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any
 
 import numpy as np
 
@@ -28,13 +27,6 @@ class Witness:
     rho: float
     params: Params
     free_params: tuple[str, ...] = ()  # parameter fields a parametric encoding chose
-
-    def to_dict(self) -> dict[str, Any]:
-        """The JSON witness: ``ranges`` and ``rho``, and the chosen parameters if any."""
-        out: dict[str, Any] = {"ranges": list(self.ranges), "rho": self.rho}
-        if self.free_params:
-            out["params"] = {k: getattr(self.params, k) for k in self.free_params}
-        return out
 
     def inputs(self) -> Inputs:
         """The witness as the results record: readings, goal distance, chosen parameters."""
