@@ -11,9 +11,10 @@ from proofs.obligation import Outcome
 from proofs.records import SmtDetails, SmtWitness
 from proofs.results import Verdict
 from spec.configs import CONFIGS
-from spec.properties import CATALOGUE
-from spec.rules import State, leaves, nodes, subtree
-from spec.supervisor import supervisor_tree
+from spec.properties import BY_ID, CATALOGUE
+from spec.regions import regions
+from spec.rules import Leaf, State, leaves, nodes, subtree
+from spec.supervisor import quantities, supervisor_tree
 from tests.proofs.smt.oracle import forms, shows_violation
 
 IDS = [p.id for p in CATALOGUE]
@@ -80,11 +81,9 @@ def test_prose_dead_branch_is_option1_right_turn(outcome: Get) -> None:
     cfg = CONFIGS["prose"]
     tree = supervisor_tree("prose", cfg.params)
     details = outcome("SUP-BRANCH-COVERAGE", "prose").details
-    assert (
-        isinstance(details, SmtDetails)
-        and details.dead_paths == ("EETTTET",)
-        and subtree(tree, "EETTTET").state is State.TurnRight
-    )
+    dead = subtree(tree, "EETTTET")
+    assert isinstance(details, SmtDetails) and details.dead_paths == ("EETTTET",)
+    assert isinstance(dead, Leaf) and dead.state is State.TurnRight
 
 
 def test_guard_branch_is_covered_by_an_invalid_reading(outcome: Get) -> None:
@@ -101,3 +100,33 @@ def test_corrected_leaves_all_reachable(outcome: Get) -> None:
     details = outcome("SUP-BRANCH-COVERAGE", "corrected").details
     assert isinstance(details, SmtDetails)
     assert all((n := details.node(p)) is not None and n.reachable for p, _ in leaves(tree))
+
+
+def test_dead_coverage_witness_is_the_dead_paths(outcome: Get) -> None:
+    """A refuted coverage's witness names exactly the dead paths its details list."""
+    out = outcome("SUP-BRANCH-COVERAGE", "prose")
+    assert isinstance(out.details, SmtDetails) and out.witness == SmtWitness(dead_paths=out.details.dead_paths)
+
+
+def test_coverage_asks_one_question_per_leaf(outcome: Get) -> None:
+    """Coverage details count one z3 question per leaf (branches are derived, not asked)."""
+    tree = supervisor_tree("corrected", CONFIGS["corrected"].params)
+    details = outcome("SUP-BRANCH-COVERAGE", "corrected").details
+    assert isinstance(details, SmtDetails) and details.questions == len(list(leaves(tree)))
+
+
+def test_mirror_witness_records_the_mirrored_state(outcome: Get) -> None:
+    """The printed mirror refutation's behaviour names a mirrored state that is not its state's mirror."""
+    w = outcome("SUP-MIRROR", "printed").witness
+    assert isinstance(w, SmtWitness) and w.behaviour is not None
+    assert State(w.behaviour.mirrored_state) is not State(w.behaviour.state).mirrored
+
+
+def test_never_witness_records_the_violated_claim(outcome: Get) -> None:
+    """A refuted safety claim's behaviour names the claim it violates, among the property's claims."""
+    cfg = CONFIGS["printed"]
+    w = outcome("SUP-NO-TURN-INTO-BLOCKED", "printed").witness
+    claims = BY_ID["SUP-NO-TURN-INTO-BLOCKED"].claims
+    assert isinstance(w, SmtWitness) and w.behaviour is not None and claims is not None
+    labels = {c.label for c in claims(quantities(regions(cfg.params)), len(cfg.params.sensors))}
+    assert w.behaviour.claim in labels
