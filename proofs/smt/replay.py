@@ -14,7 +14,7 @@ from functools import lru_cache
 import numpy as np
 
 from nav_impl.compile import CompiledTree, compile_tree
-from proofs.records import Inputs, Point
+from proofs.records import Coordinate, Inputs, Point
 from spec.params import Params
 from spec.rules import Branch, Cond, Leaf, State, Tree
 
@@ -30,7 +30,8 @@ class Witness:
 
     def inputs(self) -> Inputs:
         """The witness as the results record: readings, goal distance, chosen parameters."""
-        return Inputs(self.ranges, self.rho, Point.of({k: getattr(self.params, k) for k in self.free_params}))
+        chosen = tuple(Coordinate(k, float(getattr(self.params, k))) for k in self.free_params)
+        return Inputs(self.ranges, self.rho, Point(chosen))
 
     def mirrored(self) -> Witness:
         """The same world seen in a mirror: reading i becomes reading N-1-i."""

@@ -15,7 +15,7 @@ from proofs.fuzz.strategies import boundary_readings
 from proofs.smt.doubles import double_point, fp, to_float
 from proofs.smt.image import MAX_DOUBLE, distance, invert, monotone
 from spec.configs import CONFIGS
-from spec.params import CORRECTED, PAPER
+from spec.params import CORRECTED, PAPER, Params
 
 PARAMS = [PAPER, CORRECTED]
 
@@ -31,7 +31,7 @@ def test_constants_are_bit_exact(x: float) -> None:
 
 
 @pytest.mark.parametrize("params", PARAMS, ids=["paper", "corrected"])
-def test_z3_eq5_matches_the_controller(params) -> None:
+def test_z3_eq5_matches_the_controller(params: Params) -> None:
     """z3's IEEE evaluation of Eq. 5 and the clip equals the controller's, on every boundary reading and beyond."""
     point = double_point(params, "double", "", exact=True)
     readings = boundary_readings(params, ulps=3) + [math.nan, math.inf, -math.inf, -0.0, -0.3, 1e200, MAX_DOUBLE]
@@ -44,7 +44,7 @@ def test_z3_eq5_matches_the_controller(params) -> None:
 
 
 @pytest.mark.parametrize("params", PARAMS, ids=["paper", "corrected"])
-def test_eq5_is_monotone_on_samples(params) -> None:
+def test_eq5_is_monotone_on_samples(params: Params) -> None:
     """The float Eq. 5 never decreases along sorted readings (the premise of the image bounds)."""
     rng = np.random.default_rng(3)
     xs = np.sort(np.concatenate([rng.uniform(0, params.range_max_m, 4000), boundary_readings(params, ulps=3)]))
@@ -56,7 +56,7 @@ def test_eq5_is_monotone_on_samples(params) -> None:
 
 @pytest.mark.parametrize("params", PARAMS, ids=["paper", "corrected"])
 @given(x=st.floats(0.0, 5.0), i=st.integers(0, 7))
-def test_inversion_finds_a_reading_with_that_image(params, x: float, i: int) -> None:
+def test_inversion_finds_a_reading_with_that_image(params: Params, x: float, i: int) -> None:
     """Inverting D_i = distance(d) gives a reading (no larger than d) with exactly that image."""
     got = invert(params, i, distance(params, i, x), 0.0, MAX_DOUBLE)
     assert isinstance(got, float) and got <= x and distance(params, i, got) == distance(params, i, x)

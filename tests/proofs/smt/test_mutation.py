@@ -57,7 +57,7 @@ def test_safety_mutant_refuted_with_replaying_witness(pid: str) -> None:
     """The slip that breaks a universal property is refuted, and its witness shows the violation on both forms."""
     m = find(TREE, *BREAKS[pid])
     out = decide(BY_ID[pid], m.tree, CORRECTED, BUDGET_S)
-    assert out.verdict is Verdict.refuted, out.message
+    assert out.verdict is Verdict.refuted and isinstance(out.witness, SmtWitness), out.message
     assert shows_violation(pid, m.tree, CORRECTED, out.witness)
 
 
@@ -66,6 +66,7 @@ def test_reach_mutant_refuted_and_never_seen(pid: str) -> None:
     """Removing every leaf of a state makes SUP-REACH of it refuted, and no sampled input reaches it."""
     m = find(TREE, *BREAKS[pid])
     state = BY_ID[pid].state
+    assert state is not None
     out = decide(BY_ID[pid], m.tree, CORRECTED, BUDGET_S)
     assert out.verdict is Verdict.refuted and out.witness == SmtWitness(unreachable_state=state.value)
     assert not np.any(compile_tree(m.tree, CORRECTED).batch_states(random_batch(CORRECTED, 5000, seed=5)) == state.code)
