@@ -10,12 +10,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any
 
 import numpy as np
 
 from nav_impl.compile import CompiledTree, compile_tree
-from proofs.records import Inputs, Point
+from proofs.records import Coordinate, Inputs, Point
 from spec.params import Params
 from spec.rules import Branch, Cond, Leaf, State, Tree
 
@@ -29,16 +28,10 @@ class Witness:
     params: Params
     free_params: tuple[str, ...] = ()  # parameter fields a parametric encoding chose
 
-    def to_dict(self) -> dict[str, Any]:
-        """The JSON witness: ``ranges`` and ``rho``, and the chosen parameters if any."""
-        out: dict[str, Any] = {"ranges": list(self.ranges), "rho": self.rho}
-        if self.free_params:
-            out["params"] = {k: getattr(self.params, k) for k in self.free_params}
-        return out
-
     def inputs(self) -> Inputs:
         """The witness as the results record: readings, goal distance, chosen parameters."""
-        return Inputs(self.ranges, self.rho, Point.of({k: getattr(self.params, k) for k in self.free_params}))
+        chosen = tuple(Coordinate(k, float(getattr(self.params, k))) for k in self.free_params)
+        return Inputs(self.ranges, self.rho, Point(chosen))
 
     def mirrored(self) -> Witness:
         """The same world seen in a mirror: reading i becomes reading N-1-i."""
