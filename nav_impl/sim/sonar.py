@@ -1,20 +1,7 @@
 """Sonar models: what each of the eight transducers reads in a world, selectable by name.
 
-- ``ray``: the paper's idealisation, one ray per sensor along its axis (Table 1 pose, Eq. 6).
-- ``cone``: the whole beam of ``aperture_rad`` (25 degrees; P3-DX sonars have roughly 15-30)
-  about the axis; the nearest echo anywhere in it is the reading, since a real transducer reports
-  the first echo in its beam, not the direction it came from. The nearest point in the beam is
-  computed exactly (``World.sector_cast``), the limit of infinitely many rays: a version sampling a
-  few rays across the beam let thin poles slip between its samples, which no real beam does.
-- ``specular``: one ray, but a surface met more than ``critical_angle_rad`` away from its normal
-  reflects the sound away and returns no echo (the reading is range_max), as smooth walls do.
-
-Every model composes with range noise (Gaussian, ``noise_std_m``), dropouts (``dropout_prob``:
-no echo, range_max), garbled readings (``invalid_prob``: NaN, which the supervisor's guard turns
-into Pause) and a minimum range (``min_range_m``: an echo that returns while the transducer is
-still ringing is lost, so the reading is range_max). Readings are clipped to [0, range_max].
-Random draws come from the episode's generator in a fixed order, so a seed fixes every reading.
-Obstacles are assumed taller than the sonar ring (0.215 m).
+What each model is, and what every model shares, is data (``MODEL_DESCRIPTIONS``), so the report's
+assumption ledger prints the simulator's own words without parsing documentation.
 """
 
 from __future__ import annotations
@@ -32,6 +19,30 @@ from nav_impl.sim.world import Array, World
 from spec.errors import InputError
 from spec.params import Params
 from spec.ranges import check_fields
+
+#: Model name -> what it is (reST ``code`` marks kept); the ``*`` entry is what every model shares.
+MODEL_DESCRIPTIONS: dict[str, str] = {
+    "ray": "the paper's idealisation, one ray per sensor along its axis (Table 1 pose, Eq. 6).",
+    "cone": (
+        "the whole beam of ``aperture_rad`` (25 degrees; P3-DX sonars have roughly 15-30) about the axis; the nearest"
+        " echo anywhere in it is the reading, since a real transducer reports the first echo in its beam, not the"
+        " direction it came from. The nearest point in the beam is computed exactly (``World.sector_cast``), the"
+        " limit of infinitely many rays: a version sampling a few rays across the beam let thin poles slip between"
+        " its samples, which no real beam does."
+    ),
+    "specular": (
+        "one ray, but a surface met more than ``critical_angle_rad`` away from its normal reflects the sound away"
+        " and returns no echo (the reading is range_max), as smooth walls do."
+    ),
+    "*": (
+        "Every model composes with range noise (Gaussian, ``noise_std_m``), dropouts (``dropout_prob``: no echo,"
+        " range_max), garbled readings (``invalid_prob``: NaN, which the supervisor's guard turns into Pause) and a"
+        " minimum range (``min_range_m``: an echo that returns while the transducer is still ringing is lost, so the"
+        " reading is range_max). Readings are clipped to [0, range_max]. Random draws come from the episode's"
+        " generator in a fixed order, so a seed fixes every reading. Obstacles are assumed taller than the sonar"
+        " ring (0.215 m)."
+    ),
+}
 
 _LIMITS: dict[str, tuple[float, float]] = {
     "aperture_rad": (0.0, 3.0),

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from pathlib import Path
 
+from nav_impl.sim.sonar import MODEL_DESCRIPTIONS
 from proofs.report.document import Document
 from proofs.report.equations import equations_section
 from proofs.report.evidence import Evidence
@@ -13,7 +14,6 @@ from proofs.report.falsification import falsification_section
 from proofs.report.ledger import config_params, ledger_section
 from proofs.report.plots import counts_chart, experiment_figures, trajectory_figure
 from proofs.report.provenance import provenance_section
-from proofs.report.sonar_models import sonar_model_descriptions
 from proofs.report.summary import summary_section
 from proofs.report.supervisor import supervisor_section
 from spec.configs import CONFIGS
@@ -40,7 +40,7 @@ def build_document(ev: Evidence, scenarios: Path | None = None) -> Document:
         subtitle=subtitle,
         sections=(
             summary_section(ev, counts_chart(ev.run.results)),
-            ledger_section(ev, sonar_model_descriptions()),
+            ledger_section(ev, MODEL_DESCRIPTIONS),
             equations_section(ev),
             supervisor_section(ev),
             falsification_section(ev, lambda r: trajectory_figure(r, scenarios)),

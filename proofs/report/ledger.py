@@ -22,6 +22,7 @@ from proofs.report.numbers import value_text
 from proofs.results import Result, Verdict
 from spec.derived import eq5_constants, eq5_readings, zone_m
 from spec.params import Params, params_from_dict
+from spec.properties import CATALOGUE
 from spec.provenance import CORRECTED_CHANGES, PARAM_SOURCES
 from spec.regions import regions
 
@@ -250,10 +251,6 @@ _DOMAINS = {
 
 def _semantics_blocks(results: Sequence[Result]) -> list[Block]:
     blocks: list[Block] = [Para((_SEMANTICS,))]
-    try:
-        from spec.properties import CATALOGUE
-    except ImportError:  # no property catalogue in this installation
-        return blocks
     ran = {r.id for r in results if r.kind == "smt"}
     rows = tuple(
         ((Code(p.id),), (", ".join(p.semantics),), (Code(p.domain),), (_DOMAINS.get(p.domain, ""),))
