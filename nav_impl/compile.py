@@ -10,9 +10,9 @@ numpy's (possibly SIMD) kernels in the batched form, which may differ in the las
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, final
+from typing import Any, cast, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -33,6 +33,7 @@ from spec.rules import (
     Cos,
     Dist,
     Div,
+    Expr,
     Fold,
     Goal,
     Invalid,
@@ -236,17 +237,18 @@ def _function(
     name: str,
     args: str,
     params: Params,
+    distances: Sequence[Expr],
     tree: Tree,
     ret: _Return,
     extra: Callable[[Fold[str, str, _Code]], list[str]] = lambda fold: [],
 ) -> str:
-    """The source of ``def name(args)``: readings unpacked, D_i by Eq. 5, every Named quantity
-    (those the ``extra`` lines use included), the ``extra`` lines, then the tree."""
+    """The source of ``def name(args)``: readings unpacked, D_i by its definition (Eq. 5), every
+    Named quantity (those the ``extra`` lines use included), the ``extra`` lines, then the tree."""
     values = param_values(params)
     gen = _ScalarGen(values, {path: i for i, (path, _) in enumerate(leaves(tree))}, ret)
     fold = Fold(gen)
     n = len(params.sensors)
-    dist_lines = [f"    D{i} = {fold.expr(eq5_distance(params, i))}" for i in range(n)]
+    dist_lines = [f"    D{i} = {fold.expr(distances[i])}" for i in range(n)]
     code = fold.tree(tree)("", 1)
     more = extra(fold)
     head = [f"def {name}({args}):", "    " + ", ".join(f"d{i}" for i in range(n)) + (", = d" if n == 1 else " = d")]
@@ -320,6 +322,7 @@ class _BatchGen(Algebra[_Column, _Column, _BatchTree]):
         self.values = values
         self.leaf_index = leaf_index
         self.distances = distances
+        self.named_nodes: dict[str, Named] = {}  # every Named quantity folded, by name (for ``probe``)
 
     def dist(self, node: Dist) -> _Column:
         return self.distances[node.index]
@@ -336,6 +339,7 @@ class _BatchGen(Algebra[_Column, _Column, _BatchTree]):
         return lambda b: np.full(b.d.shape[0], value)
 
     def named(self, node: Named, expr: _Column) -> _Column:
+        assert self.named_nodes.setdefault(node.name, node) == node, node.name  # names are unique
         return _cached(node, expr)
 
     def minimum(self, node: Min, args: tuple[_Column, ...]) -> _Column:
@@ -437,20 +441,21 @@ def _cached(key: object, column: _Column) -> _Column:
     return get
 
 
-def _batch_fold(params: Params, tree: Tree) -> Fold[_Column, _Column, _BatchTree]:
-    """The numpy fold for ``tree``'s leaves, with Dist(i) evaluated by Eq. 5 (once per batch)."""
+def _batch_fold(params: Params, definitions: Sequence[Expr], tree: Tree) -> Fold[_Column, _Column, _BatchTree]:
+    """The numpy fold for ``tree``'s leaves, with Dist(i) evaluated by its definition (Eq. 5),
+    once per batch."""
     values = param_values(params)
-    n = len(params.sensors)
     raw = Fold(_BatchGen(values, {}, ()))  # Eq. 5 over readings needs no tree
-    distances = tuple(_cached(("D", i), raw.expr(eq5_distance(params, i))) for i in range(n))
+    distances = tuple(_cached(("D", i), raw.expr(e)) for i, e in enumerate(definitions))
     return Fold(_BatchGen(values, {path: i for i, (path, _) in enumerate(leaves(tree))}, distances))
 
 
 def compile_tree(tree: Tree, params: Params) -> CompiledTree:
     """Compile ``tree`` at ``params`` to scalar Python source and a batched evaluator."""
     lv = leaves(tree)
-    src = _function("decide", "d, rho", params, tree, lambda i, s: f"return {i}")
-    fold = _batch_fold(params, tree)
+    definitions = tuple(eq5_distance(params, i) for i in range(len(params.sensors)))
+    src = _function("decide", "d, rho", params, definitions, tree, lambda i, s: f"return {i}")
+    fold = _batch_fold(params, definitions, tree)
     return CompiledTree(
         tree=tree,
         params=params,
@@ -488,6 +493,17 @@ class BatchRun:
 
 
 @dataclass(frozen=True)
+class Probe:
+    """Stage values of the batched evaluator for a batch: every Named quantity and D_i (``"D0"``,
+    ...) by name, the reported quantities [B, K] and each state's command (v[B], omega[B]),
+    whatever state the tree picks."""
+
+    values: Mapping[str, NDArray[Any]]
+    reported: NDArray[np.float64]
+    commands: Mapping[State, tuple[NDArray[np.float64], NDArray[np.float64]]]
+
+
+@dataclass(frozen=True)
 class CompiledPipeline:
     """A pipeline compiled for one parameter set: the tree, and scalar and batched forms of the
     whole decision from raw readings, rho and xi."""
@@ -501,6 +517,7 @@ class CompiledPipeline:
     _invalid: tuple[_Column, ...] = field(repr=False)
     _reported: tuple[_Column, ...] = field(repr=False)
     _commands: tuple[tuple[_Column, _Column], ...] = field(repr=False)
+    _named: Mapping[str, Named] = field(repr=False)
 
     def run(self, d: Sequence[float], rho: float = math.inf, xi: float = 0.0) -> Run:
         """The decision for one raw reading vector, goal distance and goal bearing."""
@@ -521,6 +538,27 @@ class CompiledPipeline:
         reported = np.stack([np.broadcast_to(col(b), leaf.shape) for col in self._reported], axis=1)
         return BatchRun(leaf, invalid, reported, v, w)
 
+    def probe(
+        self, d: ArrayLike, rho: ArrayLike = math.inf, xi: ArrayLike = 0.0, given: Mapping[str, ArrayLike] | None = None
+    ) -> Probe:
+        """Run the batched evaluator on raw readings d[B, N] with the quantities named in ``given``
+        (Named quantities such as ``"x_k[Forward]"``, or ``"D0"``, ...) fixed to the given values, so
+        that one stage of the decision runs on inputs of the caller's choosing through the
+        evaluator's own code for everything downstream (what the IMPL-* checks sample)."""
+        n = len(self.tree.params.sensors)
+        b = _batch(d, rho, xi, n)
+        rows = b.d.shape[:1]
+        for name, value in (given or {}).items():
+            key: object = ("D", int(name[1:])) if name in {f"D{i}" for i in range(n)} else self._named[name]
+            b.named[key] = np.broadcast_to(np.asarray(value, dtype=float), rows)
+        reported = np.stack([np.broadcast_to(col(b), rows) for col in self._reported], axis=1)
+        commands = {s: (np.broadcast_to(cv(b), rows), np.broadcast_to(cw(b), rows)) for s, (cv, cw) in zip(State, self._commands)}
+        # Every D_i and Named quantity the reported columns and commands use is now in the batch's
+        # cache (those upstream of a given one were never computed, and are left out).
+        values = {f"D{i}": b.named[("D", i)] for i in range(n) if ("D", i) in b.named}
+        values |= {name: b.named[node] for name, node in self._named.items() if node in b.named}
+        return Probe(values, reported, commands)
+
 
 def compile_pipeline(pipeline: Pipeline, params: Params) -> CompiledPipeline:
     """Compile the whole decision at ``params``: one scalar function and one batched evaluator."""
@@ -532,8 +570,17 @@ def compile_pipeline(pipeline: Pipeline, params: Params) -> CompiledPipeline:
         commands = ", ".join(f"({fold.expr(c.v)}, {fold.expr(c.omega)})" for c in pipeline.commands)
         return [f"    _inv = ({invalid},)", f"    _rep = ({reported},)", f"    _cmd = ({commands},)"]
 
-    src = _function("run", "d, rho, xi", params, pipeline.tree, lambda i, s: f"return {i}, _inv, _rep, _cmd[{s.code}]", extra)
-    fold = _batch_fold(params, pipeline.tree)
+    src = _function(
+        "run",
+        "d, rho, xi",
+        params,
+        pipeline.distances,
+        pipeline.tree,
+        lambda i, s: f"return {i}, _inv, _rep, _cmd[{s.code}]",
+        extra,
+    )
+    fold = _batch_fold(params, pipeline.distances, pipeline.tree)
+    commands = tuple((fold.expr(c.v), fold.expr(c.omega)) for c in pipeline.commands)
     return CompiledPipeline(
         pipeline=pipeline,
         tree=tree,
@@ -541,8 +588,9 @@ def compile_pipeline(pipeline: Pipeline, params: Params) -> CompiledPipeline:
         scalar=_exec(src, "run"),
         _invalid=tuple(fold.cond(c) for c in pipeline.invalid),
         _reported=tuple(fold.expr(e) for e in pipeline.reported),
-        _commands=tuple((fold.expr(c.v), fold.expr(c.omega)) for c in pipeline.commands),
+        _commands=commands,
+        _named=dict(cast(_BatchGen, fold.algebra).named_nodes),
     )
 
 
-__all__ = ["CompiledPipeline", "CompiledTree", "compile_pipeline", "compile_tree"]
+__all__ = ["CompiledPipeline", "CompiledTree", "Probe", "compile_pipeline", "compile_tree"]

@@ -21,8 +21,8 @@ import numpy as np
 import sympy as sp
 
 from nav_impl import geometry as G
-from nav_impl import regions as NR
-from nav_impl import velocity as NV
+from nav_impl.compile import CompiledPipeline, Probe, Run
+from nav_impl.controller import compiled_pipeline
 from proofs.obligation import Obligation, Outcome
 from proofs.records import Point, Sampling, Span, SymbolicDetails
 from proofs.results import Verdict
@@ -32,7 +32,9 @@ from proofs.symbolic.partition import sector_sets
 from spec import derived as SD
 from spec import equations as E
 from spec.params import Params
+from spec.pipeline import STEERING
 from spec.regions import regions
+from spec.rules import State
 
 MIN_POINTS = 1000
 RTOL, ATOL = 1e-9, 1e-12
@@ -177,28 +179,42 @@ def check_eq3(dl: Deadline, params: Params, impl: Callable[..., tuple[np.ndarray
     )
 
 
+def _program(params: Params, law: str, policy: str = "sector") -> CompiledPipeline:
+    """The decision the controller runs at ``params`` with a law and a policy (the stages these
+    checks sample, Eq. 5 to the command, do not depend on the variant)."""
+    return compiled_pipeline("corrected", params, law, policy)
+
+
+#: How a check obtains the compiled decision from (params, law, policy): a test passes a mutated pipeline's.
+Program = Callable[..., CompiledPipeline]
+
+
+def _scalar_runs(c: CompiledPipeline, d: np.ndarray, rho: np.ndarray | None = None, xi: np.ndarray | None = None) -> list[Run]:
+    """The generated scalar function on every row."""
+    rho = np.full(len(d), math.inf) if rho is None else rho
+    xi = np.zeros(len(d)) if xi is None else xi
+    return [c.run(row.tolist(), float(r), float(x)) for row, r, x in zip(d, rho, xi)]
+
+
 @budgeted
-def check_eq5(
-    dl: Deadline,
-    params: Params,
-    impl: Callable[..., np.ndarray] = G.center_distance,
-    impl_clipped: Callable[..., np.ndarray] = G.clipped_distance,
-) -> Outcome:
-    """IMPL-EQ-5: center_distance against Eq. 5, clipped_distance against min(Eq. 5, R_th)."""
+def check_eq5(dl: Deadline, params: Params, program: Program = _program) -> Outcome:
+    """IMPL-EQ-5: the generated D_i (scalar function and numpy evaluator) against min(Eq. 5, R_th),
+    the clipped distance the decision uses (the unclipped root is no separate value there)."""
     d = _readings(params, 200, 2)
+    n = len(params.sensors)
     x, y, delta = _sensor_columns(params)
-    D = E.eq5(E.d, E.x_s, E.y_s, E.delta)
     rth = sp.Symbol("R_th", positive=True)
-    spec = _lambdify((E.d, E.x_s, E.y_s, E.delta), D)
-    clip = _lambdify((E.d, E.x_s, E.y_s, E.delta, rth), sp.Min(D, rth))
-    pts = {"d": d.ravel(), "sensor": np.tile(np.arange(len(x)), len(d))}
+    clip = _lambdify((E.d, E.x_s, E.y_s, E.delta, rth), sp.Min(E.eq5(E.d, E.x_s, E.y_s, E.delta), rth))
+    want = np.ravel(clip(d, x, y, delta, params.threshold_m))
+    pts = {"d": d.ravel(), "sensor": np.tile(np.arange(n), len(d))}
+    c = program(params, "eq16")
+    batched = c.batch(d).reported[:, :n]
+    scalar = np.array([r.reported[:n] for r in _scalar_runs(c, d)])
     dl.check()
     return agree(
         [
-            compare("center_distance", pts, np.ravel(impl(d, params)), np.ravel(spec(d, x, y, delta))),
-            compare(
-                "clipped_distance", pts, np.ravel(impl_clipped(d, params)), np.ravel(clip(d, x, y, delta, params.threshold_m))
-            ),
+            compare("generated D_i, numpy evaluator", pts, np.ravel(batched), want),
+            compare("generated D_i, scalar function", pts, np.ravel(scalar), want),
         ]
     )
 
@@ -281,8 +297,10 @@ def check_eq8(dl: Deadline, params: Params, impl: Callable[..., tuple] = G.goal_
 
 
 @budgeted
-def check_eq9(dl: Deadline, params: Params, impl: Callable[..., Any] = NR.region_minima) -> Outcome:
-    """IMPL-EQ-9: region_minima against min over the index sets derived in EQ-9."""
+def check_eq9(dl: Deadline, params: Params, program: Program = _program) -> Outcome:
+    """IMPL-EQ-9: the generated D^L, D^C, D^R, D_min against min over the index sets derived in
+    EQ-9: the numpy evaluator at chosen D_i (ties and R_th included), the scalar function at the
+    D_i it computes itself from raw readings."""
     sets = sector_sets(params, exact(params.sector_tol_rad))
     n = len(params.sensors)
     Ds = sp.symbols(f"D0:{n}", real=True)
@@ -290,14 +308,21 @@ def check_eq9(dl: Deadline, params: Params, impl: Callable[..., Any] = NR.region
     D = _rng(8).uniform(0.0, params.threshold_m, (1200, n))
     D[::3] = np.round(D[::3], 1)  # ties
     D[:2] = [np.full(n, params.threshold_m), np.full(n, 0.0)]
-    got = impl(D, params)
-    cols = [D[:, i] for i in range(n)]
-    pts = {f"D{i}": D[:, i] for i in range(n)}
+    c = program(params, "eq16")
+    probed = c.probe(np.ones((len(D), n)), given={f"D{i}": D[:, i] for i in range(n)}).reported[:, n:]
+    d = _readings(params, 1200, 8)
+    runs = np.array([r.reported for r in _scalar_runs(c, d)])
+    raw_D, scalar = runs[:, :n], runs[:, n:]
+    keys = (("D^L", "L"), ("D^C", "C"), ("D^R", "R"), ("D_min", "min"))
     dl.check()
     return agree(
         [
-            compare(f"region_minima {name}", pts, getattr(got, attr), spec[key](*cols))
-            for name, attr, key in (("D^L", "DL", "L"), ("D^C", "DC", "C"), ("D^R", "DR", "R"), ("D_min", "Dmin", "min"))
+            compare(f"generated {name}, numpy evaluator", {f"D{i}": D[:, i] for i in range(n)}, probed[:, j], spec[key](*D.T))
+            for j, (name, key) in enumerate(keys)
+        ]
+        + [
+            compare(f"generated {name}, scalar function", {f"d{i}": d[:, i] for i in range(n)}, scalar[:, j], spec[key](*raw_D.T))
+            for j, (name, key) in enumerate(keys)
         ]
     )
 
@@ -381,36 +406,36 @@ def _plane(seed: int) -> tuple[np.ndarray, np.ndarray]:
     return x, y
 
 
+def _stage(c: CompiledPipeline, given: Mapping[str, np.ndarray]) -> Probe:
+    """The numpy evaluator with Forward's stage inputs fixed (all readings 1 m: valid, finite D_min)."""
+    rows = len(next(iter(given.values())))
+    return c.probe(np.ones((rows, len(c.tree.params.sensors))), given=given)
+
+
+def _forward(x: np.ndarray, y: np.ndarray, d_obs: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    out = {"x_k[Forward]": x, "y_k[Forward]": y}
+    return out if d_obs is None else out | {"Dmin": d_obs}
+
+
 @budgeted
-def check_eq13(
-    dl: Deadline,
-    params: Params,
-    impl: Callable[..., np.ndarray] = NV.arc_radius,
-    impl_curvature: Callable[..., np.ndarray] = NV.arc_curvature,
-) -> Outcome:
-    """IMPL-EQ-13: arc_radius against Eq. 13 (inf on the x-axis) and arc_curvature against 1/r
-    (0 on the x-axis and at the origin)."""
+def check_eq13(dl: Deadline, params: Params, program: Program = _program) -> Outcome:
+    """IMPL-EQ-13: the arc law's generated curvature kappa against 1/r of Eq. 13 (0 on the x-axis
+    and at the origin); the radius itself is no separate value of the generated code."""
     x, y = _plane(11)
-    r = E.eq13(E.x_k, E.y_k)
-    radius = _lambdify((E.x_k, E.y_k), sp.Piecewise((r, sp.Ne(E.y_k, 0)), (sp.oo, True)))
     curvature = _lambdify((E.x_k, E.y_k), E.arc_curvature(E.x_k, E.y_k))
-    pts = {"x_k": x, "y_k": y}
+    got = _stage(program(params, "arc"), _forward(x, y)).values["kappa[Forward]"]
     dl.check()
-    return agree(
-        [
-            compare("arc_radius", pts, impl(x, y), radius(x, y)),
-            compare("arc_curvature", pts, impl_curvature(x, y), curvature(x, y)),
-        ]
-    )
+    return agree([compare("generated kappa, numpy evaluator", {"x_k": x, "y_k": y}, got, curvature(x, y))])
 
 
 @budgeted
-def check_eq14(dl: Deadline, params: Params, impl: Callable[..., np.ndarray] = NV.arc_heading) -> Outcome:
-    """IMPL-EQ-14: arc_heading against Eq. 14 as navproof reads it on the x-axis."""
+def check_eq14(dl: Deadline, params: Params, program: Program = _program) -> Outcome:
+    """IMPL-EQ-14: the generated phi_d against Eq. 14 as navproof reads it on the x-axis."""
     x, y = _plane(12)
     spec = _lambdify((E.x_k, E.y_k), E.eq14_navproof(E.x_k, E.y_k))
+    got = _stage(program(params, "eq16"), _forward(x, y)).values["phi_d[Forward]"]
     dl.check()
-    return agree([compare("arc_heading", {"x_k": x, "y_k": y}, impl(x, y), spec(x, y))])
+    return agree([compare("generated phi_d, numpy evaluator", {"x_k": x, "y_k": y}, got, spec(x, y))])
 
 
 def _distances(params: Params, seed: int) -> np.ndarray:
@@ -419,12 +444,13 @@ def _distances(params: Params, seed: int) -> np.ndarray:
 
 
 @budgeted
-def check_eq15(dl: Deadline, params: Params, impl: Callable[..., np.ndarray] = NV.speed_factor) -> Outcome:
-    """IMPL-EQ-15: speed_factor against Eq. 15, at d-bar_min and the floats around it."""
+def check_eq15(dl: Deadline, params: Params, program: Program = _program) -> Outcome:
+    """IMPL-EQ-15: the generated mu at D_min against Eq. 15, at d-bar_min and the floats around it."""
     d = _distances(params, 13)
     spec = _lambdify((E.d_obs, E.dmin_bar), E.eq15(E.d_obs, E.dmin_bar))
+    got = _stage(program(params, "eq16"), _forward(np.ones(len(d)), np.zeros(len(d)), d)).values["mu[Forward]"]
     dl.check()
-    return agree([compare("speed_factor", {"d_obs": d}, impl(d, params), spec(d, params.dmin_bar_m))])
+    return agree([compare("generated mu, numpy evaluator", {"d_obs": d}, got, spec(d, params.dmin_bar_m))])
 
 
 def _headings(params: Params, seed: int) -> np.ndarray:
@@ -434,12 +460,62 @@ def _headings(params: Params, seed: int) -> np.ndarray:
     return np.concatenate([_rng(seed).uniform(-math.pi, math.pi, 1200), _ulps(edges), ends])
 
 
+def _steering_point(name: str, state: State, xi: float, rho: float, params: Params) -> tuple[float, float] | None:
+    """The direction policy's steering point as its data (``spec.pipeline.STEERING``) states it:
+    the reference the generated points are compared with; None for a stop."""
+    steer, w, reach = STEERING[name], params.sector_width_rad, params.lookahead_m
+    turn = w if steer.turn_bearing_rad is None else steer.turn_bearing_rad
+    angle = {State.TurnLeft: turn, State.TurnRight: -turn, State.Backward: math.pi}.get(state)
+    if state is State.Forward:
+        angle = min(max(xi, -w / 2), w / 2) if steer.forward_uses_goal else 0.0
+        reach = min(reach, max(rho, 1e-9)) if math.isfinite(rho) else reach
+    if angle is None:
+        return None
+    return (-reach, 0.0) if angle == math.pi else (reach * math.cos(angle), reach * math.sin(angle))
+
+
+def _decisions(params: Params, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Raw inputs of whole decisions: readings (on and around the thresholds), rho (none, random)
+    and xi (random, and on the clamp of the centre sector)."""
+    d = _readings(params, 1200, seed)
+    rng = _rng(seed + 100)
+    rho = np.where(rng.random(len(d)) < 0.5, rng.uniform(0.0, 3.0, len(d)), np.inf)
+    half = params.sector_width_rad / 2
+    xi = rng.uniform(-math.pi, math.pi, len(d))
+    xi[-6:] = [half, -half, math.nextafter(half, 0.0), math.nextafter(half, 4.0), 0.0, math.pi]
+    return d, rho, xi
+
+
+def _composed(
+    params: Params, program: Program, law: str, seed: int, spec: Callable[[np.ndarray, np.ndarray, np.ndarray], tuple]
+) -> list[Sample]:
+    """The generated scalar function's (v, omega) for whole decisions against ``law`` (the sympy
+    form) at the reference steering point of the state it picked and its own D_min, for every
+    direction policy: the policy's steering points and the law as they run together."""
+    n = len(params.sensors)
+    out = []
+    for name in STEERING:
+        prog = program(params, law, name)
+        d, rho, xi = _decisions(params, seed)
+        runs = _scalar_runs(prog, d, rho, xi)
+        pts = [_steering_point(name, prog.tree.leaf_states[r.leaf], float(x), float(g), params) for r, x, g in zip(runs, xi, rho)]
+        stop = np.array([p is None for p in pts])
+        px = np.array([math.nan if p is None else p[0] for p in pts])
+        py = np.array([math.nan if p is None else p[1] for p in pts])
+        dmin = np.array([r.reported[n + 3] for r in runs])
+        v, w = spec(px, py, dmin)
+        want = (np.where(stop, 0.0, v), np.where(stop, 0.0, w))
+        got = (np.array([r.v_mps for r in runs]), np.array([r.omega_radps for r in runs]))
+        out.append(compare(f"generated (v, omega), scalar function, {name} policy", {"rho": rho, "xi": xi}, got, want))
+    return out
+
+
 @budgeted
-def check_eq16(
-    dl: Deadline, params: Params, impl: Callable[..., tuple] = NV.eq16, impl_law: Callable[..., tuple] = NV.law_eq16
-) -> Outcome:
-    """IMPL-EQ-16: eq16 against Eq. 16 (sets read as unions) at every branch boundary, and
-    law_eq16 against Eq. 14 (navproof's reading) -> Eq. 15 -> Eq. 16."""
+def check_eq16(dl: Deadline, params: Params, program: Program = _program) -> Outcome:
+    """IMPL-EQ-16: the generated Eq. 16 (numpy evaluator at given phi_d and mu) against Eq. 16
+    (sets read as unions) at every branch boundary; the generated law at given (x_k, y_k, D_min)
+    against Eq. 14 (navproof's reading) -> Eq. 15 -> Eq. 16; and whole decisions of the generated
+    scalar function against the same composition at the policies' steering points."""
     phi = _headings(params, 14)
     mu = _rng(15).uniform(0.0, 1.0, len(phi))
     mu[:10] = 1.0
@@ -448,28 +524,32 @@ def check_eq16(
     spec = _lambdify((E.phi, E.mu, E.v_max, E.omega_max), (v, w))
     heading = _lambdify((E.x_k, E.y_k), E.eq14_navproof(E.x_k, E.y_k))
     speed = _lambdify((E.d_obs, E.dmin_bar), E.eq15(E.d_obs, E.dmin_bar))
+    vm, wm = params.v_max_mps, params.omega_max_radps
+
+    def law(x: np.ndarray, y: np.ndarray, d: np.ndarray) -> tuple:
+        return spec(heading(x, y), speed(d, params.dmin_bar_m), vm, wm)
+
+    c = program(params, "eq16")
+    branches = _stage(c, {"phi_d[Forward]": phi, "mu[Forward]": mu, "Dmin": np.ones(len(phi))}).commands[State.Forward]
     x, y = _plane(16)
     d = np.resize(_distances(params, 17), len(x))
-    vm, wm = params.v_max_mps, params.omega_max_radps
+    composed = _stage(c, _forward(x, y, d)).commands[State.Forward]
     dl.check()
     return agree(
         [
-            compare("eq16", {"phi_d": phi, "mu": mu}, impl(phi, mu, params), spec(phi, mu, vm, wm)),
-            # The composition Eq. 14 -> 15 -> 16, evaluated stage by stage.
-            compare(
-                "law_eq16",
-                {"x_k": x, "y_k": y, "d_obs": d},
-                impl_law(x, y, d, params),
-                spec(heading(x, y), speed(d, params.dmin_bar_m), vm, wm),
-            ),
+            compare("generated Eq. 16, numpy evaluator", {"phi_d": phi, "mu": mu}, branches, spec(phi, mu, vm, wm)),
+            # The composition Eq. 14 -> 15 -> 16, evaluated stage by stage on the sympy side.
+            compare("generated law, numpy evaluator", {"x_k": x, "y_k": y, "d_obs": d}, composed, law(x, y, d)),
+            *_composed(params, program, "eq16", 18, law),
         ]
     )
 
 
 @budgeted
-def check_arc(dl: Deadline, params: Params, impl: Callable[..., tuple] = NV.law_arc) -> Outcome:
-    """IMPL-ARC: law_arc against navproof's arc law, including points with |kappa| = omega_max /
-    v_max exactly, the axes and the origin."""
+def check_arc(dl: Deadline, params: Params, program: Program = _program) -> Outcome:
+    """IMPL-ARC: the generated arc law against navproof's arc law, including points with |kappa| =
+    omega_max / v_max exactly, the axes and the origin; and whole decisions of the generated scalar
+    function at the policies' steering points."""
     x, y = _plane(18)
     k = params.omega_max_radps / params.v_max_mps
     # Points on the circle of curvature +-k0: x = sqrt(2y/k0 - y^2) for y in (0, 2/k0).
@@ -480,34 +560,35 @@ def check_arc(dl: Deadline, params: Params, impl: Callable[..., tuple] = NV.law_
     d = np.resize(_distances(params, 19), len(x))
     v, w = E.arc_law(E.x_k, E.y_k, E.eq15(E.d_obs, E.dmin_bar), E.v_max, E.omega_max)
     spec = _lambdify((E.x_k, E.y_k, E.d_obs, E.v_max, E.omega_max, E.dmin_bar), (v, w))
+
+    def law(x: np.ndarray, y: np.ndarray, d: np.ndarray) -> tuple:
+        return spec(x, y, d, params.v_max_mps, params.omega_max_radps, params.dmin_bar_m)
+
+    got = _stage(program(params, "arc"), _forward(x, y, d)).commands[State.Forward]
     dl.check()
     return agree(
         [
-            compare(
-                "law_arc",
-                {"x_k": x, "y_k": y, "d_obs": d},
-                impl(x, y, d, params),
-                spec(x, y, d, params.v_max_mps, params.omega_max_radps, params.dmin_bar_m),
-            )
+            compare("generated arc law, numpy evaluator", {"x_k": x, "y_k": y, "d_obs": d}, got, law(x, y, d)),
+            *_composed(params, program, "arc", 20, law),
         ]
     )
 
 
 CHECKS: dict[str, tuple[str, Callable[..., Outcome]]] = {
     "IMPL-EQ-3": ("nav_impl.geometry.sonar_points_body", check_eq3),
-    "IMPL-EQ-5": ("nav_impl.geometry.center_distance and clipped_distance", check_eq5),
+    "IMPL-EQ-5": ("the generated D_i (spec.pipeline compiled)", check_eq5),
     "IMPL-EQ-6": ("nav_impl.geometry.sensor_poses_world", check_eq6),
     "IMPL-EQ-7": ("nav_impl.geometry.body_to_world (and world_to_body)", check_eq7),
     "IMPL-EQ-8": ("nav_impl.geometry.goal_polar", check_eq8),
-    "IMPL-EQ-9": ("nav_impl.regions.region_minima", check_eq9),
+    "IMPL-EQ-9": ("the generated region minima", check_eq9),
     "IMPL-EQ-10": ("spec.derived.rectangle_distances (d-bar)", check_eq10),
     "IMPL-EQ-11": ("spec.derived.rectangle_distances (oP-bar)", check_eq11),
     "IMPL-EQ-12": ("spec.derived.phi0", check_eq12),
-    "IMPL-EQ-13": ("nav_impl.velocity.arc_radius and arc_curvature", check_eq13),
-    "IMPL-EQ-14": ("nav_impl.velocity.arc_heading", check_eq14),
-    "IMPL-EQ-15": ("nav_impl.velocity.speed_factor", check_eq15),
-    "IMPL-EQ-16": ("nav_impl.velocity.eq16 and law_eq16", check_eq16),
-    "IMPL-ARC": ("nav_impl.velocity.law_arc", check_arc),
+    "IMPL-EQ-13": ("the generated arc curvature", check_eq13),
+    "IMPL-EQ-14": ("the generated heading phi_d", check_eq14),
+    "IMPL-EQ-15": ("the generated speed factor mu", check_eq15),
+    "IMPL-EQ-16": ("the generated Eq. 16 law", check_eq16),
+    "IMPL-ARC": ("the generated arc law", check_arc),
 }
 
 

@@ -1,21 +1,23 @@
-"""IMPL-*: nav_impl agrees with the sympy equations on 1,000+ points; wrong implementations do not."""
+"""IMPL-*: the code that runs (nav_impl, the compiled pipeline) agrees with the sympy equations on
+1,000+ points; wrong implementations (mutated pipelines) do not."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 import pytest
-import sympy as sp
 
 from nav_impl import geometry as G
-from nav_impl import velocity as NV
+from nav_impl.compile import CompiledPipeline, compile_pipeline
 from proofs.obligation import Outcome
 from proofs.records import SymbolicDetails
 from proofs.results import Verdict
 from proofs.symbolic import agreement
-from spec import equations as E
-from spec.params import CORRECTED, PAPER
+from spec.params import CORRECTED, PAPER, Params
+from spec.pipeline import Command, pipeline
+from spec.rules import Cmp, Cond, Const, Dist, Expr, Fold, Min, Mul, Named, Param, Rebuild, Sqrt, Tree
 
 CASES = list(agreement.CHECKS)
 
@@ -49,10 +51,75 @@ def test_too_few_points_decide_nothing() -> None:
     assert agreement.compare("tiny", {"x": x}, x, x).step[1] is Verdict.unknown
 
 
+def _mutant(change: Rebuild) -> agreement.Program:
+    """Compiled decisions whose every expression (definitions, reported quantities, commands) went
+    through ``change``: a wrong implementation of the pipeline, not of a hand-written copy."""
+    fold: Fold[Expr, Cond, Tree] = Fold(change)
+
+    def program(params: Params, law: str, policy: str = "sector") -> CompiledPipeline:
+        p = pipeline("corrected", params, law, policy)
+        mutated = replace(
+            p,
+            distances=tuple(fold.expr(e) for e in p.distances),
+            reported=tuple(fold.expr(e) for e in p.reported),
+            commands=tuple(Command(c.state, fold.expr(c.v), fold.expr(c.omega)) for c in p.commands),
+        )
+        return compile_pipeline(mutated, params)
+
+    return program
+
+
+class _ScaledSqrt(Rebuild):
+    """Eq. 5's root off by one part in a million."""
+
+    def sqrt(self, node: Sqrt, a: Expr) -> Expr:
+        return Mul(Const(1 + 1e-6), Sqrt(a))
+
+
+class _DoubledThreshold(Rebuild):
+    """Eq. 15 against 2 d-bar_min."""
+
+    def param(self, node: Param) -> Expr:
+        return Mul(Const(2.0), node) if node.name == "dmin_bar_m" else node
+
+
+class _OpenFirstBranch(Rebuild):
+    """Eq. 16's first branch |phi_d| <= phi_0 made open: phi_d = phi_0 falls to the next one."""
+
+    def cmp(self, node: Cmp, a: Expr, b: Expr) -> Cond:
+        return Cmp("<" if node.op == "<=" and b == Param("phi0_rad") else node.op, a, b)
+
+
+class _DroppedSensor(Rebuild):
+    """A region minimum that leaves out its first sensor."""
+
+    def minimum(self, node: Min, args: tuple[Expr, ...]) -> Expr:
+        return Min(args[1:]) if len(args) > 2 and all(isinstance(x, Dist) for x in args) else Min(args)
+
+
+class _Straightened(Rebuild):
+    """The arc law's curvature halved."""
+
+    def named(self, node: Named, expr: Expr) -> Expr:
+        return Named(node.name, Mul(Const(0.5), expr) if node.name.startswith("kappa[") else expr)
+
+
 def test_scaled_distance_is_refuted() -> None:
-    """center_distance off by one part in a million is refuted, with the point and both values."""
-    out = agreement.check_eq5(60.0, params=PAPER, impl=lambda d, p: G.center_distance(d, p) * (1 + 1e-6))
+    """The pipeline's D_i off by one part in a million is refuted, with the point and both values."""
+    out = agreement.check_eq5(60.0, params=PAPER, program=_mutant(_ScaledSqrt()))
     assert out.verdict is Verdict.refuted and {"d", "impl_0", "spec_0"} <= set(out.witness.names())
+
+
+def test_region_minimum_missing_a_sensor_is_refuted() -> None:
+    """Region minima that leave out a sensor are refuted."""
+    assert agreement.check_eq9(60.0, params=PAPER, program=_mutant(_DroppedSensor())).verdict is Verdict.refuted
+
+
+def test_halved_curvature_is_refuted() -> None:
+    """The arc law with half its curvature is refuted by IMPL-EQ-13 and IMPL-ARC."""
+    for check in (agreement.check_eq13, agreement.check_arc):
+        with np.errstate(all="ignore"):
+            assert check(60.0, params=CORRECTED, program=_mutant(_Straightened())).verdict is Verdict.refuted
 
 
 def test_swapped_sonar_axes_are_refuted() -> None:
@@ -65,21 +132,14 @@ def test_swapped_sonar_axes_are_refuted() -> None:
     assert agreement.check_eq3(60.0, params=PAPER, impl=swapped).verdict is Verdict.refuted
 
 
-def test_printed_intersections_as_an_implementation_are_refuted() -> None:
-    """Eq. 16 implemented with its printed intersections disagrees with the union reading."""
-    v, w = E.eq16(E.phi, E.mu, E.v_max, E.omega_max)
-    f = sp.lambdify((E.phi, E.mu, E.v_max, E.omega_max), (v, w), "numpy")
-
-    def printed(phi: np.ndarray, mu: np.ndarray, p: object) -> tuple:
-        with np.errstate(all="ignore"):
-            return f(phi, mu, PAPER.v_max_mps, PAPER.omega_max_radps)
-
+def test_open_first_branch_is_refuted() -> None:
+    """Eq. 16 with its first branch made open disagrees at phi_d = phi_0."""
     with np.errstate(all="ignore"):
-        out = agreement.check_eq16(60.0, params=PAPER, impl=printed, impl_law=NV.law_eq16)
+        out = agreement.check_eq16(60.0, params=PAPER, program=_mutant(_OpenFirstBranch()))
     assert out.verdict is Verdict.refuted
 
 
 def test_speed_factor_with_a_doubled_threshold_is_refuted() -> None:
     """mu computed against 2 d-bar_min is refuted."""
-    out = agreement.check_eq15(60.0, params=PAPER, impl=lambda d, p: NV.speed_factor(d, p.replace(dmin_bar_m=8.0)))
+    out = agreement.check_eq15(60.0, params=PAPER, program=_mutant(_DoubledThreshold()))
     assert out.verdict is Verdict.refuted
