@@ -1,5 +1,9 @@
 """Eq. 3-8: sonar points in the body and world frames, D_i, sensor poses, rho, gamma and xi.
 
+Geometry for the simulator (sonar casting, echo points for plots), the goal's polar coordinates
+the controller is given, and the IMPL-EQ-3/6/7/8 checks. Not the decision: the D_i the controller
+acts on are the compiled ``spec.pipeline`` (Eq. 5 and the clip generated from ``eq5_distance``).
+
 Every function takes numpy arrays (or floats) and broadcasts over leading batch axes; the sensor
 axis, where there is one, is the last axis.
 """
@@ -30,14 +34,20 @@ def sonar_points_body(d: ArrayLike, params: Params) -> tuple[Array, Array]:
 
 
 def center_distance(d: ArrayLike, params: Params) -> Array:
-    """Eq. 5: D_i, the distance from the robot centre to echo point P_i (not clipped)."""
+    """Eq. 5: D_i, the distance from the robot centre to echo point P_i (not clipped).
+
+    A hand-written copy, not what the controller runs; kept for ``clipped_distance`` below."""
     k, c = (np.array(v) for v in eq5_constants(params))
     d = np.asarray(d, dtype=float)
     return np.sqrt(d * d + k + 2.0 * d * c)
 
 
 def clipped_distance(d: ArrayLike, params: Params) -> Array:
-    """D_i of Eq. 5 clipped at R_th ("D_i = R_th if D_i >= R_th"), as the rules read it."""
+    """D_i of Eq. 5 clipped at R_th ("D_i = R_th if D_i >= R_th"), as the rules read it.
+
+    A hand-written copy of the generated D_i (equal bit for bit: tests/nav_impl/test_compile.py),
+    kept only because proofs/smt/image.py still inverts it; once that evaluates the compiled
+    pipeline's D_i instead, this and ``center_distance`` move to tests/nav_impl/reference.py."""
     return np.minimum(center_distance(d, params), params.threshold_m)
 
 

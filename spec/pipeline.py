@@ -7,7 +7,7 @@ command is the direction policy's steering point (x_k, y_k) fed to a velocity la
 scaled by Eq. 15 with the tree's own D_min. Every operation is written in the order the
 controller has always performed it, so the generated scalar code is the same IEEE computation.
 
-The policies (``nav_impl.policy`` documents them and keeps the reference implementation):
+The policies (``nav_impl.policy`` documents them; tests/nav_impl/reference.py is a hand-written reference):
 ``sector`` steers Forward toward the goal bearing clamped to the centre sector and turns toward
 the side sectors' bisectors; ``paper`` turns toward +-pi/4; ``straight`` drives Forward straight.
 Stops (Pause, NoRule, or a non-finite D_min) command (0, 0).

@@ -30,17 +30,16 @@ from pathlib import Path
 from typing import Any
 
 from nav_impl.controller import Controller
-from nav_impl.policy import POLICIES
 from nav_impl.sim.collision import Footprint, clearance
 from nav_impl.sim.deadlock import Limits
 from nav_impl.sim.episode import OUTCOMES, Episode, run_episode
 from nav_impl.sim.kinematics import Pose
 from nav_impl.sim.sonar import SONAR_MODELS, SonarModel, sonar_model
 from nav_impl.sim.world import Circle, Obstacle, Polygon, Segment, World
-from nav_impl.velocity import LAWS
 from spec.configs import CONFIGS
 from spec.errors import InputError, ParameterError, VersionError
 from spec.params import Params, params_from_dict
+from spec.pipeline import LAWS, STEERING
 from spec.ranges import checked
 
 FORMAT = "navproof-scenario"
@@ -266,7 +265,7 @@ def scenario_from_dict(
             raise InputError(f"{key}={value!r}: expected one of {', '.join(CONFIGS)}")
     cfg = CONFIGS[variant or file_variant]
     law, pol = (cfg.law, cfg.policy) if variant else (d.get("law", cfg.law), d.get("policy", cfg.policy))
-    for key, value, allowed in (("law", law, LAWS), ("policy", pol, POLICIES)):
+    for key, value, allowed in (("law", law, LAWS), ("policy", pol, STEERING)):
         if not isinstance(value, str) or value not in allowed:
             raise InputError(f"{key}={value!r}: expected one of {', '.join(allowed)}")
     try:

@@ -7,12 +7,15 @@ arc property are proved over every sign case of (x_k, y_k) with sympy's assumpti
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from functools import partial
 
+import numpy as np
 import sympy as sp
 
-from nav_impl.policy import policy
+from nav_impl.compile import CompiledPipeline
+from nav_impl.controller import compiled_pipeline
 from proofs.obligation import Obligation, Outcome
 from proofs.results import Verdict
 from proofs.symbolic.decide import Deadline, Step, budgeted, conclude, exact, identity, never, settle, value
@@ -185,17 +188,24 @@ def check_arc(dl: Deadline, law: Law = E.arc_law) -> Outcome:
     return conclude(steps)
 
 
-def _policy_avoids_lateral_line(params: Params, policy_name: str) -> Step:
+def _program(params: Params, law: str, policy: str) -> CompiledPipeline:
+    """The decision the controller runs (its steering points do not depend on the variant)."""
+    return compiled_pipeline("corrected", params, law, policy)
+
+
+def _policy_avoids_lateral_line(params: Params, policy_name: str, program: Callable[..., CompiledPipeline]) -> Step:
     """Every steering bearing of the policy stays at least ``sector_tol_rad`` away from +-pi/2, so
     that no rounding puts a steering point on the jump at x_k = 0 (decided exactly)."""
-    pol = policy(policy_name)
     margin = exact(max(params.sector_tol_rad, 1e-9))
+    # The bearings of the steering points the compiled pipeline (the code that runs) computes.
+    c = program(params, "arc", policy_name)
+    xi = np.array([-10.0, 0.0, 10.0])
+    probe = c.probe(np.ones((len(xi), len(params.sensors))), xi=xi)
     angles = [
-        pol.steering_angle(s, xi, params)
+        math.atan2(float(probe.values[f"y_k[{s.value}]"][j]), float(probe.values[f"x_k[{s.value}]"][j]))
         for s in (State.Forward, State.TurnLeft, State.TurnRight, State.Backward)
-        for xi in (-10.0, 0.0, 10.0)
+        for j in range(len(xi))
     ]
-    # Forward's bearing is clamped to [-w/2, w/2], so its extremes (xi = +-10) bound all of them.
     near = [a for a in angles if a is not None and bool(abs(abs(exact(a)) - sp.pi / 2) < margin)]
     ok = not near
     return (
@@ -206,9 +216,16 @@ def _policy_avoids_lateral_line(params: Params, policy_name: str) -> Step:
 
 
 @budgeted
-def check_continuity(dl: Deadline, k: sp.Expr = k0, params: Params = CORRECTED, policy_name: str = "sector") -> Outcome:
+def check_continuity(
+    dl: Deadline,
+    k: sp.Expr = k0,
+    params: Params = CORRECTED,
+    policy_name: str = "sector",
+    program: Callable[..., CompiledPipeline] = _program,
+) -> Outcome:
     """ARC-CONTINUITY: continuous inside each piece and across |kappa| = kappa_0; the forward /
-    backward switch at x_k = 0 is a jump the configuration's policy never reaches."""
+    backward switch at x_k = 0 is a jump the configuration's policy (as compiled: ``program``
+    gives the decision from (params, law, policy)) never reaches."""
     P = {p.label: p for p in pieces(k)}
     steps = [continuous_inside(p, dl) for p in P.values()]
     for way in ("forward", "backward"):
@@ -226,7 +243,7 @@ def check_continuity(dl: Deadline, k: sp.Expr = k0, params: Params = CORRECTED, 
                 dl,
             )
         )
-    steps.append(_policy_avoids_lateral_line(params, policy_name))
+    steps.append(_policy_avoids_lateral_line(params, policy_name, program))
     n = {E.v_max: exact(params.v_max_mps), E.omega_max: exact(params.omega_max_radps)}
     ahead = [value(e.subs(n), {}) for e in E.arc_law(sp.Integer(0), sp.Integer(1), 1, E.v_max, E.omega_max)]
     behind = [value(e.subs(n), {}) for e in E.arc_law(-sp.Rational(1, 10**9), sp.Integer(1), 1, E.v_max, E.omega_max)]
@@ -246,7 +263,7 @@ def check_continuity(dl: Deadline, k: sp.Expr = k0, params: Params = CORRECTED, 
 
 
 STATEMENTS = {
-    "ARC-PARTITION": "navproof's arc law (nav_impl.velocity.law_arc) splits its inputs into forward/backward "
+    "ARC-PARTITION": "navproof's arc law (spec.pipeline, compiled) splits its inputs into forward/backward "
     "(sign of x_k) and speed-/turn-limited (|kappa| vs omega_max/v_max) cases that cover the plane "
     "without overlap{where}.",
     "ARC-BOUNDS": "navproof's arc law keeps |v| <= v_max and |omega| <= omega_max in every case (EQ-16-BOUNDS for the "

@@ -9,10 +9,12 @@ import pytest
 from hypothesis import given
 
 from nav_impl.controller import compiled, compiled_pipeline
+from nav_impl.geometry import clipped_distance
 from proofs.fuzz.strategies import random_batch, sonar_vectors
-from spec.params import CORRECTED, PAPER
+from spec.params import CORRECTED, PAPER, Params
 from spec.rules import leaves
 from spec.supervisor import VARIANTS
+from tests.nav_impl.reference import region_minima
 
 CASES = [(v, p) for v in VARIANTS for p in (PAPER, CORRECTED)]
 IDS = [f"{v}-{'paper' if p is PAPER else 'corrected'}" for v, p in CASES]
@@ -75,3 +77,39 @@ def test_pipeline_computes_dmin_once() -> None:
     var = line.split("=")[0].strip()
     assert src.count("min(" + ", ".join(f"D{i}" for i in range(n)) + ")") == 1
     assert f"({var} < " in src and f"abs({var})" in src  # the pause test and the finite-D_min check of Eq. 15
+
+
+@pytest.mark.parametrize("params", [PAPER, CORRECTED], ids=["paper", "corrected"])
+def test_generated_distances_and_minima_match_the_reference(params: Params) -> None:
+    """On 5,000 vectors (40% of readings on or an ulp around a threshold) the generated D_i and
+    region minima, in both forms, equal the hand-written reference bit for bit."""
+    c = compiled_pipeline("corrected", params, "eq16", "sector")
+    d = random_batch(params, 5000, seed=5)
+    n = len(params.sensors)
+    D = clipped_distance(d, params)
+    m = region_minima(D, params)
+    want = np.column_stack([D, m.DL, m.DC, m.DR, m.Dmin])
+    scalar = np.array([c.run(row.tolist()).reported for row in d])
+    assert _same_bits(c.batch(d).reported, want) and _same_bits(scalar, want)
+    assert want.shape == (len(d), n + 4)
+
+
+def test_probe_without_inputs_is_the_batch() -> None:
+    """With nothing given, the probe's reported quantities and the picked state's command are the batch's."""
+    c = compiled_pipeline("corrected", CORRECTED, "eq16", "sector")
+    d = random_batch(CORRECTED, 500, seed=6)
+    xi = np.linspace(-math.pi, math.pi, len(d))
+    batch, probe = c.batch(d, 1.0, xi), c.probe(d, 1.0, xi)
+    states = [c.tree.leaf_states[i] for i in batch.leaf]
+    v = np.array([probe.commands[s][0][j] for j, s in enumerate(states)])
+    w = np.array([probe.commands[s][1][j] for j, s in enumerate(states)])
+    assert _same_bits(probe.reported, batch.reported) and _same_bits(v, batch.v_mps) and _same_bits(w, batch.omega_radps)
+
+
+def test_probe_given_distances_recomputes_the_minima() -> None:
+    """A probe with D_i given reports those D_i and their minima, whatever the readings say."""
+    c = compiled_pipeline("corrected", PAPER, "eq16", "sector")
+    n = len(PAPER.sensors)
+    D = np.linspace(0.1, 1.0, 4 * n).reshape(4, n)
+    probe = c.probe(np.zeros((4, n)), given={f"D{i}": D[:, i] for i in range(n)})
+    assert _same_bits(probe.reported[:, :n], D) and _same_bits(probe.reported[:, -1], D.min(axis=1))

@@ -11,12 +11,11 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from nav_impl.controller import compiled_pipeline
-from nav_impl.policy import policy
-from nav_impl.velocity import arc_heading, eq16, law_arc, law_eq16, speed_factor
 from proofs.fuzz.strategies import random_batch
 from spec.params import CORRECTED, PAPER, Params
 from spec.pipeline import LAWS, STEERING
 from spec.supervisor import VARIANTS
+from tests.nav_impl.reference import POLICIES, arc_heading, eq16, law_arc, law_eq16, speed_factor
 
 coord = st.floats(-5, 5, allow_nan=False)
 dist = st.floats(0.0, 10.0)
@@ -121,7 +120,7 @@ def test_generated_commands_match_numpy_and_the_reference(law: str, pol: str, va
     runs = [c.run(row.tolist(), float(r), float(x)) for row, r, x in zip(d, rho, xi)]
     v, w = np.array([r.v_mps for r in runs]), np.array([r.omega_radps for r in runs])
     ref = [
-        policy(pol).command(c.tree.leaf_states[r.leaf], float(x), float(g), r.reported[-1], params, law)
+        POLICIES[pol].command(c.tree.leaf_states[r.leaf], float(x), float(g), r.reported[-1], params, law)
         for r, g, x in zip(runs, rho, xi)
     ]
     ref_v, ref_w = np.array([a for a, _ in ref]), np.array([b for _, b in ref])

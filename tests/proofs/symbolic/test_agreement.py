@@ -4,20 +4,18 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from nav_impl import geometry as G
-from nav_impl.compile import CompiledPipeline, compile_pipeline
 from proofs.obligation import Outcome
 from proofs.records import SymbolicDetails
 from proofs.results import Verdict
 from proofs.symbolic import agreement
-from spec.params import CORRECTED, PAPER, Params
-from spec.pipeline import Command, pipeline
-from spec.rules import Cmp, Cond, Const, Dist, Expr, Fold, Min, Mul, Named, Param, Rebuild, Sqrt, Tree
+from spec.params import CORRECTED, PAPER
+from spec.rules import Cmp, Cond, Const, Dist, Expr, Min, Mul, Named, Param, Rebuild, Sqrt
+from tests.proofs.symbolic.pipeline_mutants import mutant
 
 CASES = list(agreement.CHECKS)
 
@@ -49,24 +47,6 @@ def test_too_few_points_decide_nothing() -> None:
     """A comparison on fewer than 1,000 points is unknown, even when the values agree."""
     x = np.arange(10.0)
     assert agreement.compare("tiny", {"x": x}, x, x).step[1] is Verdict.unknown
-
-
-def _mutant(change: Rebuild) -> agreement.Program:
-    """Compiled decisions whose every expression (definitions, reported quantities, commands) went
-    through ``change``: a wrong implementation of the pipeline, not of a hand-written copy."""
-    fold: Fold[Expr, Cond, Tree] = Fold(change)
-
-    def program(params: Params, law: str, policy: str = "sector") -> CompiledPipeline:
-        p = pipeline("corrected", params, law, policy)
-        mutated = replace(
-            p,
-            distances=tuple(fold.expr(e) for e in p.distances),
-            reported=tuple(fold.expr(e) for e in p.reported),
-            commands=tuple(Command(c.state, fold.expr(c.v), fold.expr(c.omega)) for c in p.commands),
-        )
-        return compile_pipeline(mutated, params)
-
-    return program
 
 
 class _ScaledSqrt(Rebuild):
@@ -106,20 +86,20 @@ class _Straightened(Rebuild):
 
 def test_scaled_distance_is_refuted() -> None:
     """The pipeline's D_i off by one part in a million is refuted, with the point and both values."""
-    out = agreement.check_eq5(60.0, params=PAPER, program=_mutant(_ScaledSqrt()))
+    out = agreement.check_eq5(60.0, params=PAPER, program=mutant(_ScaledSqrt()))
     assert out.verdict is Verdict.refuted and {"d", "impl_0", "spec_0"} <= set(out.witness.names())
 
 
 def test_region_minimum_missing_a_sensor_is_refuted() -> None:
     """Region minima that leave out a sensor are refuted."""
-    assert agreement.check_eq9(60.0, params=PAPER, program=_mutant(_DroppedSensor())).verdict is Verdict.refuted
+    assert agreement.check_eq9(60.0, params=PAPER, program=mutant(_DroppedSensor())).verdict is Verdict.refuted
 
 
 def test_halved_curvature_is_refuted() -> None:
     """The arc law with half its curvature is refuted by IMPL-EQ-13 and IMPL-ARC."""
     for check in (agreement.check_eq13, agreement.check_arc):
         with np.errstate(all="ignore"):
-            assert check(60.0, params=CORRECTED, program=_mutant(_Straightened())).verdict is Verdict.refuted
+            assert check(60.0, params=CORRECTED, program=mutant(_Straightened())).verdict is Verdict.refuted
 
 
 def test_swapped_sonar_axes_are_refuted() -> None:
@@ -135,11 +115,11 @@ def test_swapped_sonar_axes_are_refuted() -> None:
 def test_open_first_branch_is_refuted() -> None:
     """Eq. 16 with its first branch made open disagrees at phi_d = phi_0."""
     with np.errstate(all="ignore"):
-        out = agreement.check_eq16(60.0, params=PAPER, program=_mutant(_OpenFirstBranch()))
+        out = agreement.check_eq16(60.0, params=PAPER, program=mutant(_OpenFirstBranch()))
     assert out.verdict is Verdict.refuted
 
 
 def test_speed_factor_with_a_doubled_threshold_is_refuted() -> None:
     """mu computed against 2 d-bar_min is refuted."""
-    out = agreement.check_eq15(60.0, params=PAPER, program=_mutant(_DoubledThreshold()))
+    out = agreement.check_eq15(60.0, params=PAPER, program=mutant(_DoubledThreshold()))
     assert out.verdict is Verdict.refuted

@@ -13,6 +13,8 @@ from proofs.results import Verdict
 from proofs.symbolic import arc_law
 from spec import equations as E
 from spec.params import CORRECTED
+from spec.rules import Const, Expr, Named, Rebuild
+from tests.proofs.symbolic.pipeline_mutants import mutant
 
 
 @pytest.mark.parametrize("id_", ["ARC-PARTITION", "ARC-BOUNDS", "ARC-DIRECTION", "ARC-CONTINUITY", "ARC-ARC"])
@@ -65,10 +67,21 @@ def test_the_lateral_jump_is_recorded(outcome: Callable[..., Outcome]) -> None:
     assert q["jump_at_x_k_0.v_mps"] > 0 > q["jump_at_x_k_0.v_just_behind_mps"]
 
 
+class _SidewaysTurn(Rebuild):
+    """TurnLeft steering straight to the side: (x_k, y_k) = (lookahead cos(pi/2), lookahead)."""
+
+    def named(self, node: Named, expr: Expr) -> Expr:
+        sideways = {
+            "x_k[TurnLeft]": Const(CORRECTED.lookahead_m * math.cos(math.pi / 2)),
+            "y_k[TurnLeft]": Const(CORRECTED.lookahead_m),
+        }
+        return Named(node.name, sideways.get(node.name, expr))
+
+
 def test_a_policy_that_steers_sideways_breaks_continuity() -> None:
-    """With 180 degree sectors Forward may steer to x_k = 0, and ARC-CONTINUITY is refuted."""
-    wide = CORRECTED.replace(sector_width_rad=math.pi)
-    assert arc_law.check_continuity(60.0, params=wide).verdict is Verdict.refuted
+    """A compiled policy that turns toward bearing pi/2 (x_k = 0) refutes ARC-CONTINUITY."""
+    out = arc_law.check_continuity(60.0, params=CORRECTED, program=mutant(_SidewaysTurn()))
+    assert out.verdict is Verdict.refuted and "bearing_rad" in out.witness.names()
 
 
 def _late_switch(kappa: sp.Expr, sigma: sp.Expr, mu: sp.Expr, vmax: sp.Expr, wmax: sp.Expr) -> tuple[sp.Expr, sp.Expr]:

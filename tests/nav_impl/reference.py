@@ -1,26 +1,48 @@
-"""Eq. 12-16: from a point (x_k, y_k) in the body frame to a velocity command (v, omega).
+"""An independent, hand-written numpy reference of the decision below the tree (Eq. 9, Eq. 13-16,
+the arc law and the direction policies), for differential tests of the generated code.
 
-Two laws, selectable by name: ``eq16`` is the paper's law as printed (its set notation read as
-the union it must mean), ``arc`` drives exactly the circle of Eq. 13 through (x_k, y_k).
-Every function broadcasts over numpy arrays.
-
-The controller runs the laws as written in ``spec.pipeline`` (generated code); these functions
-are the hand-written reference the generated laws are tested against (tests/nav_impl/
-test_velocity.py) and what the symbolic checks compare with the paper's equations.
+The controller runs ``spec.pipeline`` compiled by ``nav_impl.compile``; nothing in nav_impl or
+proofs imports this module. It was nav_impl's own implementation before the pipeline existed, and
+stays here as a second, independently written oracle: the generated commands must match it at
+every threshold (tests/nav_impl/test_velocity.py).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from nav_impl.geometry import Array
 from spec.derived import phi0
-from spec.errors import InputError
 from spec.params import Params
+from spec.pipeline import STEERING
+from spec.regions import Regions, regions
+from spec.rules import State
+
+
+@dataclass(frozen=True)
+class RegionMinima:
+    """Eq. 9 over a batch: D^L, D^C, D^R and D_min, each shaped like the batch."""
+
+    DL: Array
+    DC: Array
+    DR: Array
+    Dmin: Array
+
+
+def region_minima(D: ArrayLike, params: Params, reg: Regions | None = None) -> RegionMinima:
+    """Eq. 9 for clipped distances D[..., N]."""
+    reg = reg or regions(params)
+    D = np.asarray(D, dtype=float)
+
+    def m(idx: tuple[int, ...]) -> Array:
+        return np.min(D[..., list(idx)], axis=-1)
+
+    return RegionMinima(DL=m(reg.left), DC=m(reg.centre), DR=m(reg.right), Dmin=m(reg.all))
 
 
 def arc_curvature(xk: ArrayLike, yk: ArrayLike) -> Array:
@@ -107,8 +129,47 @@ VelocityLaw = Callable[[ArrayLike, ArrayLike, ArrayLike, Params], tuple[Array, A
 LAWS: dict[str, VelocityLaw] = {"eq16": law_eq16, "arc": law_arc}
 
 
-def velocity_law(name: str) -> VelocityLaw:
-    """A velocity law by name."""
-    if name not in LAWS:
-        raise InputError(f"law={name!r}: expected one of {', '.join(LAWS)}")
-    return LAWS[name]
+@dataclass(frozen=True)
+class DirectionPolicy:
+    """A named, configurable rule from (state, goal, region distances) to a steering point."""
+
+    name: str = "sector"
+    forward_uses_goal: bool = True  # False: Forward steers straight ahead
+    turn_bearing_rad: float | None = None  # None: the side sector's bisector (the sector width)
+
+    def steering_angle(self, state: State, xi_rad: float, params: Params) -> float | None:
+        """The body-frame bearing the state steers toward, or None for a stop."""
+        w = params.sector_width_rad
+        match state:
+            case State.Forward:
+                return float(np.clip(xi_rad, -w / 2, w / 2)) if self.forward_uses_goal else 0.0
+            case State.TurnLeft:
+                return w if self.turn_bearing_rad is None else self.turn_bearing_rad
+            case State.TurnRight:
+                return -w if self.turn_bearing_rad is None else -self.turn_bearing_rad
+            case State.Backward:
+                return math.pi
+        return None
+
+    def steering_point(self, state: State, xi_rad: float, rho_m: float, params: Params) -> tuple[float, float] | None:
+        """(x_k, y_k) in the body frame, or None when the state stops the robot."""
+        angle = self.steering_angle(state, xi_rad, params)
+        if angle is None:
+            return None
+        reach = params.lookahead_m
+        if state is State.Forward and math.isfinite(rho_m):
+            reach = min(reach, max(rho_m, 1e-9))
+        if angle == math.pi:  # exactly behind: sin(pi) = 1.2e-16 would leave the x-axis
+            return -reach, 0.0
+        return reach * math.cos(angle), reach * math.sin(angle)
+
+    def command(self, state: State, xi_rad: float, rho_m: float, d_obs_m: float, params: Params, law: str) -> tuple[float, float]:
+        """(v, omega) for a state through the named velocity law."""
+        point = self.steering_point(state, xi_rad, rho_m, params)
+        if point is None or not math.isfinite(d_obs_m):
+            return 0.0, 0.0
+        v, w = LAWS[law](point[0], point[1], d_obs_m, params)
+        return float(v), float(w)
+
+
+POLICIES = {name: DirectionPolicy(s.name, s.forward_uses_goal, s.turn_bearing_rad) for name, s in STEERING.items()}
