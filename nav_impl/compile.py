@@ -518,6 +518,13 @@ class CompiledPipeline:
     _reported: tuple[_Column, ...] = field(repr=False)
     _commands: tuple[tuple[_Column, _Column], ...] = field(repr=False)
     _named: Mapping[str, Named] = field(repr=False)
+    _distances: tuple[_Column, ...] = field(repr=False)
+
+    def distance(self, d: ArrayLike, i: int) -> NDArray[np.float64]:
+        """D_i of Eq. 5 with its clip for raw readings d[B, N]: the evaluator's own column, and
+        nothing downstream of it (what the z3 doubles encoding inverts reading by reading)."""
+        b = _batch(d, math.inf, 0.0, len(self.tree.params.sensors))
+        return np.broadcast_to(self._distances[i](b), b.d.shape[:1])
 
     def run(self, d: Sequence[float], rho: float = math.inf, xi: float = 0.0) -> Run:
         """The decision for one raw reading vector, goal distance and goal bearing."""
@@ -590,6 +597,7 @@ def compile_pipeline(pipeline: Pipeline, params: Params) -> CompiledPipeline:
         _reported=tuple(fold.expr(e) for e in pipeline.reported),
         _commands=commands,
         _named=dict(cast(_BatchGen, fold.algebra).named_nodes),
+        _distances=cast(_BatchGen, fold.algebra).distances,
     )
 
 

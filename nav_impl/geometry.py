@@ -15,7 +15,6 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from spec.derived import eq5_constants
 from spec.params import Params
 
 Array = NDArray[np.float64]
@@ -31,24 +30,6 @@ def sonar_points_body(d: ArrayLike, params: Params) -> tuple[Array, Array]:
     x, y, delta = _sensor_columns(params)
     d = np.asarray(d, dtype=float)
     return x + d * np.cos(delta), y + d * np.sin(delta)
-
-
-def center_distance(d: ArrayLike, params: Params) -> Array:
-    """Eq. 5: D_i, the distance from the robot centre to echo point P_i (not clipped).
-
-    A hand-written copy, not what the controller runs; kept for ``clipped_distance`` below."""
-    k, c = (np.array(v) for v in eq5_constants(params))
-    d = np.asarray(d, dtype=float)
-    return np.sqrt(d * d + k + 2.0 * d * c)
-
-
-def clipped_distance(d: ArrayLike, params: Params) -> Array:
-    """D_i of Eq. 5 clipped at R_th ("D_i = R_th if D_i >= R_th"), as the rules read it.
-
-    A hand-written copy of the generated D_i (equal bit for bit: tests/nav_impl/test_compile.py),
-    kept only because proofs/smt/image.py still inverts it; once that evaluates the compiled
-    pipeline's D_i instead, this and ``center_distance`` move to tests/nav_impl/reference.py."""
-    return np.minimum(center_distance(d, params), params.threshold_m)
 
 
 def sensor_poses_world(pose: ArrayLike, params: Params) -> tuple[Array, Array, Array]:

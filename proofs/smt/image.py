@@ -14,7 +14,7 @@ import struct
 
 import numpy as np
 
-from nav_impl.geometry import clipped_distance
+from nav_impl.controller import compiled_pipeline
 from spec.derived import eq5_constants, eq5_readings
 from spec.params import Params
 
@@ -22,11 +22,11 @@ MAX_DOUBLE = 1.7976931348623157e308
 
 
 def distance(params: Params, i: int, d: float) -> float:
-    """D_i for raw reading ``d``, computed by the controller's own numpy Eq. 5 and clip."""
+    """D_i for raw reading ``d``, computed by the controller's compiled Eq. 5 and clip (its numpy
+    evaluator; the differential tests hold the scalar form to it bit for bit)."""
     x = np.zeros((1, len(params.sensors)))
     x[0, i] = d
-    with np.errstate(invalid="ignore", over="ignore"):
-        return float(clipped_distance(x, params)[0, i])
+    return float(compiled_pipeline("corrected", params, "eq16", "sector").distance(x, i)[0])
 
 
 def monotone(params: Params, i: int) -> bool:

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from nav_impl.geometry import Array
-from spec.derived import phi0
+from spec.derived import eq5_constants, phi0
 from spec.params import Params
 from spec.pipeline import STEERING
 from spec.regions import Regions, regions
@@ -173,3 +173,15 @@ class DirectionPolicy:
 
 
 POLICIES = {name: DirectionPolicy(s.name, s.forward_uses_goal, s.turn_bearing_rad) for name, s in STEERING.items()}
+
+
+def center_distance(d: ArrayLike, params: Params) -> Array:
+    """Eq. 5: D_i, the distance from the robot centre to echo point P_i (not clipped), in numpy."""
+    k, c = (np.array(v) for v in eq5_constants(params))
+    d = np.asarray(d, dtype=float)
+    return np.sqrt(d * d + k + 2.0 * d * c)
+
+
+def clipped_distance(d: ArrayLike, params: Params) -> Array:
+    """D_i of Eq. 5 clipped at R_th, as the rules read it; the generated D_i must equal it bit for bit."""
+    return np.minimum(center_distance(d, params), params.threshold_m)

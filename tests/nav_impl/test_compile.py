@@ -9,12 +9,11 @@ import pytest
 from hypothesis import given
 
 from nav_impl.controller import compiled, compiled_pipeline
-from nav_impl.geometry import clipped_distance
 from proofs.fuzz.strategies import random_batch, sonar_vectors
 from spec.params import CORRECTED, PAPER, Params
 from spec.rules import leaves
 from spec.supervisor import VARIANTS
-from tests.nav_impl.reference import region_minima
+from tests.nav_impl.reference import clipped_distance, region_minima
 
 CASES = [(v, p) for v in VARIANTS for p in (PAPER, CORRECTED)]
 IDS = [f"{v}-{'paper' if p is PAPER else 'corrected'}" for v, p in CASES]

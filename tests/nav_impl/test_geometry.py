@@ -10,7 +10,6 @@ from hypothesis import strategies as st
 
 from nav_impl.geometry import (
     body_to_world,
-    center_distance,
     goal_polar,
     sensor_poses_world,
     sonar_points_body,
@@ -18,6 +17,7 @@ from nav_impl.geometry import (
     wrap_angle,
 )
 from spec.params import PAPER
+from tests.nav_impl.reference import center_distance
 
 readings = st.lists(st.floats(0.0, 5.0), min_size=8, max_size=8)
 poses = st.tuples(st.floats(-50, 50), st.floats(-50, 50), st.floats(-10, 10))

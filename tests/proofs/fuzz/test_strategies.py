@@ -7,13 +7,13 @@ import math
 from hypothesis import find, given, settings
 from hypothesis import strategies as st
 
-from nav_impl.geometry import center_distance
 from nav_impl.sim.collision import Footprint, clearance
 from nav_impl.sim.sonar import scan, sonar_model
 from nav_impl.sim.world import World
 from proofs.fuzz.strategies import boundary_readings, reading_for_distance, readings_at, sonar_vectors, thresholds
 from proofs.fuzz.worlds import FAMILIES, START_MARGIN_M, FuzzCase, echo_poles, fuzz_cases
 from spec.configs import CONFIGS
+from tests.nav_impl.reference import center_distance
 
 PARAMS = CONFIGS["corrected"].params
 
