@@ -52,6 +52,9 @@ from spec.rules import (
     Sub,
     Tan,
     Tree,
+    ge,
+    gt,
+    lt,
 )
 from spec.supervisor import quantities, supervisor_tree
 
@@ -114,18 +117,6 @@ def eq5_distance(params: Params, i: int) -> Expr:
     return Min((Sqrt(radicand), Param("threshold_m")))
 
 
-def _lt(a: Expr, b: Expr) -> Cmp:
-    return Cmp("<", a, b)
-
-
-def _gt(a: Expr, b: Expr) -> Cmp:
-    return Cmp(">", a, b)
-
-
-def _ge(a: Expr, b: Expr) -> Cmp:
-    return Cmp(">=", a, b)
-
-
 def _is_zero(x: Expr) -> Cond:
     """x == 0 (false on NaN), with the rule language's comparisons."""
     return And((Cmp(">=", x, Const(0.0)), Cmp("<=", x, Const(0.0))))
@@ -133,21 +124,21 @@ def _is_zero(x: Expr) -> Cond:
 
 def _finite(x: Expr) -> Cond:
     """x is neither infinite nor NaN."""
-    return _lt(Abs(x), _INF)
+    return lt(Abs(x), _INF)
 
 
 def _speed_factor(d_obs: Expr, tag: str) -> Expr:
     """Eq. 15: mu = 1 when d_obs >= d-bar_min, else d_obs / d-bar_min."""
     dmin_bar = Param("dmin_bar_m")
-    return Named(f"mu[{tag}]", Select(_ge(d_obs, dmin_bar), Const(1.0), Div(d_obs, dmin_bar)))
+    return Named(f"mu[{tag}]", Select(ge(d_obs, dmin_bar), Const(1.0), Div(d_obs, dmin_bar)))
 
 
 def _heading(xk: Expr, yk: Expr, tag: str) -> Expr:
     """Eq. 13-14: phi_d on reaching (x_k, y_k) along the circle driven forward from the origin;
     on the x-axis 0 ahead (and at the origin), pi behind."""
     r = Div(Add(Mul(xk, xk), Mul(yk, yk)), Mul(Const(2.0), yk))
-    on_arc = Select(_ge(yk, Const(0.0)), Atan2(xk, Sub(r, yk)), Neg(Atan2(xk, Sub(yk, r))))
-    on_axis = Select(_lt(xk, Const(0.0)), Const(math.pi), Const(0.0))
+    on_arc = Select(ge(yk, Const(0.0)), Atan2(xk, Sub(r, yk)), Neg(Atan2(xk, Sub(yk, r))))
+    on_axis = Select(lt(xk, Const(0.0)), Const(math.pi), Const(0.0))
     return Named(f"phi_d[{tag}]", Select(Not(_is_zero(yk)), on_arc, on_axis))
 
 
@@ -160,12 +151,12 @@ def _law_eq16(xk: Expr, yk: Expr, d_obs: Expr, tag: str) -> tuple[Expr, Expr]:
     phi, mu = _heading(xk, yk, tag), _speed_factor(d_obs, tag)
     p0, vm, wm = Param("phi0_rad"), Param("v_max_mps"), Param("omega_max_radps")
     a = Named(f"|phi_d|[{tag}]", Abs(phi))
-    sg = Named(f"sgn(phi_d)[{tag}]", Select(_gt(phi, Const(0.0)), Const(1.0), Select(_lt(phi, Const(0.0)), Const(-1.0), phi)))
+    sg = Named(f"sgn(phi_d)[{tag}]", Select(gt(phi, Const(0.0)), Const(1.0), Select(lt(phi, Const(0.0)), Const(-1.0), phi)))
     back = Named(f"phi_back[{tag}]", Sub(Mul(sg, Const(math.pi)), phi))
     tan_phi, tan_back = Named(f"tan(phi_d)[{tag}]", Tan(phi)), Named(f"tan(phi_back)[{tag}]", Tan(back))
     b1 = Cmp("<=", a, p0)
-    b2 = And((_gt(a, p0), Cmp("<=", a, Const(math.pi / 2))))
-    b3 = _ge(a, Sub(Const(math.pi), p0))
+    b2 = And((gt(a, p0), Cmp("<=", a, Const(math.pi / 2))))
+    b3 = ge(a, Sub(Const(math.pi), p0))
     v = Select(
         b1,
         Mul(mu, vm),
@@ -188,10 +179,10 @@ def _law_arc(xk: Expr, yk: Expr, d_obs: Expr, tag: str) -> tuple[Expr, Expr]:
     mu omega_max, forward when x_k >= 0; (0, 0) at the origin."""
     vm, wm = Param("v_max_mps"), Param("omega_max_radps")
     n2 = Add(Mul(xk, xk), Mul(yk, yk))
-    kappa = Named(f"kappa[{tag}]", Select(_gt(n2, Const(0.0)), Div(Mul(Const(2.0), yk), n2), Const(0.0)))
+    kappa = Named(f"kappa[{tag}]", Select(gt(n2, Const(0.0)), Div(Mul(Const(2.0), yk), n2), Const(0.0)))
     turn_limited = Select(Not(_is_zero(kappa)), Div(wm, Abs(kappa)), _INF)
-    s = Select(_lt(vm, turn_limited), vm, turn_limited)  # np.minimum(v_max, .): NaN propagates
-    direction = Select(_ge(xk, Const(0.0)), Const(1.0), Const(-1.0))
+    s = Select(lt(vm, turn_limited), vm, turn_limited)  # np.minimum(v_max, .): NaN propagates
+    direction = Select(ge(xk, Const(0.0)), Const(1.0), Const(-1.0))
     at_origin = And((_is_zero(xk), _is_zero(yk)))
     v = Named(f"v[{tag}]", Select(at_origin, Const(0.0), Mul(Mul(direction, _speed_factor(d_obs, tag)), s)))
     return v, Mul(v, kappa)
@@ -216,13 +207,13 @@ def _steering_point(steer: Steering, state: State, params: Params) -> tuple[Expr
             return _constant_point(math.pi, reach)
         case State.Forward:
             rho, look = Goal(), Param("lookahead_m")
-            near = Select(_gt(Const(1e-9), rho), Const(1e-9), rho)  # max(rho, 1e-9)
-            far = Named("reach[Forward]", Select(_finite(rho), Select(_lt(near, look), near, look), look))
+            near = Select(gt(Const(1e-9), rho), Const(1e-9), rho)  # max(rho, 1e-9)
+            far = Named("reach[Forward]", Select(_finite(rho), Select(lt(near, look), near, look), look))
             if not steer.forward_uses_goal:
                 return Mul(far, Const(math.cos(0.0))), Mul(far, Const(math.sin(0.0)))
             half = Div(Param("sector_width_rad"), Const(2.0))
-            low = Select(_lt(Bearing(), Neg(half)), Neg(half), Bearing())  # np.clip: NaN propagates
-            angle = Named("bearing[Forward]", Select(_gt(low, half), half, low))
+            low = Select(lt(Bearing(), Neg(half)), Neg(half), Bearing())  # np.clip: NaN propagates
+            angle = Named("bearing[Forward]", Select(gt(low, half), half, low))
             return Mul(far, Cos(angle)), Mul(far, Sin(angle))
     return None
 

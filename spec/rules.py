@@ -253,6 +253,21 @@ class Cmp:
         assert self.op in CMP_OPS, self.op
 
 
+def lt(a: Expr, b: Expr) -> Cmp:
+    """a < b, the sugar the trees and the pipeline are written in."""
+    return Cmp("<", a, b)
+
+
+def gt(a: Expr, b: Expr) -> Cmp:
+    """a > b."""
+    return Cmp(">", a, b)
+
+
+def ge(a: Expr, b: Expr) -> Cmp:
+    """a >= b."""
+    return Cmp(">=", a, b)
+
+
 @dataclass(frozen=True)
 class And:
     """All of args."""

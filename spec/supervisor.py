@@ -16,7 +16,6 @@ from spec.rules import (
     Branch,
     Cmp,
     Dist,
-    Expr,
     Goal,
     Invalid,
     Leaf,
@@ -28,6 +27,9 @@ from spec.rules import (
     State,
     Sub,
     Tree,
+    ge,
+    gt,
+    lt,
 )
 
 VARIANTS = ("printed", "prose", "corrected")
@@ -78,39 +80,27 @@ def quantities(reg: Regions) -> Quantities:
     )
 
 
-def _lt(a: Expr, b: Expr) -> Cmp:
-    return Cmp("<", a, b)
-
-
-def _gt(a: Expr, b: Expr) -> Cmp:
-    return Cmp(">", a, b)
-
-
-def _ge(a: Expr, b: Expr) -> Cmp:
-    return Cmp(">=", a, b)
-
-
 def _pause_condition(q: Quantities) -> Or:
     """(D_min < R + D_s) || (rho ~ 0), the first line of the pseudocode.
 
     "rho ~ 0" is written !(rho > rho_tol): the same as rho <= rho_tol for every real rho, and a
     NaN goal distance (a broken localisation) then pauses instead of driving on.
     """
-    return Or((_lt(q.Dmin, q.zone), Not(_gt(Goal(), q.goal_tol))))
+    return Or((lt(q.Dmin, q.zone), Not(gt(Goal(), q.goal_tol))))
 
 
 def _corners_clear(q: Quantities) -> Cmp:
-    return _ge(Min((q.D_corner_left, q.D_corner_right)), q.op1)
+    return ge(Min((q.D_corner_left, q.D_corner_right)), q.op1)
 
 
 def _option1_printed(q: Quantities) -> Tree:
     """Option 1 as printed: turn only when both sides are wider than oP2."""
     return Branch(
-        _gt(Min((q.DL, q.DR)), q.op2),
+        gt(Min((q.DL, q.DR)), q.op2),
         Branch(
-            And((_lt(q.DL, q.DR), _lt(q.DC, Sub(q.DR, q.dbar)))),
+            And((lt(q.DL, q.DR), lt(q.DC, Sub(q.DR, q.dbar)))),
             RIGHT,
-            Branch(And((_gt(q.DL, q.DR), _lt(q.DC, Sub(q.DL, q.dbar)))), LEFT, FORWARD),
+            Branch(And((gt(q.DL, q.DR), lt(q.DC, Sub(q.DL, q.dbar)))), LEFT, FORWARD),
         ),
         FORWARD,
     )
@@ -131,11 +121,11 @@ def printed_tree(q: Quantities) -> Tree:
         PAUSE,
         Branch(
             _corners_clear(q),
-            Branch(_ge(q.DC, q.op2), _option1_printed(q), Branch(_lt(q.DL, Sub(q.DR, q.dbar)), RIGHT, LEFT)),  # Option 2
+            Branch(ge(q.DC, q.op2), _option1_printed(q), Branch(lt(q.DL, Sub(q.DR, q.dbar)), RIGHT, LEFT)),  # Option 2
             Branch(
-                And((_lt(q.DL, q.op1), _gt(q.DR, q.op1))),
+                And((lt(q.DL, q.op1), gt(q.DR, q.op1))),
                 LEFT,  # Option 3
-                Branch(And((_gt(q.DL, q.op1), _lt(q.DR, q.op1))), LEFT, BACK),
+                Branch(And((gt(q.DL, q.op1), lt(q.DR, q.op1))), LEFT, BACK),
             ),
         ),
     )
@@ -151,19 +141,17 @@ def prose_tree(q: Quantities) -> Tree:
     D^L > oP1 -> TurnLeft, D^R > oP1 && D^L < oP1 -> TurnRight, otherwise Backward.
     """
     option1 = Branch(
-        _gt(Min((q.DL, q.DR)), q.op2),
+        gt(Min((q.DL, q.DR)), q.op2),
         Branch(
-            And((_gt(q.DL, q.DR), _lt(q.DC, Sub(q.DL, q.dbar)))),
+            And((gt(q.DL, q.DR), lt(q.DC, Sub(q.DL, q.dbar)))),
             LEFT,
-            Branch(And((_lt(q.DL, q.DR), _lt(q.DC, q.dbar))), RIGHT, FORWARD),
+            Branch(And((lt(q.DL, q.DR), lt(q.DC, q.dbar))), RIGHT, FORWARD),
         ),
         FORWARD,
     )
-    option2 = Branch(_lt(q.DL, Sub(q.DR, q.dbar)), RIGHT, Branch(_lt(q.DR, Sub(q.DL, q.dbar)), LEFT, NORULE))
-    option3 = Branch(
-        And((_lt(q.DR, q.op1), _gt(q.DL, q.op1))), LEFT, Branch(And((_gt(q.DR, q.op1), _lt(q.DL, q.op1))), RIGHT, BACK)
-    )
-    return Branch(_pause_condition(q), PAUSE, Branch(_corners_clear(q), Branch(_ge(q.DC, q.op2), option1, option2), option3))
+    option2 = Branch(lt(q.DL, Sub(q.DR, q.dbar)), RIGHT, Branch(lt(q.DR, Sub(q.DL, q.dbar)), LEFT, NORULE))
+    option3 = Branch(And((lt(q.DR, q.op1), gt(q.DL, q.op1))), LEFT, Branch(And((gt(q.DR, q.op1), lt(q.DL, q.op1))), RIGHT, BACK))
+    return Branch(_pause_condition(q), PAUSE, Branch(_corners_clear(q), Branch(ge(q.DC, q.op2), option1, option2), option3))
 
 
 def corrected_tree(q: Quantities) -> Tree:
@@ -175,20 +163,20 @@ def corrected_tree(q: Quantities) -> Tree:
     wider of two open sides, and back up when no side is open or the two are exactly equal (an
     exact tie has no symmetric choice of side).
     """
-    left_open, right_open = _ge(q.DL, q.op1), _ge(q.DR, q.op1)
-    forward_free = And((_corners_clear(q), _ge(q.DC, q.op2)))
+    left_open, right_open = ge(q.DL, q.op1), ge(q.DR, q.op1)
+    forward_free = And((_corners_clear(q), ge(q.DC, q.op2)))
     option1 = Branch(
-        _gt(Min((q.DL, q.DR)), q.op2),
+        gt(Min((q.DL, q.DR)), q.op2),
         Branch(
-            And((_gt(q.DR, q.DL), _lt(q.DC, Sub(q.DR, q.dbar)))),
+            And((gt(q.DR, q.DL), lt(q.DC, Sub(q.DR, q.dbar)))),
             RIGHT,
-            Branch(And((_gt(q.DL, q.DR), _lt(q.DC, Sub(q.DL, q.dbar)))), LEFT, FORWARD),
+            Branch(And((gt(q.DL, q.DR), lt(q.DC, Sub(q.DL, q.dbar)))), LEFT, FORWARD),
         ),
         FORWARD,
     )
     blocked = Branch(
         And((left_open, right_open)),
-        Branch(_gt(q.DR, q.DL), RIGHT, Branch(_gt(q.DL, q.DR), LEFT, BACK)),
+        Branch(gt(q.DR, q.DL), RIGHT, Branch(gt(q.DL, q.DR), LEFT, BACK)),
         Branch(left_open, LEFT, Branch(right_open, RIGHT, BACK)),
     )
     return Branch(_pause_condition(q), PAUSE, Branch(forward_free, option1, blocked))
