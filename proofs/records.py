@@ -7,6 +7,7 @@ into JSON and back and derives the published JSON Schema from these very classes
 
 from __future__ import annotations
 
+import enum
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -445,6 +446,121 @@ class SimWitness:
             f"scenario={self.scenario} outcome={self.outcome} time_s={value_line(self.time_s)} "
             f"final_pose={value_line(self.final_pose)} reason={self.reason}"
         )
+
+
+# --- the run's overall verdict -------------------------------------------------------------------
+
+
+class Overall(enum.StrEnum):
+    """The run's one verdict: every output (banner, terminal, results.json, JUnit, exit code) shows it."""
+
+    passed = "PASS"
+    accepted_risks = "PASS WITH ACCEPTED RISKS"
+    failed = "FAIL"
+    empty = "NO REQUIREMENTS"
+
+
+@dataclass(frozen=True)
+class Signature:
+    """What makes two closed-loop findings the same finding: obligation, configuration, sonar model
+    and failure class (for a collision the state at contact and the obstacle type, for a deadlock
+    its rule and, for a stall, the state it stalled in). "" where a field does not apply."""
+
+    id: str
+    variant: str
+    sonar: str
+    failure: str  # collision, deadlock, timeout
+    state: str = ""
+    obstacle: str = ""
+    deadlock: str = ""  # stall or no_progress
+
+    def line(self) -> str:
+        """The failure class in one line (without id and variant)."""
+        parts = [("sonar", self.sonar), ("failure", self.failure), ("state", self.state)]
+        parts += [("obstacle", self.obstacle), ("deadlock", self.deadlock)]
+        return " ".join(f"{k}={v}" for k, v in parts if v)
+
+
+@dataclass(frozen=True)
+class AcceptanceRecord:
+    """One acceptance of the accept file, its reason, and what it did in this run: matched (its
+    finding is reported), mismatched (its obligation is refuted by a finding of another class),
+    stale (its obligation ran and is not refuted) or not_applicable (its obligation did not run)."""
+
+    signature: Signature
+    reason: str
+    where: str
+    status: str
+
+
+@dataclass(frozen=True)
+class FindingRecord:
+    """A refuted requirement: its signature (None for a proof obligation, which has none) and the
+    acceptance that matched it ("" when none did, with why in ``mismatch``)."""
+
+    id: str
+    variant: str
+    signature: Signature | None
+    accepted_by: str
+    mismatch: str = ""
+
+
+@dataclass(frozen=True)
+class RiskTally:
+    """How many accepted findings have one failure class, and in which sonar models."""
+
+    failure: str
+    count: int
+    sonars: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class OverallVerdict:
+    """The run's verdict, computed once from the results and the acceptance judgement."""
+
+    verdict: Overall
+    exit_code: int
+    strict: bool  # accepted risks fail the run (--strict)
+    requirements: int
+    proved: int
+    not_refuted: int  # searched or sampled, not proved
+    accepted: int
+    failing: int
+    stale: int
+    risks: tuple[RiskTally, ...]
+
+    def risk_line(self) -> str:
+        """``2 collision (ray, specular), 4 deadlock (cone, ray, specular)``."""
+        return ", ".join(f"{t.count} {t.failure} ({', '.join(t.sonars)})" for t in self.risks)
+
+    def line(self) -> str:
+        """The verdict and why, in one line."""
+        n = self.requirements
+        if self.verdict is Overall.empty:
+            return f"{self.verdict.value}: this run selected no requirement, so nothing was held to one"
+        evidence = f"{self.proved} proved, {self.not_refuted} only not_refuted (searched or sampled, not proved)"
+        if self.verdict is Overall.passed:
+            return f"{self.verdict.value}: none of {n} requirements is refuted; {evidence}"
+        if self.verdict is Overall.accepted_risks:
+            return (
+                f"{self.verdict.value}: {self.accepted} of {n} requirements are refuted and accepted "
+                f"[{self.risk_line()}]; {evidence}" + ("; --strict: fails" if self.strict else "")
+            )
+        why = [f"{self.failing} of {n} requirements fail"] if self.failing else []
+        why += [f"{self.stale} acceptance(s) are stale"] if self.stale else []
+        if self.strict and self.accepted and not why:
+            why.append(f"{self.accepted} accepted risk(s) under --strict [{self.risk_line()}]")
+        return f"{self.verdict.value}: " + " and ".join(why)
+
+
+@dataclass(frozen=True)
+class Judged:
+    """What results.json records beside the obligations: the overall verdict, each acceptance
+    with its reason and status, and each finding with the acceptance it matched."""
+
+    overall: OverallVerdict
+    acceptances: tuple[AcceptanceRecord, ...]
+    findings: tuple[FindingRecord, ...]
 
 
 Details = SymbolicDetails | SmtDetails | FuzzDetails | SimDetails

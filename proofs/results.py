@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from proofs.records import Details, Witness
+    from proofs.records import Details, Judged, Witness
 
 
 class Verdict(enum.StrEnum):
@@ -91,10 +91,14 @@ class RunResults:
     params: Mapping[str, Any]
     navproof_version: str
     environment: Mapping[str, Any] = field(default_factory=dict)
+    judged: Judged | None = None  # check's overall verdict, acceptances and findings
 
     @property
     def exit_code(self) -> int:
-        """0 when no requirement fails, 1 otherwise (2 is the CLI's, for usage errors)."""
+        """The overall verdict's when the run was judged; else 0 when no requirement fails, 1
+        otherwise (2 is the CLI's, for usage errors)."""
+        if self.judged is not None:
+            return self.judged.overall.exit_code
         return 1 if any(r.fails_run for r in self.results) else 0
 
     def to_json(self) -> dict[str, Any]:

@@ -22,12 +22,12 @@ from functools import cache
 from importlib import resources
 from typing import Any
 
-from proofs.records import DETAILS, WITNESSES, Coordinate, Point, Value
+from proofs.records import DETAILS, WITNESSES, Coordinate, Judged, Point, Value
 from proofs.results import KINDS, ROLES, Result, RunResults, Verdict, _jsonable
 from spec.errors import InputError
 
 #: Version of the results document; bump it on any change a reader of the old one would misread.
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 SCHEMA_FILE = "results.schema.json"
 _NONFINITE = ("inf", "-inf", "nan")
 
@@ -76,6 +76,7 @@ def run_json(run: RunResults) -> dict[str, Any]:
         "params": _jsonable(dict(run.params)),
         "environment": _jsonable(dict(run.environment)),
         "obligations": [result_json(r) for r in run.results],
+        "judgement": encode(run.judged),
     }
 
 
@@ -209,6 +210,7 @@ def load_results(obj: Any) -> RunResults:
         params=obj["params"],
         navproof_version=obj["navproof_version"],
         environment=obj["environment"],
+        judged=decode(Judged | None, obj.get("judgement"), "results.judgement"),
     )
 
 
@@ -287,8 +289,12 @@ def results_schema() -> dict[str, Any]:
             "params": {"type": "object", "description": "The parameters of each configuration, by name."},
             "environment": {"type": "object", "description": "Versions of the tools that produced the evidence."},
             "obligations": {"type": "array", "items": {"$ref": "#/$defs/Obligation"}},
+            "judgement": {
+                "anyOf": [_schema(Judged, defs), {"type": "null"}],
+                "description": "navproof check's overall verdict, acceptances and findings (null for prove and fuzz).",
+            },
         },
-        "required": ["schema_version", "navproof_version", "params", "environment", "obligations"],
+        "required": ["schema_version", "navproof_version", "params", "environment", "obligations", "judgement"],
         "additionalProperties": False,
         "$defs": dict(sorted(defs.items())),
     }

@@ -5,6 +5,11 @@ Defaults: ``--variant all`` (navproof's ``corrected`` configuration is held to i
 and the paper's ``printed`` and ``prose`` configurations are audited beside it), the thorough
 budget (about ten minutes on two cores; ``--fast`` is the CI budget of a few minutes), the report
 in ``reports/``, acceptances from ``navproof-accept.toml`` when that file exists.
+
+Exit codes: 0 PASS (no selected requirement refuted) and PASS WITH ACCEPTED RISKS (every refuted
+requirement accepted by its finding's signature); 1 FAIL, PASS WITH ACCEPTED RISKS under
+``--strict``, and a run that selects no requirement (NO REQUIREMENTS: nothing was held to one);
+2 a usage or input error.
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ import shlex
 import sys
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
@@ -59,6 +65,13 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--out", default="reports", metavar="DIR", help="report folder")
     p.add_argument("--params", metavar="FILE", help="TOML parameter file over each configuration's parameters")
     p.add_argument("--accept", metavar="FILE", help=f"accepted findings (TOML; {DEFAULT_FILE} when it exists)")
+    p.add_argument(
+        "--strict",
+        "--fail-on-accepted-risks",
+        dest="strict",
+        action="store_true",
+        help="accepted risks fail the run (exit 1) instead of PASS WITH ACCEPTED RISKS (exit 0)",
+    )
     p.add_argument("--only", nargs="+", default=[], metavar="PATTERN", help="only obligation ids matching a pattern")
     p.add_argument("--seed", type=int, default=0, help="seed of every falsification campaign")
     p.add_argument(
@@ -92,6 +105,17 @@ def acceptances_arg(path: str | None) -> tuple[tuple[Acceptance, ...], str | Non
     return load_acceptances(path), path
 
 
+def catalogue_kinds() -> dict[str, str]:
+    """Obligation id -> kind over every configuration: what an acceptance may name."""
+    from nav_impl.sim.sonar import SONAR_MODELS
+    from proofs.run.catalogue import proof_obligations, search_obligations
+    from spec.configs import select
+
+    sel = select("all")
+    obs = [*proof_obligations(sel), *search_obligations(sel, examples=1, seed=0, sensors=SONAR_MODELS, save_dir=None)]
+    return {ob.id: ob.kind for ob in obs}
+
+
 def _run_order(obs: Sequence[Obligation]) -> list[Obligation]:
     # Longest kinds first, so the lanes finish together instead of one waiting on a late campaign.
     rank = {"sim": 0, "fuzz": 1, "smt": 2, "symbolic": 3}
@@ -108,6 +132,7 @@ def execute(
     selection_name: str = "all",
     command: str = "navproof check",
     progress_stream: TextIO | None = None,
+    strict: bool = False,
 ) -> Evidence:
     """Run a check and publish its report; returns the evidence the report was rendered from."""
     from proofs.obligation import select_obligations
@@ -139,9 +164,10 @@ def execute(
             by_ob = {id(ob): r for ob, r in zip(order, ran)}
             # Counterexamples were saved in the staging folder; results name where they will be.
             results = tuple(staging.relocate(by_ob[id(ob)]) for ob in obs)
+            judgement = judge(results, acceptances, strict)
             ev = Evidence(
-                run=run_record(results, sel),
-                judgement=judge(results, acceptances),
+                run=replace(run_record(results, sel), judged=judgement.record),
+                judgement=judgement,
                 acceptances=acceptances,
                 accept_file=accept_path,
                 trees={s.config.name: supervisor_tree(s.config.variant, s.config.params) for s in sel},
@@ -168,14 +194,14 @@ def _command(args: argparse.Namespace) -> str:
             words += [flag, value]
     if args.only:
         words += ["--only", *args.only]
-    words += ["--seed", str(args.seed)]
+    words += ["--seed", str(args.seed), *(["--strict"] if args.strict else [])]
     return " ".join(shlex.quote(w) for w in words)
 
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``check``."""
     from proofs.render.progress import clock
-    from proofs.render.table import judged_summary_line
+    from proofs.render.table import closing_lines, judged_summary_line
     from proofs.results import KINDS
     from proofs.run.selection import select_configs
 
@@ -184,7 +210,11 @@ def run(args: argparse.Namespace) -> int:
     sel = select_configs(args.variant, args.params)
     budget = budgets(args.fast, args.seed, args.jobs)
     acceptances, accept_path = acceptances_arg(args.accept)
-    ev = execute(sel, budget, args.out, acceptances, accept_path, args.only, args.variant, _command(args))
+    if acceptances:
+        from proofs.run.acceptance import check_catalogue
+
+        check_catalogue(acceptances, catalogue_kinds())
+    ev = execute(sel, budget, args.out, acceptances, accept_path, args.only, args.variant, _command(args), strict=args.strict)
     results = ev.run.results
     j = ev.judgement
     print(judged_summary_line(results, j))
@@ -195,12 +225,9 @@ def run(args: argparse.Namespace) -> int:
                 f"  {kind:<8} {len(rs):>4}  "
                 + ", ".join(f"{sum(r.verdict.value == v for r in rs)} {v}" for v in dict.fromkeys(r.verdict.value for r in rs))
             )
-    for r in j.failing:
-        print(f"FAIL  {r.id} ({r.variant or 'paper'}): {r.verdict.value}  {r.witness_line() or r.message}"[:200])
-    for r, a in j.accepted:
-        print(f"ACCEPTED  {r.id} ({r.variant}): {a.reason}"[:200])
-    for a, _ in j.stale:
-        print(f"STALE  {a.key} ({a.where}): the finding it accepts is no longer reported")
-    verdict = "PASS" if ev.exit_code == 0 else "FAIL"
-    print(f"{verdict} in {clock(ev.wall_seconds)}; report: {Path(args.out) / 'report.html'}")
+    for line in closing_lines(j):
+        print(line)
+    print(
+        f"{j.overall.line()} (exit {j.overall.exit_code}) in {clock(ev.wall_seconds)}; report: {Path(args.out) / 'report.html'}"
+    )
     return ev.exit_code

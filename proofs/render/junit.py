@@ -2,7 +2,9 @@
 
 A failing requirement is a <failure> and an error verdict an <error>; a finding an acceptance
 covers is <skipped> with its reason; every stale acceptance is a failing case of its own (suite
-``navproof.acceptance``), so the dashboard agrees with the exit code. Audits pass in JUnit terms
+``navproof.acceptance``), and suite ``navproof.verdict`` holds the overall verdict (PASS, PASS WITH
+ACCEPTED RISKS, FAIL, NO REQUIREMENTS) as properties and one case that fails exactly when the exit
+code is 1, so the dashboard agrees with the exit code. Audits pass in JUnit terms
 and carry their verdict in <system-out>.
 """
 
@@ -20,7 +22,26 @@ def junit_xml(results: Sequence[Result], judgement: Judgement | None = None) -> 
     """A <testsuites> document with one suite per kind (and one for stale acceptances)."""
     j = judgement if judgement is not None else judge(results, ())
     failing = {id(r) for r in j.failing}
-    root = ET.Element("testsuites", name="navproof")
+    o = j.overall
+    # The overall verdict on the root, and as a property CI scripts can read without counting cases.
+    root = ET.Element("testsuites", name=f"navproof: {o.verdict.value}")
+    props = ET.SubElement(
+        ET.SubElement(
+            root, "testsuite", name="navproof.verdict", tests="1", failures=str(int(o.exit_code != 0)), errors="0", time="0.000"
+        ),
+        "properties",
+    )
+    for k, v in (
+        ("verdict", o.verdict.value),
+        ("exit_code", str(o.exit_code)),
+        ("accepted_risks", o.risk_line() or "none"),
+        ("strict", str(o.strict).lower()),
+    ):
+        ET.SubElement(props, "property", name=k, value=v)
+    vcase = ET.SubElement(root[0], "testcase", classname="navproof.verdict", name="overall", time="0.000")
+    if o.exit_code != 0:
+        ET.SubElement(vcase, "failure", message=o.line(), type=o.verdict.value)
+    ET.SubElement(vcase, "system-out").text = o.line()
     for kind in dict.fromkeys(r.kind for r in results):
         rs = [r for r in results if r.kind == kind]
         skipped = [r for r in rs if r.fails_run and j.acceptance_for(r) is not None]
@@ -73,5 +94,5 @@ def _case(suite: ET.Element, kind: str, r: Result, j: Judgement, fails: bool) ->
         tag = "error" if r.verdict is Verdict.error else "failure"
         ET.SubElement(case, tag, message=f"{r.verdict.value}: {r.statement}", type=r.verdict.value).text = text
     elif accepted is not None and r.fails_run:
-        ET.SubElement(case, "skipped", message=f"accepted finding: {accepted.reason}")
+        ET.SubElement(case, "skipped", message=f"accepted finding ({accepted.signature.line()}): {accepted.reason}")
     ET.SubElement(case, "system-out").text = text

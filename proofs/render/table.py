@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 
 from proofs.records import SymbolicDetails
@@ -65,5 +66,23 @@ def judged_summary_line(results: Sequence[Result], judgement: Judgement) -> str:
     """Counts per verdict, then what fails the run once acceptances are applied."""
     return (
         f"{Counts.of(results).verdicts_line()}; {len(judgement.failing)} failing requirement(s), "
-        f"{len(judgement.accepted)} accepted finding(s), {len(judgement.stale)} stale acceptance(s)"
+        f"{len(judgement.accepted)} accepted finding(s), {len(judgement.mismatched)} finding(s) of a new class, "
+        f"{len(judgement.stale)} stale acceptance(s)"
     )
+
+
+def closing_lines(judgement: Judgement, width: int = 100) -> list[str]:
+    """What ``check`` prints before its verdict: each failing, accepted and stale item, wrapped at
+    whole words onto indented lines (a reason is never cut)."""
+    mismatch = {id(r): a for r, a in judgement.mismatched}
+    items = []
+    for r in judgement.failing:
+        a = mismatch.get(id(r))
+        new = f" [new finding class; {a.where} accepts {a.signature.line()}]" if a is not None else ""
+        items.append(f"FAIL  {r.id} ({r.variant or 'paper'}): {r.verdict.value}  {r.witness_line() or r.message}{new}")
+    items += [f"ACCEPTED  {r.id} ({r.variant}) {a.signature.line()}: {a.reason}" for r, a in judgement.accepted]
+    items += [f"STALE  {a.key} ({a.where}): the finding it accepts is no longer reported" for a, _ in judgement.stale]
+    return [
+        textwrap.fill(item, width=width, subsequent_indent="    ", break_long_words=False, break_on_hyphens=False)
+        for item in items
+    ]

@@ -29,7 +29,7 @@ def build_document(ev: Evidence, scenarios: Path | None = None) -> Document:
         for name, doc in ev.run.params.items()
         if isinstance(doc, Mapping) and name in CONFIGS
     }
-    verdict = "PASS" if ev.exit_code == 0 else "FAIL"
+    verdict = ev.judgement.overall.verdict.value
     names = ", ".join(ev.trees) or "-"
     subtitle = (
         f"{verdict} · navproof {ev.run.navproof_version} · {ev.budget.name} budget · configurations {names} · "

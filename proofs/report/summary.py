@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from proofs.records import FindingRecord, Overall
 from proofs.report.badge import config_name, note, verdict_badge
 from proofs.report.document import Badge, Block, Bullets, Code, Inline, Link, Note, Para, Section, Strong, Table, Text
 from proofs.report.evidence import Evidence
@@ -74,30 +75,38 @@ def _result_rows(results: Sequence[Result], ev: Evidence) -> tuple[tuple[Text, .
 
 
 def _overall(ev: Evidence) -> Note:
-    j = ev.judgement
+    o = ev.judgement.overall
     roles = ev.run.params
     required = [n for n, p in roles.items() if isinstance(p, dict) and p.get("role") == "requirement"]
     audited = [n for n, p in roles.items() if isinstance(p, dict) and p.get("role") == "audit"]
-    n_req = sum(r.role == "requirement" for r in ev.run.results)
-    if ev.exit_code == 0:
-        head: Text = (
-            Badge("PASS", "pass"),
-            f" All {n_req} requirements hold (required configuration: ",
-            Strong(", ".join(required) or "-"),
-            ")" + (f", {len(j.accepted)} of them as accepted findings." if j.accepted else "."),
+    config: Text = (" (required configuration: ", Strong(", ".join(required) or "-"), ").")
+    evidence = (
+        f" {o.proved} proved and {o.not_refuted} only not_refuted: searched or sampled, no counterexample found, not proved."
+    )
+    tone = {Overall.passed: "pass", Overall.accepted_risks: "warn", Overall.failed: "fail", Overall.empty: "warn"}[o.verdict]
+    head: Text
+    if o.verdict is Overall.empty:
+        head = (Badge(o.verdict.value, tone), " This run selected no requirement, so nothing was held to one (exit 1).")
+    elif o.verdict is Overall.passed:
+        head = (Badge(o.verdict.value, tone), f" None of the {o.requirements} requirements is refuted", *config, evidence)
+    elif o.verdict is Overall.accepted_risks:
+        head = (
+            Badge(o.verdict.value, tone),
+            " ",
+            Strong(f"{o.accepted} of {o.requirements} requirements are refuted"),
+            f" and accepted as residual risks, not passes: {o.risk_line()} (sonar models in brackets)",
+            *config,
+            evidence,
+            " See ",
+            Link("Residual risks", "#residual-risks"),
+            ".",
         )
     else:
-        why = []
-        if j.failing:
-            why.append(f"{len(j.failing)} of {n_req} requirements fail")
-        if j.stale:
-            why.append(f"{len(j.stale)} acceptance(s) are stale")
-        head = (
-            Badge("FAIL", "fail"),
-            " " + " and ".join(why) + " (required configuration: ",
-            Strong(", ".join(required) or "-"),
-            ").",
-        )
+        why = [f"{o.failing} of {o.requirements} requirements fail"] if o.failing else []
+        why += [f"{o.stale} acceptance(s) are stale"] if o.stale else []
+        if o.strict and o.accepted and not why:
+            why.append(f"{o.accepted} accepted risk(s) fail under --strict ({o.risk_line()})")
+        head = (Badge(o.verdict.value, tone), " " + " and ".join(why), *config)
     tail: Text = (
         (
             f" The paper's configurations ({', '.join(audited)}) are audited beside them: their findings "
@@ -106,7 +115,7 @@ def _overall(ev: Evidence) -> Note:
         if audited
         else ()
     )
-    return Note(head + tail, "pass" if ev.exit_code == 0 else "fail")
+    return Note(head + tail, tone)
 
 
 def _residual(ev: Evidence) -> list[Block]:
@@ -116,12 +125,36 @@ def _residual(ev: Evidence) -> list[Block]:
     if j.accepted:
         blocks.append(
             Table(
-                ("obligation", "configuration", "verdict", "reason accepted", "witness"),
+                ("obligation", "configuration", "verdict", "finding signature", "reason accepted", "witness"),
                 tuple(
-                    ((Code(r.id),), (config_name(r),), (verdict_badge(r, j),), (a.reason,), (Code(note(r)),))
+                    (
+                        (Code(r.id),),
+                        (config_name(r),),
+                        (verdict_badge(r, j),),
+                        (Code(a.signature.line()),),
+                        (a.reason,),
+                        (Code(note(r)),),
+                    )
                     for r, a in j.accepted
                 ),
                 caption=f"Accepted findings (from {ev.accept_file})",
+            )
+        )
+    if j.mismatched:
+        blocks.append(
+            Table(
+                ("obligation", "configuration", "finding signature", "accepted signature", "where"),
+                tuple(
+                    (
+                        (Code(r.id),),
+                        (config_name(r),),
+                        (Code(f.signature.line() if f.signature else "-"),),
+                        (Code(a.signature.line()),),
+                        (a.where,),
+                    )
+                    for (r, a), f in zip(j.mismatched, [_finding_of(ev, r) for r, _ in j.mismatched])
+                ),
+                caption="Findings of a new class: their id is accepted, their signature is not (fails the run)",
             )
         )
     if j.stale:
@@ -185,6 +218,10 @@ def _residual(ev: Evidence) -> list[Block]:
     if not blocks:
         blocks.append(Para(("No accepted findings, audit findings or undecided obligations.",)))
     return blocks
+
+
+def _finding_of(ev: Evidence, r: Result) -> FindingRecord:
+    return next(f for f in ev.judgement.record.findings if (f.id, f.variant) == (r.id, r.variant or ""))
 
 
 def _join(items: Sequence[Code]) -> list[Inline]:

@@ -1,25 +1,49 @@
-"""Accepted findings: a project TOML file that accepts named refuted requirements, with reasons.
+"""Accepted findings: a project TOML file that accepts named closed-loop findings, with reasons,
+and the run's one overall verdict.
 
-A file holds ``[[accept]]`` tables::
+A file (``format_version = 2``) holds ``[[accept]]`` tables, each naming a finding's signature::
+
+    format_version = 2
 
     [[accept]]
-    id = "SIM-NO-DEADLOCK-SPECULAR"  # obligation id, exactly as in results.json
-    variant = "corrected"            # configuration the finding belongs to
+    id = "SIM-NO-COLLISION-RAY"  # obligation id, exactly as in results.json
+    variant = "corrected"         # configuration the finding belongs to
+    sonar = "ray"                 # sonar model of the campaign
+    failure = "collision"         # collision, deadlock or timeout
+    state = "Forward"             # collision: state at contact; deadlock "stall": the stalled state
+    obstacle = "circle"           # collision: type of the obstacle hit
+    deadlock = "no_progress"      # deadlock: the rule that fired (stall or no_progress)
     reason = "why the risk is accepted"
 
-An accepted finding is reported under residual risks and does not fail the run. An acceptance
-whose obligation ran but is no longer refuted is stale and fails the run, so the file cannot
-silently outlive the finding it excuses. An acceptance for an obligation this run did not
-include (another ``--variant``, a narrower ``--only``) is listed as not applicable.
+An acceptance excuses a refuted requirement only when the finding's signature equals the one it
+names: a counterexample of a new class fails the run even when its id is accepted. Only
+closed-loop findings (fuzz, sim) can be accepted; naming a proof obligation (SUP-*, any smt or
+symbolic one) or an id no obligation of the catalogue has is an input error. An acceptance whose
+obligation ran but is no longer refuted is stale and fails the run; one whose obligation this run
+did not include (another ``--variant``, a narrower ``--only``) is listed as not applicable.
 """
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from proofs.records import (
+    AcceptanceRecord,
+    FindingRecord,
+    FuzzDetails,
+    FuzzWitness,
+    Judged,
+    Overall,
+    OverallVerdict,
+    RiskTally,
+    Signature,
+    SimDetails,
+    SimWitness,
+)
 from proofs.results import Result, Verdict
 from spec.configs import CONFIGS
 from spec.errors import InputError
@@ -27,18 +51,33 @@ from spec.tomlfile import read_toml
 
 #: The project file ``navproof check`` reads when ``--accept`` is not given and it exists.
 DEFAULT_FILE = "navproof-accept.toml"
+FORMAT_VERSION = 2
+#: Kinds of obligation whose findings can be accepted: closed-loop searches and simulations.
+ACCEPTABLE_KINDS = ("fuzz", "sim")
+FAILURES = ("collision", "deadlock", "timeout")
+DEADLOCK_RULES = ("stall", "no_progress")
 
-_KEYS = ("id", "variant", "reason")
+_REQUIRED = ("id", "variant", "sonar", "failure", "reason")
+_KEYS = (*_REQUIRED, "state", "obstacle", "deadlock")
 
 
 @dataclass(frozen=True)
 class Acceptance:
-    """One accepted finding: which obligation, for which configuration, and why."""
+    """One accepted finding: its signature, and why it is accepted."""
 
-    id: str
-    variant: str
+    signature: Signature
     reason: str
     where: str = ""  # "FILE: accept[i]" for messages
+
+    @property
+    def id(self) -> str:
+        """The obligation id it names."""
+        return self.signature.id
+
+    @property
+    def variant(self) -> str:
+        """The configuration it names."""
+        return self.signature.variant
 
     @property
     def key(self) -> str:
@@ -50,19 +89,46 @@ class Acceptance:
         return result.id == self.id and result.variant == self.variant
 
 
+def signature(result: Result) -> Signature | None:
+    """The finding signature of a refuted closed-loop result (None for anything else).
+
+    The witness records no contact bearing, so the blind sector a collision came through is not
+    part of the signature; the state at contact and the obstacle type are.
+    """
+    w, d = result.witness, result.details
+    if result.variant is None or result.verdict is not Verdict.refuted:
+        return None
+    if isinstance(w, FuzzWitness) and isinstance(d, FuzzDetails):
+        sonar, outcome, state, obstacle, reason = d.sensor, w.outcome, w.state, w.obstacle, w.reason
+    elif isinstance(w, SimWitness) and isinstance(d, SimDetails):
+        m = re.search(r"in state (\w+)", w.reason)
+        sonar, outcome, state, obstacle, reason = d.sensor, w.outcome, m.group(1) if m else "", "", w.reason
+    else:
+        return None
+    if outcome == "collision":
+        return Signature(result.id, result.variant, sonar, outcome, state=state, obstacle=obstacle.split(":")[-1])
+    if outcome == "deadlock":
+        rule = "stall" if reason.startswith("stall") else "no_progress"
+        return Signature(result.id, result.variant, sonar, outcome, state=state if rule == "stall" else "", deadlock=rule)
+    return Signature(result.id, result.variant, sonar, outcome)
+
+
 @dataclass(frozen=True)
 class Judgement:
-    """Results judged against acceptances: what fails the run and what is only reported."""
+    """Results judged against acceptances: what fails the run, what is only reported, the verdict."""
 
     failing: tuple[Result, ...]
     accepted: tuple[tuple[Result, Acceptance], ...]
     stale: tuple[tuple[Acceptance, tuple[Result, ...]], ...]
     not_applicable: tuple[Acceptance, ...]
+    mismatched: tuple[tuple[Result, Acceptance], ...]  # refuted, id accepted, finding of a new class
+    overall: OverallVerdict
+    record: Judged
 
     @property
     def exit_code(self) -> int:
-        """0 when nothing fails the run, 1 otherwise."""
-        return 1 if self.failing or self.stale else 0
+        """The overall verdict's exit code."""
+        return self.overall.exit_code
 
     def acceptance_for(self, result: Result) -> Acceptance | None:
         """The acceptance that covers ``result``, if any."""
@@ -72,23 +138,89 @@ class Judgement:
         return None
 
 
-def judge(results: Sequence[Result], acceptances: Sequence[Acceptance]) -> Judgement:
-    """Apply acceptances: a refuted result an acceptance covers no longer fails the run."""
+def judge(results: Sequence[Result], acceptances: Sequence[Acceptance], strict: bool = False) -> Judgement:
+    """Apply acceptances (a refuted result whose signature one names no longer fails the run) and
+    compute the overall verdict; ``strict`` makes accepted risks fail the run."""
     accepted: list[tuple[Result, Acceptance]] = []
+    mismatched: list[tuple[Result, Acceptance]] = []
     stale: list[tuple[Acceptance, tuple[Result, ...]]] = []
     not_applicable: list[Acceptance] = []
+    status: dict[int, str] = {}
     for a in acceptances:
         outcomes = tuple(r for r in results if a.covers(r))
         findings = [r for r in outcomes if r.verdict is Verdict.refuted]
         if not outcomes:
             not_applicable.append(a)
+            status[id(a)] = "not_applicable"
         elif not findings:
             stale.append((a, outcomes))
+            status[id(a)] = "stale"
         else:
-            accepted.extend((r, a) for r in findings)
+            for r in findings:
+                (accepted if signature(r) == a.signature else mismatched).append((r, a))
+            status[id(a)] = "matched" if any(x is a for _, x in accepted) else "mismatched"
     excused = {id(r) for r, _ in accepted}
     failing = tuple(r for r in results if r.fails_run and id(r) not in excused)
-    return Judgement(failing, tuple(accepted), tuple(stale), tuple(not_applicable))
+    overall = _overall(results, failing, accepted, stale, strict)
+    findings_ = tuple(
+        _finding(r, accepted, mismatched) for r in results if r.role == "requirement" and r.verdict is Verdict.refuted
+    )
+    record = Judged(
+        overall, tuple(AcceptanceRecord(a.signature, a.reason, a.where, status[id(a)]) for a in acceptances), findings_
+    )
+    return Judgement(failing, tuple(accepted), tuple(stale), tuple(not_applicable), tuple(mismatched), overall, record)
+
+
+def _finding(
+    r: Result, accepted: Sequence[tuple[Result, Acceptance]], mismatched: Sequence[tuple[Result, Acceptance]]
+) -> FindingRecord:
+    sig = signature(r)
+    by = next((a for x, a in accepted if x is r), None)
+    if by is not None:
+        return FindingRecord(r.id, r.variant or "", sig, by.where)
+    other = next((a for x, a in mismatched if x is r), None)
+    if other is not None:
+        why = f"new class: {sig.line() if sig else '-'} (accepted: {other.signature.line()})"
+    elif r.kind not in ACCEPTABLE_KINDS:
+        why = f"a {r.kind} obligation cannot be accepted"
+    else:
+        why = "no acceptance names this obligation"
+    return FindingRecord(r.id, r.variant or "", sig, "", why)
+
+
+def _overall(
+    results: Sequence[Result],
+    failing: Sequence[Result],
+    accepted: Sequence[tuple[Result, Acceptance]],
+    stale: Sequence[object],
+    strict: bool,
+) -> OverallVerdict:
+    reqs = [r for r in results if r.role == "requirement"]
+    sigs = [s for s in (signature(r) for r, _ in accepted) if s is not None]
+    risks = tuple(
+        RiskTally(f, sum(s.failure == f for s in sigs), tuple(sorted({s.sonar for s in sigs if s.failure == f})))
+        for f in dict.fromkeys(s.failure for s in sigs)
+    )
+    if not reqs:
+        verdict, code = Overall.empty, 1
+    elif failing or stale or (strict and accepted):
+        verdict, code = Overall.failed, 1
+    elif accepted:
+        verdict, code = Overall.accepted_risks, 0
+    else:
+        verdict, code = Overall.passed, 0
+    return OverallVerdict(
+        verdict=verdict,
+        exit_code=code,
+        strict=strict,
+        requirements=len(reqs),
+        proved=sum(r.verdict is Verdict.proved for r in reqs),
+        not_refuted=sum(r.verdict is Verdict.not_refuted for r in reqs),
+        accepted=len(accepted),
+        failing=len(failing),
+        stale=len(stale),
+        risks=risks,
+    )
 
 
 def load_acceptances(path: str | Path) -> tuple[Acceptance, ...]:
@@ -97,10 +229,19 @@ def load_acceptances(path: str | Path) -> tuple[Acceptance, ...]:
 
 
 def acceptances_from_dict(data: Mapping[str, Any], where: str = "accept") -> tuple[Acceptance, ...]:
-    """Acceptances from parsed TOML data (``{"accept": [{...}, ...]}``)."""
-    unknown = sorted(set(data) - {"accept"})
+    """Acceptances from parsed TOML data (``{"format_version": 2, "accept": [{...}, ...]}``)."""
+    from nav_impl.sim.sonar import SONAR_MODELS
+
+    unknown = sorted(set(data) - {"accept", "format_version"})
     if unknown:
-        raise InputError(f"{where}: {unknown[0]}={data[unknown[0]]!r}: unknown key (expected [[accept]] tables)")
+        raise InputError(
+            f"{where}: {unknown[0]}={data[unknown[0]]!r}: unknown key (expected format_version and [[accept]] tables)"
+        )
+    version = data.get("format_version")
+    if type(version) is not int or version != FORMAT_VERSION:
+        raise InputError(
+            f"{where}: format_version={version!r}: expected {FORMAT_VERSION} (each entry names its finding's signature)"
+        )
     rows = data.get("accept", [])
     if not isinstance(rows, list):
         raise InputError(f"{where}: accept={rows!r}: expected an array of tables ([[accept]])")
@@ -108,23 +249,62 @@ def acceptances_from_dict(data: Mapping[str, Any], where: str = "accept") -> tup
     for i, row in enumerate(rows):
         name = f"{where}: accept[{i}]"
         if not isinstance(row, dict):
-            raise InputError(f"{name}={row!r}: expected a table with keys {', '.join(_KEYS)}")
+            raise InputError(f"{name}={row!r}: expected a table with keys {', '.join(_REQUIRED)}")
         for key in row:
             if key not in _KEYS:
                 raise InputError(f"{name}.{key}={row[key]!r}: unknown key (allowed: {', '.join(_KEYS)})")
-        for key in _KEYS:
+        for key in _REQUIRED:
             if key not in row:
                 raise InputError(f"{name}.{key}=None: missing key")
         for key, value in row.items():
             if not isinstance(value, str) or not value.strip():
                 raise InputError(f"{name}.{key}={value!r}: expected a non-empty string")
-        if row["variant"] not in CONFIGS:
-            raise InputError(f"{name}.variant={row['variant']!r}: expected one of {', '.join(CONFIGS)}")
-        a = Acceptance(
-            id=row["id"].strip(), variant=row["variant"], reason=" ".join(row["reason"].split()), where=f"{where}: accept[{i}]"
+        _check_choice(name, row, "variant", tuple(CONFIGS))
+        _check_choice(name, row, "sonar", SONAR_MODELS)
+        _check_choice(name, row, "failure", FAILURES)
+        failure = row["failure"]
+        need = {"collision": ("state", "obstacle"), "deadlock": ("deadlock",), "timeout": ()}[failure]
+        if failure == "deadlock":
+            _check_choice(name, row, "deadlock", DEADLOCK_RULES)
+            need = ("deadlock", "state") if row["deadlock"] == "stall" else need
+        for key in ("state", "obstacle", "deadlock"):
+            if key in need and key not in row:
+                raise InputError(f"{name}.{key}=None: missing key (a {failure} signature needs {', '.join(need)})")
+            if key not in need and key in row:
+                raise InputError(
+                    f"{name}.{key}={row[key]!r}: not part of a {failure} signature (expected {', '.join(need) or 'none'})"
+                )
+        sig = Signature(
+            row["id"].strip(),
+            row["variant"],
+            row["sonar"],
+            failure,
+            row.get("state", ""),
+            row.get("obstacle", ""),
+            row.get("deadlock", ""),
         )
+        a = Acceptance(sig, " ".join(row["reason"].split()), where=name)
         for b in out:
             if (a.id, a.variant) == (b.id, b.variant):
                 raise InputError(f"{name}={a.key!r}: accepted twice (also {b.where.split(': ')[-1]})")
         out.append(a)
     return tuple(out)
+
+
+def _check_choice(name: str, row: Mapping[str, Any], key: str, allowed: Sequence[str]) -> None:
+    if row[key] not in allowed:
+        raise InputError(f"{name}.{key}={row[key]!r}: expected one of {', '.join(allowed)}")
+
+
+def check_catalogue(acceptances: Sequence[Acceptance], kinds: Mapping[str, str]) -> None:
+    """Refuse an acceptance that names no obligation of the catalogue (``kinds``: id -> kind) or a
+    proof obligation (only closed-loop findings can be accepted)."""
+    for a in acceptances:
+        kind = kinds.get(a.id)
+        if kind is None:
+            raise InputError(f"{a.where}.id={a.id!r}: no obligation of the catalogue has this id")
+        if kind not in ACCEPTABLE_KINDS:
+            raise InputError(
+                f"{a.where}.id={a.id!r}: a {kind} property cannot be accepted "
+                f"(only closed-loop findings: {', '.join(ACCEPTABLE_KINDS)})"
+            )

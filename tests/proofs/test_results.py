@@ -25,9 +25,9 @@ from proofs.records import (
     SymbolicDetails,
 )
 from proofs.render.junit import junit_xml
-from proofs.render.table import judged_summary_line, results_table, summary_line, verdict_matrix
+from proofs.render.table import closing_lines, judged_summary_line, results_table, summary_line, verdict_matrix
 from proofs.results import Result, RunResults, Verdict
-from proofs.run.acceptance import judge
+from proofs.run.acceptance import Acceptance, Judgement, judge, signature
 from proofs.schema import SCHEMA_VERSION, encode, results_schema, shipped_schema, validation_errors
 from spec.errors import InputError
 from tests.proofs.report.conftest import WITNESS, fuzz_details, sim_details
@@ -163,9 +163,10 @@ def test_missing_field_is_named() -> None:
 
 
 def test_junit_marks_failing_requirements_only() -> None:
-    """JUnit has one failure for a refuted requirement and none for a refuted audit."""
+    """JUnit fails the refuted requirement's case (and the verdict case), never a refuted audit's."""
     root = ET.fromstring(junit_xml([_r(Verdict.refuted), _r(Verdict.refuted, "audit", variant="printed")]))
-    assert len(root.findall(".//failure")) == 1 and len(root.findall(".//testcase")) == 2
+    failed = [c.get("name") for c in root.iter("testcase") if c.find("failure") is not None]
+    assert failed == ["overall", _r(Verdict.refuted).id]
 
 
 def test_table_and_matrix_show_every_verdict() -> None:
@@ -179,5 +180,41 @@ def test_summary_lines_count_verdicts_and_judged_failures() -> None:
     rs = [_r(Verdict.proved), _r(Verdict.refuted)]
     assert summary_line(rs) == "2 obligations: 1 proved, 1 refuted; 1 failing requirement(s)"
     assert judged_summary_line(rs, judge(rs, ())) == (
-        "2 obligations: 1 proved, 1 refuted; 1 failing requirement(s), 0 accepted finding(s), 0 stale acceptance(s)"
+        "2 obligations: 1 proved, 1 refuted; 1 failing requirement(s), 0 accepted finding(s), "
+        "0 finding(s) of a new class, 0 stale acceptance(s)"
     )
+
+
+def _accepted_judgement(reason: str) -> Judgement:
+    r = Result(
+        "SIM-NO-COLLISION", "fuzz", "corrected", "requirement", Verdict.refuted, 1.0, "s", WITNESS["fuzz"], details=fuzz_details()
+    )
+    sig = signature(r)
+    assert sig is not None
+    return judge([r], (Acceptance(sig, reason, "accept.toml: accept[0]"),))
+
+
+def test_closing_accepted_lines_keep_every_word_of_the_reason() -> None:
+    """A long reason is wrapped onto indented lines, never cut: its words all appear, in order."""
+    reason = " ".join(f"word{i}" for i in range(80))
+    lines = closing_lines(_accepted_judgement(reason))
+    assert " ".join(" ".join(lines).split()).endswith(reason)
+
+
+def test_closing_lines_stay_within_the_width() -> None:
+    """Every printed line of a wrapped acceptance fits the width (no word is longer)."""
+    lines = "\n".join(closing_lines(_accepted_judgement("lorem ipsum " * 40), width=80)).splitlines()
+    assert len(lines) > 1 and all(len(line) <= 80 for line in lines)
+
+
+def test_judgement_round_trips_through_results_json() -> None:
+    """The overall verdict, acceptances and findings read back from results.json equal the written ones."""
+    j = _accepted_judgement("why")
+    run = RunResults((), {}, "0.1.0", judged=j.record)
+    assert RunResults.from_json(json.loads(run.dumps())).judged == j.record
+
+
+def test_judged_run_exit_code_is_the_overall_verdicts() -> None:
+    """A judged run's exit code is its overall verdict's, not a recount of failing results."""
+    j = judge([_r(Verdict.refuted, "audit", variant="printed")], ())
+    assert RunResults((), {}, "x", judged=j.record).exit_code == j.overall.exit_code == 1

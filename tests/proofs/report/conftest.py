@@ -108,10 +108,11 @@ def evidence(results: list[Result], acceptances: tuple[Acceptance, ...] = ()) ->
     from proofs.run.record import environment, params_document
 
     sel = select("all")
-    run = RunResults(tuple(results), params_document(sel), "0.1.0", environment())
+    judgement = judge(tuple(results), acceptances)
+    run = RunResults(tuple(results), params_document(sel), "0.1.0", environment(), judged=judgement.record)
     return Evidence(
         run=run,
-        judgement=judge(run.results, acceptances),
+        judgement=judgement,
         acceptances=acceptances,
         accept_file="accept.toml" if acceptances else None,
         trees={s.config.name: supervisor_tree(s.config.variant, s.config.params) for s in sel},

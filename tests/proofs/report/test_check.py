@@ -113,7 +113,10 @@ def test_bad_input_is_one_line_exit_2(capsys: pytest.CaptureFixture[str], tmp_pa
 def test_malformed_acceptance_file_is_exit_2(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     """An acceptance without a reason is rejected before anything runs."""
     f = tmp_path / "accept.toml"
-    f.write_text('[[accept]]\nid = "SIM-NO-DEADLOCK-RAY"\nvariant = "corrected"\n')
+    f.write_text(
+        'format_version = 2\n[[accept]]\nid = "SIM-NO-DEADLOCK-RAY"\nvariant = "corrected"\nsonar = "ray"\n'
+        'failure = "deadlock"\ndeadlock = "no_progress"\n'
+    )
     assert main(["check", "--fast", "--out", str(tmp_path / "r"), "--accept", str(f)]) == 2
     assert "reason=None" in capsys.readouterr().err
 
@@ -173,3 +176,38 @@ def test_terminated_run_keeps_previous_report_and_stops(tmp_path: Path) -> None:
     assert proc.returncode == 130 and "Traceback" not in err
     assert _wait_for(lambda: not _live(proc.pid), 30) and [p.name for p in tmp_path.iterdir()] == ["report.html"]
     assert (tmp_path / "report.html").read_text() == "previous"
+
+
+def _accept_file(tmp_path: Path, id_: str) -> Path:
+    f = tmp_path / "accept.toml"
+    f.write_text(
+        f'format_version = 2\n[[accept]]\nid = "{id_}"\nvariant = "corrected"\nsonar = "ray"\n'
+        'failure = "deadlock"\ndeadlock = "no_progress"\nreason = "r"\n'
+    )
+    return f
+
+
+def test_accepting_a_sup_property_is_exit_2(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """An acceptance naming a SUP-* (smt) property is refused with one line and exit 2."""
+    assert main(["check", "--fast", "--out", str(tmp_path / "r"), "--accept", str(_accept_file(tmp_path, "SUP-MIRROR"))]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "cannot be accepted" in err[0]
+
+
+def test_accepting_an_unknown_id_is_exit_2(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """A misspelt acceptance id is an error naming it, not an acceptance that did not apply."""
+    assert (
+        main(["check", "--fast", "--out", str(tmp_path / "r"), "--accept", str(_accept_file(tmp_path, "SIM-NO-DEADLOK-RAY"))])
+        == 2
+    )
+    assert "SIM-NO-DEADLOK-RAY" in capsys.readouterr().err
+
+
+def test_results_json_records_the_overall_verdict(real_run: tuple[Evidence, Path]) -> None:
+    """results.json carries the same overall verdict and exit code the run returned."""
+    ev, out = real_run
+    doc = json.loads((out / "results.json").read_text())
+    assert (doc["judgement"]["overall"]["verdict"], doc["judgement"]["overall"]["exit_code"]) == (
+        ev.judgement.overall.verdict.value,
+        ev.exit_code,
+    )
