@@ -13,35 +13,17 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 
-from proofs.records import SymbolicDetails
+from proofs.records import OverallVerdict, SymbolicDetails
 from proofs.results import Result, Verdict
 from proofs.run.acceptance import Judgement, judge
 
 
 def junit_xml(results: Sequence[Result], judgement: Judgement | None = None) -> str:
-    """A <testsuites> document with one suite per kind (and one for stale acceptances)."""
+    """A <testsuites> document: the verdict suite, one suite per kind (and one for stale acceptances)."""
     j = judgement if judgement is not None else judge(results, ())
     failing = {id(r) for r in j.failing}
-    o = j.overall
-    # The overall verdict on the root, and as a property CI scripts can read without counting cases.
-    root = ET.Element("testsuites", name=f"navproof: {o.verdict.value}")
-    props = ET.SubElement(
-        ET.SubElement(
-            root, "testsuite", name="navproof.verdict", tests="1", failures=str(int(o.exit_code != 0)), errors="0", time="0.000"
-        ),
-        "properties",
-    )
-    for k, v in (
-        ("verdict", o.verdict.value),
-        ("exit_code", str(o.exit_code)),
-        ("accepted_risks", o.risk_line() or "none"),
-        ("strict", str(o.strict).lower()),
-    ):
-        ET.SubElement(props, "property", name=k, value=v)
-    vcase = ET.SubElement(root[0], "testcase", classname="navproof.verdict", name="overall", time="0.000")
-    if o.exit_code != 0:
-        ET.SubElement(vcase, "failure", message=o.line(), type=o.verdict.value)
-    ET.SubElement(vcase, "system-out").text = o.line()
+    root = ET.Element("testsuites", name="navproof")
+    _verdict_suite(root, j.overall)
     for kind in dict.fromkeys(r.kind for r in results):
         rs = [r for r in results if r.kind == kind]
         skipped = [r for r in rs if r.fails_run and j.acceptance_for(r) is not None]
@@ -76,6 +58,22 @@ def junit_xml(results: Sequence[Result], judgement: Judgement | None = None) -> 
             ).text = f"the accepted finding is no longer reported (verdicts: {verdicts}); reason was: {a.reason}"
     ET.indent(root)
     return '<?xml version="1.0" encoding="utf-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+def _verdict_suite(root: ET.Element, o: OverallVerdict) -> None:
+    # The overall verdict as properties a CI script reads without counting cases, and one case
+    # that fails exactly when the run exits 1 (so an accepted risk under --strict shows as failed).
+    suite = ET.SubElement(
+        root, "testsuite", name="navproof.verdict", tests="1", failures=str(int(o.exit_code != 0)), errors="0", time="0.000"
+    )
+    props = ET.SubElement(suite, "properties")
+    values = (o.verdict.value, str(o.exit_code), o.risk_line() or "none", str(o.strict).lower())
+    for name, value in zip(("verdict", "exit_code", "accepted_risks", "strict"), values):
+        ET.SubElement(props, "property", name=name, value=value)
+    case = ET.SubElement(suite, "testcase", classname="navproof.verdict", name="overall", time="0.000")
+    if o.exit_code != 0:
+        ET.SubElement(case, "failure", message=o.line(), type=o.verdict.value)
+    ET.SubElement(case, "system-out").text = o.line()
 
 
 def _case(suite: ET.Element, kind: str, r: Result, j: Judgement, fails: bool) -> None:

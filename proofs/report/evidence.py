@@ -45,5 +45,5 @@ class Evidence:
 
     @property
     def exit_code(self) -> int:
-        """0 every requirement holds (or is an accepted finding) and no acceptance is stale, else 1."""
+        """The overall verdict's exit code (``proofs.records.OverallVerdict``)."""
         return self.judgement.exit_code
