@@ -193,6 +193,48 @@ class Sampling:
         return f"at least {self.points} sampled points per comparison" + (f": {spans}" if spans else "")
 
 
+# --- blind regions (SENSE-BLIND-*) ---------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class BlindPoint:
+    """The largest circle every beam misses, centred on a gap's bisector ``range_m`` along it."""
+
+    range_m: float
+    x_m: float
+    y_m: float
+    radius_m: float
+
+
+@dataclass(frozen=True)
+class BlindReach:
+    """How far along a gap's bisector a circle of ``radius_m`` stays unseen (inf: to range_max;
+    nan: never hidden outside the body), the nearest echo's D_i once it is seen, and whether that
+    D_i is at least R + D_s (the controller never sees it inside its security zone)."""
+
+    radius_m: float
+    hidden_to_m: float
+    first_echo_m: float
+    unseen_in_zone: bool
+
+
+@dataclass(frozen=True)
+class BlindGap:
+    """The gap between beams ``left`` and ``right`` (Table 1 order): its edge angles, bisector
+    (foot of the body origin, unit direction), where it closes (inf: opens), and its tables."""
+
+    left: int
+    right: int
+    kind: str  # closing, opening or parallel
+    left_edge_rad: float
+    right_edge_rad: float
+    foot_m: tuple[float, ...]
+    direction: tuple[float, ...]
+    closes_m: float
+    points: tuple[BlindPoint, ...]
+    reaches: tuple[BlindReach, ...]
+
+
 @dataclass(frozen=True)
 class SymbolicDetails:
     """What a symbolic check did: its steps, its erratum, its sampling (when it only sampled) and
@@ -202,6 +244,7 @@ class SymbolicDetails:
     erratum: Erratum | None = None
     sampling: Sampling | None = None
     quantities: Point = field(default_factory=Point)
+    blind: tuple[BlindGap, ...] = ()  # SENSE-BLIND-*: the gaps between neighbouring beams
 
 
 # --- smt -----------------------------------------------------------------------------------------

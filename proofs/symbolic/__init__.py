@@ -7,7 +7,8 @@ Three groups, so that nothing is duplicated when several configurations are sele
   they hold navproof's own code to the equations), once, at every distinct selected parameter set;
 - per configuration (variant = its name, role = its selected role): ``GEOM-FOOTPRINT``,
   ``STEP-CLEARANCE`` and the obligations of the velocity law it runs, ``EQ-16-*`` for the paper's
-  law or ``ARC-*`` for navproof's arc law, at its parameters.
+  law or ``ARC-*`` for navproof's arc law, at its parameters, and ``SENSE-BLIND-RAY``/``-CONE``
+  (what each beam model cannot see at its sensor table).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from proofs.obligation import Obligation
-from proofs.symbolic import agreement, arc_law, clearance, eq16_law, motion, partition, sensing
+from proofs.symbolic import agreement, arc_law, blind, clearance, eq16_law, motion, partition, sensing
 from spec.configs import Selected
 
 
@@ -24,6 +25,6 @@ def obligations(selected: Sequence[Selected]) -> list[Obligation]:
     out = [*sensing.audits(), *partition.audits(), *motion.audits(), *eq16_law.audits()]
     for sel in selected:
         law = eq16_law.requirements(sel) if sel.config.law == "eq16" else arc_law.requirements(sel)
-        out += [*law, *clearance.requirements(sel)]
+        out += [*law, *clearance.requirements(sel), *blind.requirements(sel)]
     out += agreement.requirements({s.config.name: s.config.params for s in selected})
     return out
