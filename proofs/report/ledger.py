@@ -14,7 +14,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import nav_impl.policy
-from proofs.records import FuzzDetails
+from proofs.records import BlindGap, FuzzDetails, SymbolicDetails
 from proofs.report.document import Block, Bullets, Code, Para, Section, Strong, Table, Text
 from proofs.report.evidence import Evidence
 from proofs.report.falsification import sonar_of
@@ -187,6 +187,72 @@ def _blind_blocks(p: Params) -> list[Block]:
     ]
 
 
+#: Ranges (m) and obstacle radii (m) shown from a SENSE-BLIND result (a subset of its tables).
+_BLIND_RANGES = (0.3, 0.5, 1.0)
+_BLIND_RADII = (0.01, 0.016, 0.05)
+
+
+def _hidden_to(gap: BlindGap, radius: float) -> str:
+    reach = next((x for x in gap.reaches if x.radius_m == radius), None)
+    if reach is None or math.isnan(reach.hidden_to_m):
+        return "-"
+    if math.isinf(reach.hidden_to_m):
+        return "range_max"
+    return f"{reach.hidden_to_m:.3f}" + ("" if reach.unseen_in_zone else f" (then read at D={reach.first_echo_m:.3f})")
+
+
+def _proved_blind_rows(gaps: Sequence[BlindGap]) -> tuple[tuple[Text, ...], ...]:
+    rows = []
+    for gp in gaps:
+        at = {p.range_m: p.radius_m for p in gp.points}
+        heading = math.degrees(math.atan2(gp.direction[1], gp.direction[0]))
+        rows.append(
+            (
+                (f"{gp.left} - {gp.right}",),
+                (f"{heading:.1f}",),
+                ("opens" if math.isinf(gp.closes_m) else f"{gp.closes_m:.3f}",),
+                *((f"{at[r]:.4f}" if r in at else "-",) for r in _BLIND_RANGES),
+                *((_hidden_to(gp, r),) for r in _BLIND_RADII),
+            )
+        )
+    return tuple(rows)
+
+
+def _proved_blind_blocks(results: Sequence[Result], zone: float) -> list[Block]:
+    """The SENSE-BLIND results of this run: the blind gaps as proved, per configuration and beam model."""
+    blocks: list[Block] = []
+    for r in results:
+        if not (r.id.startswith("SENSE-BLIND-") and isinstance(r.details, SymbolicDetails) and r.details.blind):
+            continue
+        header = (
+            "gap between sonars",
+            "bisector heading (deg)",
+            "closes at (m)",
+            *(f"largest hidden radius at {x:g} m (m)" for x in _BLIND_RANGES),
+            *(f"r = {x:g} m hidden to (m)" for x in _BLIND_RADII),
+        )
+        caption = f"{r.id} ({r.variant}): {r.verdict.value}, from the sensor table and the beam aperture"
+        blocks.append(Table(header, _proved_blind_rows(r.details.blind), caption=caption, numeric=tuple(range(1, len(header)))))
+    if blocks:
+        blocks.insert(
+            0,
+            Para(
+                (
+                    "Proved per beam model (",
+                    Code("SENSE-BLIND-*"),
+                    ", proofs/symbolic/blind.py): between two neighbouring beams, a circle centred on the gap's "
+                    "bisector at the given range (m along the bisector from the body origin's foot; dead ahead, the "
+                    "body x) is missed by every sonar when its radius is below the largest hidden radius. The last "
+                    "columns give how far out a circle of that radius stays unseen (range_max: the gap never closes; "
+                    "-: never hidden outside the body). Unless marked, such an obstacle is first read at a D_i of at "
+                    f"least R + D_s = {zone:g} m and vanishes into the gap as the robot approaches, so the controller "
+                    "never sees it inside its security zone: a limit of the sensing, not of the controller.",
+                )
+            ),
+        )
+    return blocks
+
+
 def _search_blocks(results: Sequence[Result]) -> list[Block]:
     fuzz = [r for r in results if r.kind == "fuzz"]
     examples = sorted({r.details.examples for r in fuzz if isinstance(r.details, FuzzDetails)})
@@ -309,7 +375,8 @@ def ledger_section(ev: Evidence, sonar_models: Mapping[str, str]) -> Section:
                 ),
             )
         )
-        blocks.append(Section("ledger-blind", "What the sonar cannot see", tuple(_blind_blocks(first))))
+        blind = (*_blind_blocks(first), *_proved_blind_blocks(ev.run.results, zone_m(first)))
+        blocks.append(Section("ledger-blind", "What the sonar cannot see", blind))
     blocks.append(Section("ledger-semantics", "Real and floating-point semantics", tuple(_semantics_blocks(ev.run.results))))
     blocks.append(Section("ledger-search", 'What "no counterexample in N examples" means', tuple(_search_blocks(ev.run.results))))
     return Section("ledger", "Assumption ledger", tuple(blocks))
