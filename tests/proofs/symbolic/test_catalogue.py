@@ -53,10 +53,10 @@ def test_configuration_obligations_take_the_selected_role() -> None:
 
 
 def test_each_configuration_gets_the_obligations_of_its_law(catalogue: list[Obligation]) -> None:
-    """The eq16 configurations get EQ-16-*, the arc-law configuration ARC-*, all get footprint and step."""
+    """The eq16 configurations get EQ-16-*, the arc-law configuration ARC-*, all get footprint, step and blind regions."""
     ids = {v: {o.id for o in catalogue if o.variant == v} for v in ("printed", "prose", "corrected")}
     for v in ("printed", "prose"):
-        assert {"EQ-16-BOUNDS", "EQ-16-ARC", "GEOM-FOOTPRINT", "STEP-CLEARANCE"} <= ids[v]
+        assert {"EQ-16-BOUNDS", "EQ-16-ARC", "GEOM-FOOTPRINT", "STEP-CLEARANCE", "SENSE-BLIND-RAY", "SENSE-BLIND-CONE"} <= ids[v]
         assert not any(i.startswith("ARC-") for i in ids[v])
     assert {
         "ARC-PARTITION",
@@ -66,6 +66,8 @@ def test_each_configuration_gets_the_obligations_of_its_law(catalogue: list[Obli
         "ARC-ARC",
         "GEOM-FOOTPRINT",
         "STEP-CLEARANCE",
+        "SENSE-BLIND-RAY",
+        "SENSE-BLIND-CONE",
     } == ids["corrected"]
 
 
