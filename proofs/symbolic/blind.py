@@ -225,8 +225,10 @@ def requirements(sel: Selected) -> list[Obligation]:
             f"SENSE-BLIND-{name.upper()}",
             "symbolic",
             f"Between neighbouring {name} beams (aperture {math.degrees(model.aperture_rad):g} deg) at "
-            f"{sel.config.name}'s sensor table, a circle centred on the gap's bisector is missed by every sonar "
-            "exactly when its radius is below the derived bound, tabulated per range and per obstacle radius.",
+            f"{sel.config.name}'s sensor table, a circle centred on the gap's bisector misses both bounding beams "
+            "exactly when its radius is below the derived distance to their edges (tabulated per range and per "
+            "obstacle radius), and at every tabulated point scan reads range_max on every sonar just inside the bound "
+            "and reads the circle just outside it.",
             sel.role,
             sel.config.name,
             check,
