@@ -113,7 +113,13 @@ def params_from_dict(data: dict[str, Any], base: Params = PAPER) -> Params:
         else:
             allowed = ", ".join(sorted([*RANGES, "sensors"]))
             raise ParameterError(f"{key}={value!r}: unknown parameter (allowed: {allowed})")
-    return dataclasses.replace(base, **changes)
+    params = dataclasses.replace(base, **changes)
+    # A sensor layout the region partition cannot use (an empty sector, no shared edge sensor)
+    # is rejected here, by the loader, so that every command fails before any work starts.
+    from spec.regions import regions  # spec.regions reads Params: imported here, not at the top
+
+    regions(params)
+    return params
 
 
 def _sensors_from_list(value: object) -> SensorArray:

@@ -14,6 +14,19 @@ from spec.errors import NavproofError
 #: Allowed (inclusive) ranges of named fields.
 Ranges = Mapping[str, tuple[float, float]]
 
+#: Accepted scenario geometry (metres, radians): every obstacle coordinate and the start and
+#: goal positions, the start heading, a circle's radius, a segment's or polygon edge's length, a
+#: polygon's vertex count and area. A kilometre-scale world keeps every product the queries form
+#: far from overflow; the micrometre floor keeps every 1/length and every clearance finite.
+WORLD: dict[str, tuple[float, float]] = {
+    "coordinate_m": (-1000.0, 1000.0),
+    "heading_rad": (-2.0 * math.pi, 2.0 * math.pi),
+    "radius_m": (1e-6, 1000.0),
+    "length_m": (1e-6, math.inf),
+    "vertices": (3, 1000),
+    "area_m2": (1e-12, math.inf),
+}
+
 
 def _interval(lo: float, hi: float) -> str:
     return "" if (lo, hi) == (-math.inf, math.inf) else f" in [{lo}, {hi}]"

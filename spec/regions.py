@@ -42,8 +42,13 @@ def regions(params: Params) -> Regions:
     right = tuple(i for i, a in enumerate(deltas) if _in_sector(a, -math.pi / 2, -half, tol))
     left_edges = sorted(set(left) & set(centre))
     right_edges = sorted(set(right) & set(centre))
-    if not left or not centre or not right:
-        _reject(params, "a sector has no sensor")
+    for name, members, (lo, hi) in (
+        ("left", left, (half, math.pi / 2)),
+        ("centre", centre, (-half, half)),
+        ("right", right, (-math.pi / 2, -half)),
+    ):
+        if not members:
+            _reject(params, f"the {name} sector [{lo:.4f}, {hi:.4f}] rad (widened by sector_tol_rad={tol!r}) has no sensor")
     if len(left_edges) != 1 or len(right_edges) != 1:
         _reject(params, "each side sector must share exactly one sensor with the centre")
     el, er = left_edges[0], right_edges[0]

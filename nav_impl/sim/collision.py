@@ -17,6 +17,7 @@ import numpy as np
 
 from nav_impl.sim.kinematics import Pose, arc_pose, point_speed_bound
 from nav_impl.sim.world import Array, World
+from spec.errors import NavproofError
 from spec.params import Params
 
 
@@ -151,6 +152,8 @@ def first_contact(
         p = arc_pose(pose, v_mps, omega_radps, t)
         return Contact(t, p, clearance(world, fp, p, solid=False)[1])
 
+    if math.isnan(c_start) or math.isnan(c_end):
+        raise ContactSearchError(f"pose={list(pose)!r}: clearance is NaN (a degenerate obstacle reached the simulator)")
     if c_start <= contact_tol_m:
         return contact(0.0)
     lip = point_speed_bound(v_mps, omega_radps, fp.reach_m)
@@ -158,6 +161,7 @@ def first_contact(
         return None
     best = contact(period_s) if c_end <= contact_tol_m else None
     stack = [(0.0, c_start, period_s, c_end)]
+    evaluations = 0
     while stack:
         ta, ca, tb, cb = stack.pop()
         if (ca + cb - lip * (tb - ta)) / 2.0 > contact_tol_m or tb - ta < _MIN_DT_S:
@@ -165,6 +169,12 @@ def first_contact(
         tm = 0.5 * (ta + tb)
         pm = arc_pose(pose, v_mps, omega_radps, tm)
         cm, om = clearance(world, fp, pm, solid=False)
+        evaluations += 1
+        if evaluations > MAX_EVALUATIONS or math.isnan(cm):
+            raise ContactSearchError(
+                f"pose={list(pose)!r}: the contact search over one period (v={v_mps!r}, omega={omega_radps!r})"
+                f" did not settle within {MAX_EVALUATIONS} clearance evaluations (clearance {cm!r} at t={tm!r})"
+            )
         if cm <= contact_tol_m:
             # A contact at tm: anything later is irrelevant, anything earlier hides in [ta, tm].
             best = Contact(tm, pm, om)
@@ -176,3 +186,13 @@ def first_contact(
 
 
 _MIN_DT_S = 1e-9
+
+#: The contact search's evaluation budget. Every interval it halves is at least ``_MIN_DT_S``
+#: long, so the search ends in principle, but only after up to 2 * period / _MIN_DT_S
+#: evaluations (a NaN clearance certifies nothing); this bound makes it end in seconds. A
+#: finite clearance needs evaluations only where it comes within L * dt of the tolerance.
+MAX_EVALUATIONS = 1 << 16
+
+
+class ContactSearchError(NavproofError, RuntimeError):
+    """The swept contact search could not settle (NaN clearance or its evaluation budget spent)."""

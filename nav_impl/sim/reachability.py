@@ -46,6 +46,7 @@ def reachable(
         return False
     reach = np.zeros_like(free)
     reach[s] = True
+    # Each pass either grows ``reach`` by at least one cell or returns: at most nx * ny passes.
     while True:
         grown = reach.copy()
         grown[1:, :] |= reach[:-1, :]

@@ -40,10 +40,15 @@ from spec.configs import CONFIGS
 from spec.errors import InputError, ParameterError, VersionError
 from spec.params import Params, params_from_dict
 from spec.pipeline import LAWS, STEERING
-from spec.ranges import checked
+from spec.ranges import WORLD, checked
 
 FORMAT = "navproof-scenario"
 FORMAT_VERSION = 1
+#: A scenario file's size, bracket nesting and obstacle count are bounded, so that no file can
+#: exhaust memory, the parser's recursion or the simulator's per-tick cost.
+MAX_BYTES = 4 * 1024 * 1024
+MAX_DEPTH = 32
+MAX_OBSTACLES = 10_000
 _TOP_KEYS = {
     "format",
     "format_version",
@@ -180,25 +185,32 @@ def _obstacle_to_dict(o: Obstacle) -> dict[str, Any]:
 # ---- reading and validating ---------------------------------------------------------------------
 
 
-def _vec(where: str, value: object, n: int) -> tuple[float, ...]:
-    if not isinstance(value, list) or len(value) != n:
-        raise InputError(f"{where}={value!r}: expected a list of {n} numbers")
-    return tuple(checked(f"{where}[{i}]", v, error=InputError) for i, v in enumerate(value))
+def _vec(where: str, value: object, fields: tuple[str, ...]) -> tuple[float, ...]:
+    """A list of numbers, element i in ``spec.ranges.WORLD[fields[i]]``'s range."""
+    if not isinstance(value, list) or len(value) != len(fields):
+        raise InputError(f"{where}={_short(value)}: expected a list of {len(fields)} numbers")
+    return tuple(checked(f"{where}[{i}]", v, *WORLD[f], error=InputError) for i, (v, f) in enumerate(zip(value, fields)))
 
 
 def _point(where: str, value: object) -> tuple[float, float]:
-    x, y = _vec(where, value, 2)
+    x, y = _vec(where, value, ("coordinate_m", "coordinate_m"))
     return x, y
 
 
 def _pose(where: str, value: object) -> Pose:
-    x, y, theta = _vec(where, value, 3)
+    x, y, theta = _vec(where, value, ("coordinate_m", "coordinate_m", "heading_rad"))
     return x, y, theta
+
+
+def _short(value: object) -> str:
+    """``repr(value)`` cut to one readable line (an error message never dumps a whole file)."""
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 def _obj(where: str, value: object) -> dict[str, Any]:
     if not isinstance(value, dict):
-        raise InputError(f"{where}={value!r}: expected an object")
+        raise InputError(f"{where}={_short(value)}: expected an object")
     return value
 
 
@@ -212,29 +224,28 @@ def _obstacle(where: str, data: object) -> Obstacle:
     d = _obj(where, data)
     kind = _require(where, d, "type")
     keys = {"circle": {"type", "x_m", "y_m", "radius_m"}, "segment": {"type", "a", "b"}, "polygon": {"type", "vertices"}}
-    if kind not in keys:
-        raise InputError(f"{where}.type={kind!r}: expected circle, segment or polygon")
+    if not isinstance(kind, str) or kind not in keys:
+        raise InputError(f"{where}.type={_short(kind)}: expected circle, segment or polygon")
     extra = set(d) - keys[kind]
     if extra:
         k = sorted(extra)[0]
-        raise InputError(f"{where}.{k}={d[k]!r}: unknown field for a {kind}")
-    if kind == "circle":
-        x = checked(f"{where}.x_m", _require(where, d, "x_m"), error=InputError)
-        y = checked(f"{where}.y_m", _require(where, d, "y_m"), error=InputError)
-        r = _require(where, d, "radius_m")
-        if checked(f"{where}.radius_m", r, error=InputError) <= 0.0:
-            raise InputError(f"{where}.radius_m={r!r}: expected a positive number")
-        return Circle(x, y, float(r))
-    if kind == "segment":
-        a = _point(f"{where}.a", _require(where, d, "a"))
-        b = _point(f"{where}.b", _require(where, d, "b"))
-        if a == b:
-            raise InputError(f"{where}.b={list(b)!r}: a segment needs two distinct end points")
-        return Segment(a[0], a[1], b[0], b[1])
-    vs = _require(where, d, "vertices")
-    if not isinstance(vs, list) or len(vs) < 3:
-        raise InputError(f"{where}.vertices={vs!r}: expected a list of at least 3 points")
-    return Polygon(tuple(_point(f"{where}.vertices[{i}]", v) for i, v in enumerate(vs)))
+        raise InputError(f"{where}.{k}={_short(d[k])}: unknown field for a {kind}")
+    # The constructors check ranges and degenerate geometry; their messages name the field.
+    try:
+        if kind == "circle":
+            return Circle(_require(where, d, "x_m"), _require(where, d, "y_m"), _require(where, d, "radius_m"))
+        if kind == "segment":
+            a = _point(f"{where}.a", _require(where, d, "a"))
+            b = _point(f"{where}.b", _require(where, d, "b"))
+            return Segment(a[0], a[1], b[0], b[1])
+        vs = _require(where, d, "vertices")
+        lo, hi = WORLD["vertices"]
+        if not isinstance(vs, list) or not lo <= len(vs) <= hi + 1:
+            raise InputError(f"vertices={_short(vs)}: expected a list of {int(lo)} to {int(hi)} points")
+        return Polygon(tuple(_point(f"{where}.vertices[{i}]", v) for i, v in enumerate(vs)))
+    except InputError as exc:
+        text = str(exc)
+        raise InputError(text if text.startswith(where) else f"{where}.{text}") from None
 
 
 def scenario_from_dict(
@@ -248,8 +259,10 @@ def scenario_from_dict(
     """
     d = _obj(source, data)
     if d.get("format") != FORMAT:
-        raise InputError(f"format={d.get('format')!r}: expected {FORMAT!r} (is {source} a navproof scenario?)")
+        raise InputError(f"format={_short(d.get('format'))}: expected {FORMAT!r} (is {source} a navproof scenario?)")
     version = _require("", d, "format_version")
+    if type(version) is not int:  # not True, 1.0 or "1": a version is an integer
+        raise InputError(f"format_version={_short(version)}: expected the integer {FORMAT_VERSION}")
     if version != FORMAT_VERSION:
         raise VersionError(
             f"format_version={version!r}: this navproof reads scenario format_version {FORMAT_VERSION}"
@@ -258,16 +271,16 @@ def scenario_from_dict(
     extra = set(d) - _TOP_KEYS
     if extra:
         k = sorted(extra)[0]
-        raise InputError(f"{k}={d[k]!r}: unknown field (allowed: {', '.join(sorted(_TOP_KEYS))})")
+        raise InputError(f"{k}={_short(d[k])}: unknown field (allowed: {', '.join(sorted(_TOP_KEYS))})")
     file_variant = d.get("variant", "corrected")
     for key, value in (("variant", file_variant), ("variant", variant)):
         if value is not None and (not isinstance(value, str) or value not in CONFIGS):
-            raise InputError(f"{key}={value!r}: expected one of {', '.join(CONFIGS)}")
+            raise InputError(f"{key}={_short(value)}: expected one of {', '.join(CONFIGS)}")
     cfg = CONFIGS[variant or file_variant]
     law, pol = (cfg.law, cfg.policy) if variant else (d.get("law", cfg.law), d.get("policy", cfg.policy))
     for key, value, allowed in (("law", law, LAWS), ("policy", pol, STEERING)):
         if not isinstance(value, str) or value not in allowed:
-            raise InputError(f"{key}={value!r}: expected one of {', '.join(allowed)}")
+            raise InputError(f"{key}={_short(value)}: expected one of {', '.join(allowed)}")
     try:
         params = params_from_dict(_obj("params", d.get("params", {})), cfg.params)
     except ParameterError as exc:
@@ -275,23 +288,23 @@ def scenario_from_dict(
     sonar_d = dict(_obj("sonar", d.get("sonar", {"model": "ray"})))
     model = sonar_d.pop("model", "ray")
     if not isinstance(model, str) or model not in SONAR_MODELS:
-        raise InputError(f"sonar.model={model!r}: expected one of {', '.join(SONAR_MODELS)}")
+        raise InputError(f"sonar.model={_short(model)}: expected one of {', '.join(SONAR_MODELS)}")
     sonar = sonar_model(model, **sonar_d) if sensor is None else sonar_model(sensor)
     seed = d.get("seed", 0)
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise InputError(f"seed={seed!r}: expected a non-negative integer")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**63:
+        raise InputError(f"seed={_short(seed)}: expected an integer in [0, 2**63 - 1]")
     lim_d = _obj("limits", d.get("limits", {}))
     unknown = set(lim_d) - set(Limits().to_dict())
     if unknown:
         k = sorted(unknown)[0]
-        raise InputError(f"limits.{k}={lim_d[k]!r}: unknown field (allowed: {', '.join(Limits().to_dict())})")
+        raise InputError(f"limits.{k}={_short(lim_d[k])}: unknown field (allowed: {', '.join(Limits().to_dict())})")
     limits = Limits(**lim_d)
     start = _pose("start", _require("", d, "start"))
     goal = _point("goal", _require("", d, "goal"))
     world_d = _obj("world", _require("", d, "world"))
     obs = _require("world", world_d, "obstacles")
-    if not isinstance(obs, list):
-        raise InputError(f"world.obstacles={obs!r}: expected a list")
+    if not isinstance(obs, list) or len(obs) > MAX_OBSTACLES:
+        raise InputError(f"world.obstacles={_short(obs)}: expected a list of at most {MAX_OBSTACLES} obstacles")
     world = World(tuple(_obstacle(f"world.obstacles[{i}]", o) for i, o in enumerate(obs)))
     c, owner = clearance(world, Footprint.of(params), start)
     if c <= limits.contact_tol_m:
@@ -300,11 +313,11 @@ def scenario_from_dict(
     if "expected" in d:
         e = _obj("expected", d["expected"])
         outcome = _require("expected", e, "outcome")
-        if outcome not in OUTCOMES:
-            raise InputError(f"expected.outcome={outcome!r}: expected one of {', '.join(OUTCOMES)}")
+        if not isinstance(outcome, str) or outcome not in OUTCOMES:
+            raise InputError(f"expected.outcome={_short(outcome)}: expected one of {', '.join(OUTCOMES)}")
         digest = e.get("digest", "")
         if not isinstance(digest, str):
-            raise InputError(f"expected.digest={digest!r}: expected a string")
+            raise InputError(f"expected.digest={_short(digest)}: expected a string")
         expected = Expected(
             outcome,
             checked("expected.time_s", _require("expected", e, "time_s"), 0.0, error=InputError),
@@ -314,7 +327,7 @@ def scenario_from_dict(
         )
     for key in ("name", "notes", "navproof_version"):
         if key in d and not isinstance(d[key], str):
-            raise InputError(f"{key}={d[key]!r}: expected a string")
+            raise InputError(f"{key}={_short(d[key])}: expected a string")
     return Scenario(
         world=world,
         start=start,
@@ -334,20 +347,60 @@ def scenario_from_dict(
 
 def loads_scenario(text: str, source: str = "scenario", *, variant: str | None = None, sensor: str | None = None) -> Scenario:
     """A scenario from JSON text (overrides as for ``scenario_from_dict``)."""
+    if len(text) > MAX_BYTES:
+        raise InputError(f"scenario={source!r}: {len(text)} characters, more than the {MAX_BYTES} a scenario may have")
+    if _depth(text) > MAX_DEPTH:
+        raise InputError(f"scenario={source!r}: nested deeper than {MAX_DEPTH} levels")
     try:
-        data = json.loads(text)
+        data = json.loads(text, parse_constant=_no_constant)
+    except InputError as exc:
+        raise InputError(f"scenario={source!r}: {exc}") from None
     except json.JSONDecodeError as exc:
-        raise InputError(f"{source}: not valid JSON (line {exc.lineno} column {exc.colno}: {exc.msg})") from None
+        raise InputError(f"scenario={source!r}: not valid JSON (line {exc.lineno} column {exc.colno}: {exc.msg})") from None
+    except ValueError as exc:  # int() refusing a number literal of thousands of digits
+        raise InputError(f"scenario={source!r}: not valid JSON ({str(exc).splitlines()[0]})") from None
     return scenario_from_dict(data, source, variant=variant, sensor=sensor)
+
+
+def _no_constant(name: str) -> float:
+    """NaN, Infinity and -Infinity are not JSON: a scenario holds finite numbers only."""
+    raise InputError(f"{name} is not a JSON number (a scenario holds finite numbers only)")
+
+
+def _depth(text: str) -> int:
+    """The deepest bracket nesting of JSON text (strings skipped), checked before parsing so
+    that a deeply nested file is an error, not a RecursionError."""
+    depth = deepest = 0
+    in_string = escaped = False
+    for ch in text:
+        if in_string:
+            if escaped:
+                escaped = False
+            elif ch == "\\":
+                escaped = True
+            elif ch == '"':
+                in_string = False
+        elif ch == '"':
+            in_string = True
+        elif ch in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif ch in "]}":
+            depth -= 1
+    return deepest
 
 
 def load_scenario(path: str | Path, *, variant: str | None = None, sensor: str | None = None) -> Scenario:
     """A scenario from a JSON file (overrides as for ``scenario_from_dict``)."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"scenario={str(p)!r}: cannot read ({getattr(exc, 'strerror', None) or exc})") from None
+        if p.stat().st_size > MAX_BYTES:
+            raise InputError(f"scenario={str(p)!r}: {p.stat().st_size} bytes, more than the {MAX_BYTES} a scenario may have")
+        text = p.read_bytes().decode("utf-8")
+    except OSError as exc:
+        raise InputError(f"scenario={str(p)!r}: cannot read ({exc.strerror or exc})") from None
+    except UnicodeDecodeError as exc:
+        raise InputError(f"scenario={str(p)!r}: not UTF-8 (byte {exc.start}: {exc.reason})") from None
     return loads_scenario(text, str(p), variant=variant, sensor=sensor)
 
 

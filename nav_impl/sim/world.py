@@ -13,15 +13,15 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from spec.errors import InputError
+from spec.ranges import WORLD, checked
+
 Array = NDArray[np.float64]
 
 
-def _floats(obj: object, *names: str) -> None:
-    """Store the named fields as finite floats (ints are accepted and converted)."""
-    for n in names:
-        v = getattr(obj, n)
-        assert isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v), (obj, n)
-        object.__setattr__(obj, n, float(v))
+def _coordinate(name: str, value: object) -> float:
+    """A world coordinate as a float, in ``spec.ranges.WORLD``'s range."""
+    return checked(name, value, *WORLD["coordinate_m"], error=InputError)
 
 
 @dataclass(frozen=True)
@@ -33,8 +33,9 @@ class Circle:
     radius_m: float
 
     def __post_init__(self) -> None:
-        _floats(self, "x_m", "y_m", "radius_m")
-        assert self.radius_m > 0.0, self
+        for n in ("x_m", "y_m"):
+            object.__setattr__(self, n, _coordinate(n, getattr(self, n)))
+        object.__setattr__(self, "radius_m", checked("radius_m", self.radius_m, *WORLD["radius_m"], error=InputError))
 
 
 @dataclass(frozen=True)
@@ -47,26 +48,91 @@ class Segment:
     by_m: float
 
     def __post_init__(self) -> None:
-        _floats(self, "ax_m", "ay_m", "bx_m", "by_m")
-        assert (self.ax_m, self.ay_m) != (self.bx_m, self.by_m), self
+        for n in ("ax_m", "ay_m", "bx_m", "by_m"):
+            object.__setattr__(self, n, _coordinate(n, getattr(self, n)))
+        length = math.hypot(self.bx_m - self.ax_m, self.by_m - self.ay_m)
+        if length < WORLD["length_m"][0]:
+            raise InputError(
+                f"b={[self.bx_m, self.by_m]!r}: a segment needs two end points at least {WORLD['length_m'][0]} m apart"
+            )
 
 
 @dataclass(frozen=True)
 class Polygon:
-    """A solid simple polygon given by its vertices in order (a box, a cabinet)."""
+    """A solid simple polygon given by its vertices in order (a box, a cabinet).
+
+    A last vertex equal to the first (a closed ring, as GeoJSON writes it) is dropped; any other
+    defect (a repeated vertex, an edge shorter than ``WORLD["length_m"]``, a spike folding back on
+    itself, crossing or touching edges, zero area) raises InputError naming the vertex: the
+    queries divide by edge lengths and count boundary crossings, so none of these can be cleaned
+    without guessing what the author meant.
+    """
 
     vertices_m: tuple[tuple[float, float], ...]
 
     def __post_init__(self) -> None:
-        assert len(self.vertices_m) >= 3, self
-        vs = tuple((float(x), float(y)) for x, y in self.vertices_m)
-        assert all(math.isfinite(c) for v in vs for c in v), self
+        raw = list(self.vertices_m)
+        if len(raw) > 1 and raw[-1] == raw[0]:
+            raw = raw[:-1]
+        lo, hi = WORLD["vertices"]
+        if not lo <= len(raw) <= hi:
+            raise InputError(f"vertices={len(raw)!r}: expected {int(lo)} to {int(hi)} distinct vertices")
+        vs = tuple((_coordinate(f"vertices[{i}][0]", x), _coordinate(f"vertices[{i}][1]", y)) for i, (x, y) in enumerate(raw))
+        _check_simple(vs)
         object.__setattr__(self, "vertices_m", vs)
 
     def edges(self) -> list[tuple[float, float, float, float]]:
         """Closed boundary as (ax, ay, bx, by) rows."""
         vs = self.vertices_m
         return [(*vs[i], *vs[(i + 1) % len(vs)]) for i in range(len(vs))]
+
+
+def _check_simple(vs: tuple[tuple[float, float], ...]) -> None:
+    """Raise InputError unless ``vs`` bounds a simple polygon of positive area (see Polygon)."""
+    seen: dict[tuple[float, float], int] = {}
+    for i, v in enumerate(vs):
+        if v in seen:
+            raise InputError(f"vertices[{i}]={list(v)!r}: repeats vertices[{seen[v]}]")
+        seen[v] = i
+    a = np.array(vs)
+    e = np.roll(a, -1, axis=0) - a  # e[i] runs from vertex i to vertex i + 1
+    n = len(vs)
+    short = np.flatnonzero(np.hypot(e[:, 0], e[:, 1]) < WORLD["length_m"][0])
+    if short.size:
+        i = int(short[0])
+        raise InputError(
+            f"vertices[{(i + 1) % n}]={list(vs[(i + 1) % n])!r}: closer than {WORLD['length_m'][0]} m to vertices[{i}]"
+        )
+    nxt = np.roll(e, -1, axis=0)
+    fold = np.flatnonzero((e[:, 0] * nxt[:, 1] - e[:, 1] * nxt[:, 0] == 0.0) & ((e * nxt).sum(axis=1) < 0.0))
+    if fold.size:
+        i = (int(fold[0]) + 1) % n
+        raise InputError(f"vertices[{i}]={list(vs[i])!r}: the boundary folds back on itself here")
+    for i in range(n - 2):
+        j = np.arange(i + 2, n if i > 0 else n - 1)  # the edges not adjacent to edge i
+        if j.size and _edges_meet(a[i], e[i], a[j], e[j]).any():
+            k = int(j[_edges_meet(a[i], e[i], a[j], e[j])][0])
+            raise InputError(f"vertices[{k}]={list(vs[k])!r}: edge {k} crosses or touches edge {i} (not a simple polygon)")
+    area = 0.5 * abs(float(np.sum(a[:, 0] * np.roll(a[:, 1], -1) - np.roll(a[:, 0], -1) * a[:, 1])))
+    if area < WORLD["area_m2"][0]:
+        raise InputError(f"vertices={[list(v) for v in vs]!r}: area {area!r} m^2 is below {WORLD['area_m2'][0]}")
+
+
+def _edges_meet(p: Array, r: Array, q: Array, s: Array) -> NDArray[np.bool_]:
+    """Whether the closed segment p + t r meets each closed segment q[k] + u s[k]."""
+
+    def side(o: Array, d: Array, x: Array) -> Array:
+        return np.sign(d[..., 0] * (x[..., 1] - o[..., 1]) - d[..., 1] * (x[..., 0] - o[..., 0]))
+
+    d1, d2 = side(p, r, q), side(p, r, q + s)
+    d3, d4 = side(q, s, p), side(q, s, p + r)
+    cross = (d1 * d2 <= 0) & (d3 * d4 <= 0)
+    # Collinear edges meet only when their extents overlap.
+    collinear = (d1 == 0) & (d2 == 0)
+    lo_p, hi_p = np.minimum(p, p + r), np.maximum(p, p + r)
+    lo_q, hi_q = np.minimum(q, q + s), np.maximum(q, q + s)
+    overlap = np.all((lo_q <= hi_p) & (lo_p <= hi_q), axis=-1)
+    return np.asarray(np.where(collinear, overlap, cross))
 
 
 Obstacle = Circle | Segment | Polygon

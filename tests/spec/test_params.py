@@ -11,6 +11,7 @@ import pytest
 from spec.errors import ParameterError
 from spec.params import CORRECTED, PAPER, Params, load_params, params_from_dict
 from spec.properties import PARAMETRIC_BOX
+from spec.tomlfile import MAX_BYTES
 
 
 def _write(tmp_path: Path, text: str) -> Path:
@@ -65,7 +66,7 @@ def test_sensor_table_loads(tmp_path: Path) -> None:
     """A [[sensors]] array replaces the array, and its size is not fixed at eight."""
     rows = "".join(
         f"[[sensors]]\nx_m = 0.1\ny_m = {y}\nheight_m = 0.2\ndelta_rad = {a}\n"
-        for y, a in [(0.1, 1.5), (0.08, 0.9), (0.05, 0.52), (0.0, 0.0), (-0.05, -0.52), (-0.08, -0.9), (-0.1, -1.5)]
+        for y, a in [(0.1, 1.5), (0.08, 0.9), (0.05, 0.5236), (0.0, 0.0), (-0.05, -0.5236), (-0.08, -0.9), (-0.1, -1.5)]
     )
     got = load_params(_write(tmp_path, rows))
     assert len(got.sensors) == 7
@@ -98,3 +99,45 @@ def test_parametric_box_is_exactly_the_loaders_range() -> None:
         for outside in (math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf)):
             with pytest.raises(ParameterError, match=f"^{name}="):
                 params_from_dict({name: outside})
+
+
+def test_sensor_layout_with_an_empty_sector_is_rejected_by_the_loader(tmp_path: Path) -> None:
+    """A [[sensors]] file leaving the 60 degree left sector empty fails at load, naming that sector."""
+    rows = "".join(
+        f"[[sensors]]\nx_m = 0.1\ny_m = 0.0\nheight_m = 0.2\ndelta_rad = {a}\n" for a in (0.175, -0.175, -0.524, -0.873)
+    )
+    with pytest.raises(ParameterError, match=r"^sensors=.*the left sector .* has no sensor"):
+        load_params(_write(tmp_path, rows))
+
+
+def test_sensor_layout_without_a_shared_edge_sensor_is_rejected_by_the_loader() -> None:
+    """A layout the region code rejects (no sensor on the left/centre boundary) fails in params_from_dict."""
+    rows = [{"x_m": 0.1, "y_m": 0.0, "height_m": 0.2, "delta_rad": a} for a in (1.2, 0.1, -0.1, -1.2)]
+    with pytest.raises(ParameterError, match="^sensors=.*share exactly one sensor"):
+        params_from_dict({"sensors": rows})
+
+
+def test_sector_width_that_empties_a_sector_is_rejected_by_the_loader() -> None:
+    """An in-range sector_width_rad that leaves the Table 1 sensors no valid partition fails at load."""
+    with pytest.raises(ParameterError, match="^sensors=.*has no sensor"):
+        params_from_dict({"sector_width_rad": 0.01})
+
+
+def test_non_utf8_file_is_one_error(tmp_path: Path) -> None:
+    """A parameter file with bytes that are not UTF-8 is a ParameterError naming the file."""
+    p = tmp_path / "p.toml"
+    p.write_bytes(b"robot_radius_m = 0.3 # caf\xe9\n")
+    with pytest.raises(ParameterError, match="^params=.*not UTF-8"):
+        load_params(p)
+
+
+def test_deeply_nested_file_is_one_error(tmp_path: Path) -> None:
+    """A TOML array nested 100000 deep is a ParameterError, not a RecursionError."""
+    with pytest.raises(ParameterError, match="^params=.*nested too deeply"):
+        load_params(_write(tmp_path, "a = " + "[" * 100_000 + "]" * 100_000))
+
+
+def test_oversized_file_is_one_error(tmp_path: Path) -> None:
+    """A parameter file larger than the input bound is refused before it is read."""
+    with pytest.raises(ParameterError, match="^params=.*more than the"):
+        load_params(_write(tmp_path, "#" * (MAX_BYTES + 1)))

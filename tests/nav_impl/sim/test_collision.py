@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import math
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nav_impl.sim.collision import Footprint, clearance, first_contact
+from nav_impl.sim import collision
+from nav_impl.sim.collision import MAX_EVALUATIONS, ContactSearchError, Footprint, clearance, first_contact
 from nav_impl.sim.kinematics import arc_pose
 from nav_impl.sim.world import Circle, Segment, World, box
 from spec.params import PAPER
@@ -98,3 +100,25 @@ def test_swept_check_finds_what_dense_sampling_finds(v: float, w: float, px: flo
         assert hit is not None and hit.time_s <= touched[0] + 1e-9
     if hit is not None:
         assert clearance(world, FP, hit.pose)[0] <= TOL
+
+
+def test_nan_clearance_stops_the_contact_search() -> None:
+    """A NaN clearance at an end of the period is a ContactSearchError, not an endless bisection."""
+    with pytest.raises(ContactSearchError, match="NaN"):
+        first_contact(World((Circle(1.0, 0.0, 0.1),)), FP, (0.0, 0.0, 0.0), 0.3, 0.0, 0.1, math.nan, 0.5, TOL)
+
+
+def test_contact_search_stops_at_its_evaluation_budget(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A clearance that hovers just above the tolerance for the whole period exhausts the budget
+    and raises, naming it, instead of bisecting for 2 * period / 1e-9 steps."""
+    calls = []
+    HOVER = TOL * (1.0 + 1e-12)
+
+    def hover(world: World, fp: Footprint, pose: tuple[float, float, float], solid: bool = True) -> tuple[float, int]:
+        calls.append(pose)
+        return HOVER, 0
+
+    monkeypatch.setattr(collision, "clearance", hover)
+    with pytest.raises(ContactSearchError, match=str(MAX_EVALUATIONS)):
+        first_contact(World((Circle(1.0, 0.0, 0.1),)), FP, (0.0, 0.0, 0.0), 0.3, 0.0, 0.1, HOVER, HOVER, TOL)
+    assert len(calls) == MAX_EVALUATIONS + 1

@@ -4,13 +4,23 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import pytest
 
-from nav_impl.sim.scenario import Scenario, loads_scenario, scenario_from_dict, shipped_scenario
+from nav_impl.sim.scenario import (
+    MAX_BYTES,
+    MAX_OBSTACLES,
+    Scenario,
+    load_scenario,
+    loads_scenario,
+    scenario_from_dict,
+    shipped_scenario,
+)
 from nav_impl.sim.sonar import sonar_model
 from nav_impl.sim.world import Circle, Segment, World, box
 from spec.errors import InputError, VersionError
+from spec.ranges import WORLD
 
 BASE = {
     "format": "navproof-scenario",
@@ -77,6 +87,51 @@ def test_variant_override_takes_that_configuration() -> None:
         (_with(extra=1), "extra"),
         (_with(start=[1.0, 0.5, 0.0]), "start"),
         (_with(expected={"outcome": "won"}), "expected.outcome"),
+        (_with(expected={"outcome": ["collision"]}), "expected.outcome"),
+        (_with(world={"obstacles": [{"type": ["circle"]}]}), r"world.obstacles\[0\].type"),
+        (_with(world={"obstacles": [{"type": {"circle": 1}}]}), r"world.obstacles\[0\].type"),
+        (_with(format_version=True), "format_version"),
+        (_with(format_version=1.0), "format_version"),
+        (_with(format_version="1"), "format_version"),
+        (_with(start=[1e308, 0.0, 0.0]), r"start\[0\]"),
+        (_with(start=[0.0, 0.0, 1e308]), r"start\[2\]"),
+        (_with(goal=[0.0, -1e308]), r"goal\[1\]"),
+        (_with(seed=2**80), "seed"),
+        (_with(seed=1.5), "seed"),
+        (_with(name=["x"]), "name"),
+        (_with(law={"arc": 1}), "law"),
+        (_with(policy=None), "policy"),
+        (_with(variant=["corrected"]), "variant"),
+        (_with(params=[]), "params"),
+        (_with(params={"sensors": {"x_m": 0}}), "params.sensors"),
+        (_with(sonar="ray"), "sonar"),
+        (_with(sonar={"model": "ray", "noise_std_m": [0.1]}), "sonar.noise_std_m"),
+        (_with(limits=[1]), "limits"),
+        (_with(limits={"time_limit_s": 1e308}), "limits.time_limit_s"),
+        (_with(world={"obstacles": {"type": "circle"}}), "world.obstacles"),
+        (_with(world={"obstacles": ["circle"]}), r"world.obstacles\[0\]"),
+        (_with(world={"obstacles": [{"type": "circle", "x_m": 1e9, "y_m": 0, "radius_m": 1}]}), r"world.obstacles\[0\].x_m"),
+        (_with(world={"obstacles": [{"type": "circle", "x_m": 5, "y_m": 0, "radius_m": 0}]}), r"world.obstacles\[0\].radius_m"),
+        (
+            _with(world={"obstacles": [{"type": "circle", "x_m": 5, "y_m": 0, "radius_m": True}]}),
+            r"world.obstacles\[0\].radius_m",
+        ),
+        (_with(world={"obstacles": [{"type": "segment", "a": [5, 1], "b": [5, 1]}]}), r"world.obstacles\[0\].b"),
+        (_with(world={"obstacles": [{"type": "segment", "a": [5, 1], "b": [5, 1 + 1e-9]}]}), r"world.obstacles\[0\].b"),
+        (
+            _with(world={"obstacles": [{"type": "polygon", "vertices": [[5, 1], [6, 1], [6, 1], [5, 2]]}]}),
+            r"world.obstacles\[0\].vertices\[2\]",
+        ),
+        (_with(world={"obstacles": [{"type": "polygon", "vertices": [[5, 1], [6, 1]]}]}), r"world.obstacles\[0\].vertices"),
+        (_with(world={"obstacles": [{"type": "polygon", "vertices": "abc"}]}), r"world.obstacles\[0\].vertices"),
+        (
+            _with(world={"obstacles": [{"type": "polygon", "vertices": [[5, 1], [6, 1], [7, 1]]}]}),
+            r"world.obstacles\[0\].vertices",
+        ),
+        (
+            _with(world={"obstacles": [{"type": "polygon", "vertices": [[5, 1], [6, 2], [6, 1], [5, 2]]}]}),
+            r"world.obstacles\[0\].vertices",
+        ),
     ],
 )
 def test_bad_documents_name_the_field(doc: dict, field: str) -> None:
@@ -102,3 +157,75 @@ def test_fields_are_floats() -> None:
     """Integer coordinates in a file become floats (so runs do not depend on how numbers were typed)."""
     sc = scenario_from_dict(_with(start=[0, 0, 0], goal=[2, 0]))
     assert all(isinstance(v, float) for v in (*sc.start, *sc.goal)) and math.isfinite(sc.start[0])
+
+
+def test_closing_vertex_is_dropped() -> None:
+    """A polygon whose last vertex repeats the first (a closed ring) loads as the open ring."""
+    ring = [[5.0, 1.0], [6.0, 1.0], [6.0, 2.0], [5.0, 1.0]]
+    sc = scenario_from_dict(_with(world={"obstacles": [{"type": "polygon", "vertices": ring}]}))
+    assert sc.world.obstacles[0].vertices_m == ((5.0, 1.0), (6.0, 1.0), (6.0, 2.0))  # type: ignore[union-attr]
+
+
+def test_closed_ring_polygon_runs_to_an_outcome() -> None:
+    """A scenario with a closed-ring polygon (which used to hang the contact search) finishes."""
+    ring = [[0.6, -0.5], [1.2, -0.5], [1.2, 0.5], [0.6, 0.5], [0.6, -0.5]]
+    sc = scenario_from_dict(_with(world={"obstacles": [{"type": "polygon", "vertices": ring}]}, limits={"time_limit_s": 5.0}))
+    assert sc.run().outcome in {"reached", "collision", "deadlock", "timeout"}
+
+
+@pytest.mark.parametrize("literal", ["NaN", "Infinity", "-Infinity"])
+def test_non_finite_literals_are_rejected_at_parse(literal: str) -> None:
+    """NaN and Infinity literals are a one-line InputError naming the literal."""
+    text = json.dumps(_with(goal=[2.0, 0.0])).replace("[2.0, 0.0]", f"[2.0, {literal}]")
+    with pytest.raises(InputError, match=f"{literal} is not a JSON number"):
+        loads_scenario(text, "x.json")
+
+
+def test_deep_nesting_is_an_input_error() -> None:
+    """JSON nested 100000 levels deep is an InputError, not a RecursionError."""
+    with pytest.raises(InputError, match="nested deeper"):
+        loads_scenario("[" * 100_000 + "]" * 100_000, "x.json")
+
+
+def test_brackets_inside_strings_do_not_count_as_nesting() -> None:
+    """A name made of brackets does not trip the nesting bound."""
+    sc = scenario_from_dict(json.loads(json.dumps(_with(name="[" * 100))))
+    assert loads_scenario(json.dumps(_with(name="[" * 100))).name == sc.name
+
+
+def test_huge_number_literal_is_an_input_error() -> None:
+    """An integer literal of 5000 digits is a one-line InputError."""
+    with pytest.raises(InputError, match="^scenario="):
+        loads_scenario(json.dumps(_with(seed=0)).replace('"seed": 0', '"seed": ' + "9" * 5000), "x.json")
+
+
+def test_huge_file_is_refused_before_reading(tmp_path: Path) -> None:
+    """A file larger than MAX_BYTES is an InputError naming its size."""
+    f = tmp_path / "big.json"
+    f.write_text(" " * (MAX_BYTES + 1))
+    with pytest.raises(InputError, match="more than the"):
+        load_scenario(f)
+
+
+def test_non_utf8_file_is_an_input_error(tmp_path: Path) -> None:
+    """A file with bytes that are not UTF-8 is a one-line InputError naming the byte offset."""
+    f = tmp_path / "latin1.json"
+    f.write_bytes(json.dumps(_with(name="cafe")).encode().replace(b"cafe", b"caf\xe9"))
+    with pytest.raises(InputError, match="not UTF-8"):
+        load_scenario(f)
+
+
+def test_too_many_obstacles_is_an_input_error() -> None:
+    """A world of more than MAX_OBSTACLES obstacles is rejected before any is built."""
+    obs = [{"type": "circle", "x_m": 5.0, "y_m": 5.0, "radius_m": 0.1}] * (MAX_OBSTACLES + 1)
+    with pytest.raises(InputError, match="^world.obstacles="):
+        scenario_from_dict(_with(world={"obstacles": obs}))
+
+
+def test_accepted_ranges_are_the_range_table() -> None:
+    """A start coordinate at WORLD's bound loads and one just past it does not."""
+    lo, hi = WORLD["coordinate_m"]
+    far = {"obstacles": [{"type": "circle", "x_m": 0.0, "y_m": 0.0, "radius_m": 0.1}]}
+    assert scenario_from_dict(_with(start=[hi, 0.0, 0.0], goal=[lo, 0.0], world=far)).start[0] == hi
+    with pytest.raises(InputError, match=r"^start\[0\]"):
+        scenario_from_dict(_with(start=[math.nextafter(hi, math.inf), 0.0, 0.0], world=far))
