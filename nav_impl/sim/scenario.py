@@ -273,9 +273,9 @@ def scenario_from_dict(
         k = sorted(extra)[0]
         raise InputError(f"{k}={_short(d[k])}: unknown field (allowed: {', '.join(sorted(_TOP_KEYS))})")
     file_variant = d.get("variant", "corrected")
-    for key, value in (("variant", file_variant), ("variant", variant)):
-        if value is not None and (not isinstance(value, str) or value not in CONFIGS):
-            raise InputError(f"{key}={_short(value)}: expected one of {', '.join(CONFIGS)}")
+    for value in (file_variant, *([] if variant is None else [variant])):
+        if not isinstance(value, str) or value not in CONFIGS:
+            raise InputError(f"variant={_short(value)}: expected one of {', '.join(CONFIGS)}")
     cfg = CONFIGS[variant or file_variant]
     law, pol = (cfg.law, cfg.policy) if variant else (d.get("law", cfg.law), d.get("policy", cfg.policy))
     for key, value, allowed in (("law", law, LAWS), ("policy", pol, STEERING)):

@@ -5,8 +5,11 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import Any
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from nav_impl.sim.scenario import (
     MAX_BYTES,
@@ -229,3 +232,42 @@ def test_accepted_ranges_are_the_range_table() -> None:
     assert scenario_from_dict(_with(start=[hi, 0.0, 0.0], goal=[lo, 0.0], world=far)).start[0] == hi
     with pytest.raises(InputError, match=r"^start\[0\]"):
         scenario_from_dict(_with(start=[math.nextafter(hi, math.inf), 0.0, 0.0], world=far))
+
+
+_JSON = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(max_size=5),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=5), inner, max_size=4),
+    max_leaves=12,
+)
+_PATHS = [
+    *BASE,
+    "variant",
+    "law",
+    "policy",
+    "params",
+    "sonar",
+    "seed",
+    "limits",
+    "expected",
+    "name",
+    "world.obstacles.0",
+    "world.obstacles.0.type",
+    "world.obstacles.0.x_m",
+    "world.obstacles.0.radius_m",
+]
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.sampled_from(_PATHS), _JSON)
+def test_any_field_value_loads_or_is_one_line_error(path: str, value: object) -> None:
+    """Any JSON value put at any field either loads or raises a one-line InputError/VersionError."""
+    doc = _with()
+    *parents, last = path.split(".")
+    node: Any = doc
+    for key in parents:
+        node = node[int(key)] if key.isdigit() else node[key]
+    node[int(last) if last.isdigit() else last] = value
+    try:
+        scenario_from_dict(doc)
+    except (InputError, VersionError) as exc:
+        assert "\n" not in str(exc)
