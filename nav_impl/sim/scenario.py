@@ -17,8 +17,13 @@ Format (``format_version`` 1; every length in metres, every angle in radians)::
                   "min_clearance_m": 0.0, "digest": "sha256 of the run"}}   # optional
 
 Floats are written with ``repr`` and so read back bit for bit. A file whose ``format_version``
-this navproof does not read raises VersionError; any other defect raises InputError naming the
-field, e.g. ``world.obstacles[2].radius_m=-1: expected a positive number``.
+is an integer other than 1 raises VersionError; any other defect raises a one-line InputError
+naming the field (its JSON path), e.g. ``world.obstacles[2].radius_m=-1: out of range [1e-06,
+1000.0]``: a non-integer ``format_version`` (true, 1.0, "1"), a value of the wrong type anywhere,
+NaN/Infinity literals, a file over ``MAX_BYTES``, nested deeper than ``MAX_DEPTH``, not UTF-8,
+more than ``MAX_OBSTACLES`` obstacles, coordinates, headings and radii outside
+``spec.ranges.WORLD``, and degenerate obstacles (see ``nav_impl.sim.world``; a polygon's closing
+vertex equal to its first is the one defect that is cleaned, not rejected).
 """
 
 from __future__ import annotations

@@ -7,9 +7,11 @@ import math
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from spec.errors import ParameterError
-from spec.params import CORRECTED, PAPER, Params, load_params, params_from_dict
+from spec.params import CORRECTED, PAPER, RANGES, Params, load_params, params_from_dict
 from spec.properties import PARAMETRIC_BOX
 from spec.tomlfile import MAX_BYTES
 
@@ -141,3 +143,20 @@ def test_oversized_file_is_one_error(tmp_path: Path) -> None:
     """A parameter file larger than the input bound is refused before it is read."""
     with pytest.raises(ParameterError, match="^params=.*more than the"):
         load_params(_write(tmp_path, "#" * (MAX_BYTES + 1)))
+
+
+_VALUES = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats() | st.text(max_size=5),
+    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=5), inner, max_size=3),
+    max_leaves=8,
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.sampled_from([*RANGES, "sensors", "unknown"]), _VALUES)
+def test_any_value_for_any_key_loads_or_is_one_parameter_error(key: str, value: object) -> None:
+    """Any value (NaN, tables, lists, huge numbers) for any key loads or raises one one-line ParameterError."""
+    try:
+        params_from_dict({key: value})
+    except ParameterError as exc:
+        assert "\n" not in str(exc)
