@@ -527,8 +527,10 @@ class Signature:
 @dataclass(frozen=True)
 class AcceptanceRecord:
     """One acceptance of the accept file, its reason, and what it did in this run: matched (its
-    finding is reported), mismatched (its obligation is refuted by a finding of another class),
-    stale (its obligation ran and is not refuted) or not_applicable (its obligation did not run)."""
+    finding is reported), unobserved (its obligation is refuted by a finding another acceptance of
+    it names: a campaign reports one finding), mismatched (its obligation is refuted by a finding of
+    a class no acceptance names), stale (its obligation ran and is not refuted) or not_applicable
+    (its obligation did not run)."""
 
     signature: Signature
     reason: str

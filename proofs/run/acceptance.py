@@ -156,9 +156,17 @@ def judge(results: Sequence[Result], acceptances: Sequence[Acceptance], strict: 
             stale.append((a, outcomes))
             status[id(a)] = "stale"
         else:
-            for r in findings:
-                (accepted if signature(r) == a.signature else mismatched).append((r, a))
-            status[id(a)] = "matched" if any(x is a for _, x in accepted) else "mismatched"
+            matched = [r for r in findings if signature(r) == a.signature]
+            accepted += [(r, a) for r in matched]
+            status[id(a)] = "matched" if matched else "unobserved"
+    # A campaign reports one finding; an obligation may accept several classes. A finding no
+    # acceptance of its obligation names is of a new class, and those acceptances say so.
+    matched_ids = {id(r) for r, _ in accepted}
+    for a in acceptances:
+        for r in results:
+            if a.covers(r) and r.verdict is Verdict.refuted and id(r) not in matched_ids:
+                mismatched.append((r, a))
+                status[id(a)] = "mismatched"
     excused = {id(r) for r, _ in accepted}
     failing = tuple(r for r in results if r.fails_run and id(r) not in excused)
     overall = _overall(results, failing, accepted, stale, strict)
@@ -285,8 +293,8 @@ def acceptances_from_dict(data: Mapping[str, Any], where: str = "accept") -> tup
         )
         a = Acceptance(sig, " ".join(row["reason"].split()), where=name)
         for b in out:
-            if (a.id, a.variant) == (b.id, b.variant):
-                raise InputError(f"{name}={a.key!r}: accepted twice (also {b.where.split(': ')[-1]})")
+            if a.signature == b.signature:
+                raise InputError(f"{name}={a.key!r}: this finding is accepted twice (also {b.where.split(': ')[-1]})")
         out.append(a)
     return tuple(out)
 

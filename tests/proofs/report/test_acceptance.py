@@ -65,6 +65,15 @@ def test_finding_of_a_new_class_fails_although_its_id_is_accepted() -> None:
     assert j.overall.verdict is Overall.failed and len(j.mismatched) == 1 and not j.accepted
 
 
+def test_an_obligation_may_accept_several_classes() -> None:
+    """With two classes accepted for one obligation, a finding of either is accepted and the other acceptance is unobserved."""
+    wall = Acceptance(replace(SIG, obstacle="segment"), "a wall end between beams", "accept.toml: accept[1]")
+    r = finding({"obstacle": "0:segment"})
+    j = judge([r], (COLLISION, wall))  # type: ignore[list-item]
+    statuses = [a.status for a in j.record.acceptances]
+    assert (j.overall.verdict, j.acceptance_for(r), statuses) == (Overall.accepted_risks, wall, ["unobserved", "matched"])  # type: ignore[arg-type]
+
+
 def test_new_class_is_recorded_with_why() -> None:
     """The finding record of a new class names no acceptance and says what differs."""
     j = judge([finding({"state": "TurnLeft"})], (COLLISION,))  # type: ignore[list-item]
