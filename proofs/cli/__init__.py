@@ -9,6 +9,7 @@ line on stderr, never a traceback), 130 interrupted or terminated.
 from __future__ import annotations
 
 import argparse
+import re
 import signal
 import sys
 from collections.abc import Sequence
@@ -17,6 +18,9 @@ from typing import Any, NoReturn
 
 from proofs import __version__
 from spec.errors import NavproofError
+
+#: An argument that starts like a negative number (``-1``, ``-.5``, ``-inf``, ``-1,2``): a value.
+_NUMBER_LIST = re.compile(r"^-(\d|\.\d|inf\b|nan\b)", re.IGNORECASE)
 
 
 class _Formatter(argparse.ArgumentDefaultsHelpFormatter):
@@ -34,6 +38,9 @@ class _Parser(argparse.ArgumentParser):
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         kwargs.setdefault("formatter_class", _Formatter)
         super().__init__(*args, **kwargs)
+        # A value such as '-1,0.5,inf' (a number list starting negative) is a value, not an option:
+        # argparse alone recognises only a single negative number.
+        self._negative_number_matcher = _NUMBER_LIST
 
     def error(self, message: str) -> NoReturn:
         command = f"navproof {self.prog.split()[-1]}" if " " in self.prog else "navproof"

@@ -5,10 +5,14 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterator, Sequence
 from functools import cached_property
-from typing import overload
+from pathlib import Path
+from typing import TYPE_CHECKING, overload
 
 from spec.errors import InputError
 from spec.params import Params, load_params
+
+if TYPE_CHECKING:
+    from proofs.run.acceptance import Acceptance
 
 
 def float_list(text: str, name: str, count: int | None = None) -> list[float]:
@@ -31,6 +35,18 @@ def finite_list(text: str, name: str, count: int) -> list[float]:
     if not all(math.isfinite(v) for v in values):
         raise InputError(f"{name}={text!r}: values must be finite")
     return values
+
+
+def acceptances_arg(path: str | None) -> tuple[tuple[Acceptance, ...], str | None]:
+    """The acceptances of ``--accept FILE``, or of the project file ``navproof-accept.toml`` in the
+    current folder when it exists, and the file they came from."""
+    from proofs.run.acceptance import DEFAULT_FILE, load_acceptances
+
+    if path is None:
+        if not Path(DEFAULT_FILE).is_file():
+            return (), None
+        path = DEFAULT_FILE
+    return load_acceptances(path), path
 
 
 def params_arg(path: str | None, base: Params) -> Params:

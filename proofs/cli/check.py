@@ -29,6 +29,10 @@ if TYPE_CHECKING:
     from proofs.run.acceptance import Acceptance
     from spec.configs import Selected
 
+#: Most worker lanes ``--jobs`` may ask for: each lane is a process that forks one more per check,
+#: so a mistyped ``--jobs 100`` would fork far past any machine's cores instead of being refused.
+MAX_JOBS = 16
+
 
 def budgets(fast: bool, seed: int, jobs: int) -> Budget:
     """The CI budget (``fast``) or the thorough default, both sized for two cores."""
@@ -66,7 +70,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         type=int,
         default=min(os.cpu_count() or 1, 2),
         metavar="N",
-        help="parallel worker lanes (default: %(default)s, the cores up to 2)",
+        help=f"parallel worker lanes, 1 to {MAX_JOBS} (default: %(default)s, the cores up to 2)",
     )
     p.set_defaults(func=run)
 
@@ -79,17 +83,6 @@ def obligations(sel: Sequence[Selected], budget: Budget, save_dir: Path) -> list
         *proof_obligations(sel),
         *search_obligations(sel, examples=budget.examples, seed=budget.seed, sensors=budget.sensors, save_dir=str(save_dir)),
     ]
-
-
-def acceptances_arg(path: str | None) -> tuple[tuple[Acceptance, ...], str | None]:
-    """The acceptances of ``--accept FILE``, or of the project file when it exists, and their file."""
-    from proofs.run.acceptance import load_acceptances
-
-    if path is None:
-        if not Path(DEFAULT_FILE).is_file():
-            return (), None
-        path = DEFAULT_FILE
-    return load_acceptances(path), path
 
 
 def _run_order(obs: Sequence[Obligation]) -> list[Obligation]:
@@ -174,16 +167,19 @@ def _command(args: argparse.Namespace) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``check``."""
+    from proofs.cli.args import acceptances_arg
+    from proofs.cli.paths import output_dir
     from proofs.render.progress import clock
     from proofs.render.table import judged_summary_line
     from proofs.results import KINDS
     from proofs.run.selection import select_configs
 
-    if args.jobs < 1:
-        raise InputError(f"jobs={args.jobs!r}: must be at least 1")
+    if not 1 <= args.jobs <= MAX_JOBS:
+        raise InputError(f"jobs={args.jobs!r}: must be from 1 to {MAX_JOBS}")
+    output_dir(args.out, "out")
     sel = select_configs(args.variant, args.params)
-    budget = budgets(args.fast, args.seed, args.jobs)
     acceptances, accept_path = acceptances_arg(args.accept)
+    budget = budgets(args.fast, args.seed, args.jobs)
     ev = execute(sel, budget, args.out, acceptances, accept_path, args.only, args.variant, _command(args))
     results = ev.run.results
     j = ev.judgement

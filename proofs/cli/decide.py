@@ -48,16 +48,16 @@ def run(args: argparse.Namespace) -> int:
         dec = ctl.decide_pose(ranges, pose, goal)
     else:
         dec = ctl.decide(ranges)
-    print(json.dumps(as_json(dec, args.variant)) if args.json else as_text(dec, args.variant))
+    print(json.dumps(as_json(dec, args.variant), allow_nan=False) if args.json else as_text(dec, args.variant))
     return 0
 
 
 def as_json(dec: Decision, variant: str) -> dict[str, object]:
-    """The decision as the documented JSON object (NaN for invalid readings becomes null)."""
-    from proofs.results import _jsonable
+    """The decision as the documented JSON object: a non-finite number (NaN for an invalid reading,
+    infinity for no goal or an open sector) becomes null."""
 
     def num(x: float) -> float | None:
-        return x if math.isfinite(x) else (None if math.isnan(x) else _jsonable(x))
+        return x if math.isfinite(x) else None
 
     return {
         "variant": variant,
@@ -70,9 +70,9 @@ def as_json(dec: Decision, variant: str) -> dict[str, object]:
         "Dmin": num(dec.Dmin),
         "invalid": list(dec.invalid),
         "rho": num(dec.rho_m),
-        "xi": dec.xi_rad,
-        "v": dec.v_mps,
-        "omega": dec.omega_radps,
+        "xi": num(dec.xi_rad),
+        "v": num(dec.v_mps),
+        "omega": num(dec.omega_radps),
     }
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
 from proofs.cli import outputs
@@ -35,8 +36,9 @@ def run(args: argparse.Namespace) -> int:
     from proofs.run.runner import run as run_obligations
     from proofs.run.selection import select_configs
 
-    if not args.timeout > 0:
+    if not args.timeout > 0 or not math.isfinite(args.timeout):
         raise InputError(f"timeout={args.timeout!r}: must be a positive number of seconds")
+    outputs.validate(args)
     sel = select_configs(args.variant, args.params)
     obligations = select_obligations(proof_obligations(sel), args.only)
     if not obligations:

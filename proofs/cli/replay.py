@@ -27,16 +27,20 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 def run(args: argparse.Namespace) -> int:
     """Execute ``replay``."""
     from nav_impl.sim.scenario import load_scenario
+    from proofs.cli.paths import output_file
     from proofs.fuzz.figure import episode_figure
     from proofs.render.atomic import write_text_atomic
     from proofs.render.episode import episode_json, episode_text
+
+    if args.plot is not None:
+        output_file(args.plot, "plot")
 
     sc = load_scenario(args.file)
     ep = sc.run()
     exp = sc.expected
     same_outcome = None if exp is None else ep.outcome == exp.outcome
     bit_for_bit = None if exp is None or not exp.digest else ep.digest() == exp.digest
-    if args.plot:
+    if args.plot is not None:
         write_text_atomic(args.plot, episode_figure(sc, ep))
     if args.json:
         out = episode_json(ep)

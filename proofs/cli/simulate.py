@@ -39,10 +39,14 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 def run(args: argparse.Namespace) -> int:
     """Execute ``simulate``."""
     from nav_impl.sim.scenario import load_scenario
+    from proofs.cli.paths import output_file
     from proofs.fuzz.figure import episode_figure
     from proofs.fuzz.paper import comparison, paper_scenario
     from proofs.render.atomic import write_text_atomic
     from proofs.render.episode import episode_json, episode_text
+
+    if args.plot is not None:
+        output_file(args.plot, "plot")
     from proofs.results import _jsonable
 
     paper = args.scenario == "paper"
@@ -51,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         sc = load_scenario(args.scenario, variant=args.variant, sensor=args.sensor)
     ep = sc.run()
-    if args.plot:
+    if args.plot is not None:
         write_text_atomic(args.plot, episode_figure(sc, ep))
     if args.json:
         out = episode_json(ep)

@@ -3,6 +3,7 @@ with its scenario file and trajectory plot."""
 
 from __future__ import annotations
 
+import shlex
 from collections.abc import Callable, Sequence
 from pathlib import PurePath
 from typing import Any
@@ -27,6 +28,13 @@ def sonar_of(result: Result) -> str | None:
 def examples_of(r: Result) -> int | None:
     """How many examples a campaign tried, as its details record."""
     return r.details.examples if isinstance(r.details, FuzzDetails) else None
+
+
+def _published_path(r: Result, ev: Evidence, scen: str) -> str:
+    """Where a counterexample's scenario file was published, as a path from the check's folder."""
+    if isinstance(r.details, FuzzDetails) and r.details.scenario_file:
+        return r.details.scenario_file
+    return f"{ev.scenario_dir}/{scen}"
 
 
 def scenario_of(r: Result) -> str | None:
@@ -112,7 +120,9 @@ def _counterexample(r: Result, ev: Evidence, plot: Plot) -> Section:
             Para(
                 (
                     "Replay with ",
-                    Code(f"navproof replay {ev.scenario_dir}/{scen}"),
+                    # The saved path as published (under --out, from where check ran), not the
+                    # report-relative link, so the command works where the check's command did.
+                    Code(f"navproof replay {shlex.quote(_published_path(r, ev, scen))}"),
                     ".",
                 )
             )

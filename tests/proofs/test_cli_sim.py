@@ -16,9 +16,12 @@ KEYS = {"outcome", "time_s", "final_pose", "min_clearance_m"}
 def test_fuzz_writes_the_prove_schema(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A small campaign writes results with kind fuzz, a search verdict and the example count; exit 0 or 1."""
     out = tmp_path / "r.json"
+    (tmp_path / "none.toml").write_text("")
     code = main(
         [
             "fuzz",
+            "--accept",
+            str(tmp_path / "none.toml"),
             "--examples",
             "3",
             "--only",
@@ -38,6 +41,18 @@ def test_fuzz_writes_the_prove_schema(tmp_path: Path, capsys: pytest.CaptureFixt
     assert code == (1 if ob["verdict"] == "refuted" else 0)
     ET.parse(tmp_path / "r.xml")
     assert "SIM-NO-DEADLOCK-RAY" in capsys.readouterr().out
+
+
+def test_fuzz_reports_accepted_findings(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A refuted campaign that an --accept file covers is listed as ACCEPTED with its reason, as in check."""
+    accept = tmp_path / "accept.toml"
+    accept.write_text('[[accept]]\nid = "SIM-NO-DEADLOCK-RAY"\nvariant = "corrected"\nreason = "tie by design"\n')
+    out = tmp_path / "r.json"
+    argv = ["fuzz", "--examples", "3", "--only", "SIM-NO-DEADLOCK-RAY", "--save", str(tmp_path / "cx"), "--json", str(out)]
+    main([*argv, "--accept", str(accept)])
+    [ob] = json.loads(out.read_text())["obligations"]
+    accepted = "ACCEPTED  SIM-NO-DEADLOCK-RAY (corrected): tie by design" in capsys.readouterr().out
+    assert accepted == (ob["verdict"] == "refuted")
 
 
 @pytest.mark.parametrize(
