@@ -66,13 +66,16 @@ def _terminated(signum: int, frame: FrameType | None) -> NoReturn:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit code."""
-    parser = build_parser()
     try:
+        parser = build_parser()
         args = parser.parse_args(list(argv) if argv is not None else None)
     except SystemExit as exc:
-        return int(exc.code or 0)
+        return exc.code if isinstance(exc.code, int) else 0 if exc.code is None else 2
+    except KeyboardInterrupt:
+        print("navproof: interrupted", file=sys.stderr)
+        return 130
     if args.func is None:
-        parser.print_help(sys.stderr)
+        print("navproof: error: a command is required (see 'navproof --help')", file=sys.stderr)
         return 2
     # A terminated command unwinds like an interrupted one: staging removed, lanes stopped.
     previous = signal.signal(signal.SIGTERM, _terminated)

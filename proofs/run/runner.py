@@ -261,8 +261,18 @@ def run(obligations: Sequence[Obligation], budget_of: BudgetOf, jobs: int = 1, d
                     results[msg[1]] = msg[2]
                     show.finished(obligations[msg[1]], msg[2])
     finally:
-        for proc, _ in lanes.values():
-            if proc.is_alive():
-                proc.terminate()
-            proc.join(5.0)
+        # A second Ctrl-C while the lanes are stopped must not cut the stop short and leave lanes
+        # running: the stop signals wait until every lane is told and joined, then are delivered.
+        mask = signal.pthread_sigmask(signal.SIG_BLOCK, _STOP_SIGNALS)
+        try:
+            for proc, _ in lanes.values():
+                if proc.is_alive():
+                    proc.terminate()
+            for proc, _ in lanes.values():
+                proc.join(5.0)
+                if proc.is_alive():
+                    proc.kill()
+                    proc.join(1.0)
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, mask)
     return [r if r is not None else _lost(ob, "not run: its worker lane died first") for ob, r in zip(obligations, results)]

@@ -133,3 +133,9 @@ def test_json_non_finite_distances_are_null(capsys: pytest.CaptureFixture[str]) 
     assert main(["decide", "--ranges", FREE, "--json"]) == 0
     text = capsys.readouterr().out
     assert json.loads(text)["rho"] is None and "inf" not in text.lower()
+
+
+def test_missing_command_is_one_line(capsys: pytest.CaptureFixture[str]) -> None:
+    """navproof without a command is a one-line error, exit 2 (not the whole help on stderr)."""
+    assert main([]) == 2
+    assert "command is required" in _one_error_line(capsys)

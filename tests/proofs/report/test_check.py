@@ -173,3 +173,35 @@ def test_terminated_run_keeps_previous_report_and_stops(tmp_path: Path) -> None:
     assert proc.returncode == 130 and "Traceback" not in err
     assert _wait_for(lambda: not _live(proc.pid), 30) and [p.name for p in tmp_path.iterdir()] == ["report.html"]
     assert (tmp_path / "report.html").read_text() == "previous"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("argv", "processes", "presses"),
+    [
+        (["check", "--fast", "--jobs", "2", "--only", "SIM-NO-COLLISION-*"], 4, 1),
+        (["check", "--fast", "--jobs", "2", "--only", "SIM-NO-COLLISION-*"], 4, 2),
+        (["fuzz", "--examples", "500", "--only", "SIM-NO-COLLISION-RAY"], 3, 1),
+    ],
+)
+def test_ctrl_c_stops_quietly(tmp_path: Path, argv: list[str], processes: int, presses: int) -> None:
+    """Ctrl-C (SIGINT to the whole process group, once or twice) mid-run exits 130 with no traceback and leaves no process."""
+    out = ["--out", str(tmp_path / "r")] if argv[0] == "check" else ["--save", str(tmp_path / "s")]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "proofs.cli", *argv, *out],
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        # Under way: the main process, its lane(s) and a check process are alive.
+        assert _wait_for(lambda: len(_live(proc.pid)) >= processes, 120)
+        for _ in range(presses):
+            os.killpg(proc.pid, signal.SIGINT)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130 and "Traceback" not in err, err
+    assert _wait_for(lambda: not _live(proc.pid), 30)
