@@ -36,11 +36,16 @@ def checked(name: str, value: object, lo: float = -math.inf, hi: float = math.in
     """``value`` as a float if it is a finite number (not a bool) in [lo, hi]; else ``error`` naming it."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise error(f"{name}={value!r}: expected a number{_interval(lo, hi)}")
-    if not math.isfinite(value):
+    try:
+        number = float(value)
+    except OverflowError:  # an integer beyond every double
+        text = repr(value)
+        raise error(f"{name}={text[:40]}...: expected a finite number{_interval(lo, hi)}") from None
+    if not math.isfinite(number):
         raise error(f"{name}={value!r}: expected a finite number{_interval(lo, hi)}")
-    if not lo <= value <= hi:
+    if not lo <= number <= hi:
         raise error(f"{name}={value!r}: out of range [{lo}, {hi}]")
-    return float(value)
+    return number
 
 
 def check_fields(obj: object, ranges: Ranges, error: type[NavproofError], prefix: str = "") -> None:

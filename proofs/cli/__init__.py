@@ -9,6 +9,7 @@ line on stderr, never a traceback), 130 interrupted or terminated.
 from __future__ import annotations
 
 import argparse
+import re
 import signal
 import sys
 from collections.abc import Sequence
@@ -17,6 +18,9 @@ from typing import Any, NoReturn
 
 from proofs import __version__
 from spec.errors import NavproofError
+
+#: An argument that starts like a negative number (``-1``, ``-.5``, ``-inf``, ``-1,2``): a value.
+_NUMBER_LIST = re.compile(r"^-(\d|\.\d|inf\b|nan\b)", re.IGNORECASE)
 
 
 class _Formatter(argparse.ArgumentDefaultsHelpFormatter):
@@ -34,6 +38,9 @@ class _Parser(argparse.ArgumentParser):
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         kwargs.setdefault("formatter_class", _Formatter)
         super().__init__(*args, **kwargs)
+        # A value such as '-1,0.5,inf' (a number list starting negative) is a value, not an option:
+        # argparse alone recognises only a single negative number.
+        self._negative_number_matcher = _NUMBER_LIST
 
     def error(self, message: str) -> NoReturn:
         command = f"navproof {self.prog.split()[-1]}" if " " in self.prog else "navproof"
@@ -59,13 +66,16 @@ def _terminated(signum: int, frame: FrameType | None) -> NoReturn:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit code."""
-    parser = build_parser()
     try:
+        parser = build_parser()
         args = parser.parse_args(list(argv) if argv is not None else None)
     except SystemExit as exc:
-        return int(exc.code or 0)
+        return exc.code if isinstance(exc.code, int) else 0 if exc.code is None else 2
+    except KeyboardInterrupt:
+        print("navproof: interrupted", file=sys.stderr)
+        return 130
     if args.func is None:
-        parser.print_help(sys.stderr)
+        print("navproof: error: a command is required (see 'navproof --help')", file=sys.stderr)
         return 2
     # A terminated command unwinds like an interrupted one: staging removed, lanes stopped.
     previous = signal.signal(signal.SIGTERM, _terminated)

@@ -26,3 +26,13 @@ def search_obligations(
 
     campaigns = obligations(selected, examples=examples, seed=seed, sensors=sensors, save_dir=save_dir, progress=report_progress)
     return [*campaigns, *paper_obligations(selected, sensor=sensors[0])]
+
+
+def catalogue_kinds() -> dict[str, str]:
+    """Obligation id -> kind over every configuration and sonar model: what an acceptance may name."""
+    from nav_impl.sim.sonar import SONAR_MODELS
+    from spec.configs import select
+
+    sel = select("all")
+    obs = [*proof_obligations(sel), *search_obligations(sel, examples=1, seed=0, sensors=SONAR_MODELS, save_dir=None)]
+    return {ob.id: ob.kind for ob in obs}

@@ -24,7 +24,7 @@ def _results_documents_follow_the_schema(tmp_path_factory: pytest.TempPathFactor
         _checked.add(key)
         try:
             doc = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError):
+        except (OSError, ValueError, RecursionError):  # not a document navproof wrote (the tool fuzz writes garbage)
             continue
         if isinstance(doc, dict) and "obligations" in doc:
             errors = validation_errors(doc)

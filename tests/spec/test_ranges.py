@@ -46,3 +46,10 @@ def test_fields_are_checked_under_a_prefix() -> None:
     sonar = Sonar(x_m=0.1, y_m=7.0, height_m=0.2, delta_rad=0.0)
     with pytest.raises(ParameterError, match=r"^sensors\[3\]\.y_m=7\.0: out of range \[-5\.0, 5\.0\]$"):
         check_fields(sonar, {"x_m": (-5.0, 5.0), "y_m": (-5.0, 5.0)}, ParameterError, prefix="sensors[3].")
+
+
+def test_an_integer_beyond_every_double_is_a_short_one_line_error() -> None:
+    """An integer too large for a double is refused in one short line, not an OverflowError."""
+    with pytest.raises(InputError) as exc:
+        checked("radius_m", 10**400, 0.0, 1.0, error=InputError)
+    assert "finite" in str(exc.value) and len(str(exc.value)) < 120
