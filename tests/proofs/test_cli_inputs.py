@@ -88,16 +88,18 @@ def test_project_accept_file_is_read_up_front(
 ) -> None:
     """fuzz, like check, reads navproof-accept.toml from the current folder and refuses a bad one before work."""
     monkeypatch.chdir(tmp_path)
-    (tmp_path / "navproof-accept.toml").write_text('[[accept]]\nid = "SIM-NO-DEADLOCK-RAY"\nvariant = "corrected"\n')
+    (tmp_path / "navproof-accept.toml").write_text(
+        'format_version = 2\n[[accept]]\nid = "SIM-NO-DEADLOCK-RAY"\nvariant = "corrected"\n'
+    )
     out = ["--out", str(tmp_path / "r")] if command[0] == "check" else ["--save", str(tmp_path / "s")]
     assert main([*command, *out]) == 2
-    assert "reason=None" in _one_error_line(capsys)
+    assert "missing key" in _one_error_line(capsys)
 
 
 def test_fuzz_accept_flag_is_read_up_front(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     """fuzz --accept FILE is validated before any campaign runs."""
     f = tmp_path / "accept.toml"
-    f.write_text("accept = 3\n")
+    f.write_text("format_version = 2\naccept = 3\n")
     assert main(["fuzz", "--examples", "1", "--save", str(tmp_path / "s"), "--accept", str(f)]) == 2
     assert "accept=3" in _one_error_line(capsys)
 

@@ -16,7 +16,7 @@ KEYS = {"outcome", "time_s", "final_pose", "min_clearance_m"}
 def test_fuzz_writes_the_prove_schema(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A small campaign writes results with kind fuzz, a search verdict and the example count; exit 0 or 1."""
     out = tmp_path / "r.json"
-    (tmp_path / "none.toml").write_text("")
+    (tmp_path / "none.toml").write_text("format_version = 2\n")
     code = main(
         [
             "fuzz",
@@ -46,13 +46,20 @@ def test_fuzz_writes_the_prove_schema(tmp_path: Path, capsys: pytest.CaptureFixt
 def test_fuzz_reports_accepted_findings(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A refuted campaign that an --accept file covers is listed as ACCEPTED with its reason, as in check."""
     accept = tmp_path / "accept.toml"
-    accept.write_text('[[accept]]\nid = "SIM-NO-DEADLOCK-RAY"\nvariant = "corrected"\nreason = "tie by design"\n')
+    accept.write_text(
+        'format_version = 2\n[[accept]]\nid = "SIM-NO-DEADLOCK-RAY"\nvariant = "corrected"\nsonar = "ray"\n'
+        'failure = "deadlock"\ndeadlock = "no_progress"\nreason = "tie by design"\n'
+    )
     out = tmp_path / "r.json"
     argv = ["fuzz", "--examples", "3", "--only", "SIM-NO-DEADLOCK-RAY", "--save", str(tmp_path / "cx"), "--json", str(out)]
     main([*argv, "--accept", str(accept)])
     [ob] = json.loads(out.read_text())["obligations"]
-    accepted = "ACCEPTED  SIM-NO-DEADLOCK-RAY (corrected): tie by design" in capsys.readouterr().out
-    assert accepted == (ob["verdict"] == "refuted")
+    text = capsys.readouterr().out
+    accepted = "ACCEPTED  SIM-NO-DEADLOCK-RAY (corrected)" in text and "tie by design" in text
+    w = ob["witness"] or {}
+    assert accepted == (
+        ob["verdict"] == "refuted" and w.get("outcome") == "deadlock" and w.get("reason", "").startswith("no progress")
+    )
 
 
 @pytest.mark.parametrize(
