@@ -19,8 +19,9 @@ An acceptance excuses a refuted requirement only when the finding's signature eq
 names: a counterexample of a new class fails the run even when its id is accepted. Only
 closed-loop findings (fuzz, sim) can be accepted; naming a proof obligation (SUP-*, any smt or
 symbolic one) or an id no obligation of the catalogue has is an input error. An acceptance whose
-obligation ran but is no longer refuted is stale and fails the run; one whose obligation this run
-did not include (another ``--variant``, a narrower ``--only``) is listed as not applicable.
+obligation ran but is no longer refuted is stale and fails the run (except after a search that found
+nothing at its budget, which is no evidence the failure is gone: the acceptance is unobserved); one
+whose obligation this run did not include (another ``--variant``, a narrower ``--only``) is listed as not applicable.
 """
 
 from __future__ import annotations
@@ -152,6 +153,9 @@ def judge(results: Sequence[Result], acceptances: Sequence[Acceptance], strict: 
         if not outcomes:
             not_applicable.append(a)
             status[id(a)] = "not_applicable"
+        elif not findings and all(r.kind == "fuzz" and r.verdict is Verdict.not_refuted for r in outcomes):
+            # A search that found nothing at its budget is no evidence the accepted failure is gone.
+            status[id(a)] = "unobserved"
         elif not findings:
             stale.append((a, outcomes))
             status[id(a)] = "stale"

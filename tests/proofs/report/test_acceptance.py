@@ -113,9 +113,15 @@ def test_risks_are_tallied_by_failure_and_sonar() -> None:
 
 
 def test_acceptance_of_a_passing_obligation_is_stale() -> None:
-    """An acceptance whose obligation ran and is no longer refuted is stale and fails the run."""
-    j = judge([result("SIM-NO-COLLISION", Verdict.not_refuted, kind="fuzz")], (COLLISION,))
+    """An acceptance whose deterministic run (sim) ran and is no longer refuted is stale and fails the run."""
+    j = judge([result("SIM-NO-COLLISION", Verdict.not_refuted, kind="sim")], (COLLISION,))
     assert j.exit_code == 1 and j.stale[0][0] is COLLISION
+
+
+def test_acceptance_of_a_search_that_found_nothing_is_unobserved() -> None:
+    """A campaign that found nothing at its budget leaves its acceptance unobserved, not stale: absence of a find is no evidence."""
+    j = judge([result("SIM-NO-COLLISION", Verdict.not_refuted, kind="fuzz")], (COLLISION,))
+    assert (j.exit_code, j.stale, [a.status for a in j.record.acceptances]) == (0, (), ["unobserved"])
 
 
 def test_acceptance_for_another_configuration_is_not_applicable() -> None:
