@@ -119,7 +119,7 @@ def test_acceptance_of_a_passing_obligation_is_stale() -> None:
 
 
 def test_acceptance_of_a_search_that_found_nothing_is_unobserved() -> None:
-    """A campaign that found nothing at its budget leaves its acceptance unobserved, not stale: absence of a find is no evidence."""
+    """A campaign that found nothing at its budget leaves its acceptance unobserved, not stale."""
     j = judge([result("SIM-NO-COLLISION", Verdict.not_refuted, kind="fuzz")], (COLLISION,))
     assert (j.exit_code, j.stale, [a.status for a in j.record.acceptances]) == (0, (), ["unobserved"])
 
