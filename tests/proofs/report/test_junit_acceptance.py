@@ -36,7 +36,7 @@ def test_accepted_finding_is_skipped_not_failed() -> None:
 
 def test_stale_acceptance_is_a_failure() -> None:
     """A stale acceptance appears as a failing case in a navproof.acceptance suite."""
-    rs = (result("SIM-NO-COLLISION", Verdict.not_refuted, kind="fuzz"),)
+    rs = (result("SIM-NO-COLLISION", Verdict.not_refuted, kind="sim"),)
     stale = _suite(ET.fromstring(junit_xml(rs, judge(rs, (Acceptance(SIG, "why"),)))), "navproof.acceptance")
     assert stale.get("failures") == "1" and stale.find("testcase/failure") is not None
 
