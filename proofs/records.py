@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import enum
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from proofs.results import Verdict
@@ -401,6 +401,7 @@ class FuzzWitness:
     obstacles: int
     min_clearance_m: float
     obstacle: str = ""  # "index:type" of the obstacle hit, for a collision
+    sector: str = ""  # collision: the sonar sector of the touching point (nav_impl.sim.contact)
     reason: str = ""  # why the episode ended, for anything but a collision
     feasible: bool | None = None  # whether the goal is reachable at all, where the property needs it
 
@@ -416,7 +417,7 @@ class FuzzWitness:
             ("obstacles", self.obstacles),
             ("min_clearance_m", self.min_clearance_m),
         ]
-        parts += [(k, v) for k, v in (("obstacle", self.obstacle), ("reason", self.reason)) if v]
+        parts += [(k, v) for k, v in (("obstacle", self.obstacle), ("sector", self.sector), ("reason", self.reason)) if v]
         if self.feasible is not None:
             parts.append(("feasible", self.feasible))
         return " ".join(f"{k}={value_line(v)}" for k, v in parts)
@@ -506,8 +507,9 @@ class Overall(enum.StrEnum):
 @dataclass(frozen=True)
 class Signature:
     """What makes two closed-loop findings the same finding: obligation, configuration, sonar model
-    and failure class (for a collision the state at contact and the obstacle type, for a deadlock
-    its rule and, for a stall, the state it stalled in). "" where a field does not apply."""
+    and failure class (for a collision the state at contact, the obstacle type and the sonar sector
+    it came through, for a deadlock its rule and, for a stall, the state it stalled in). "" where a
+    field does not apply."""
 
     id: str
     variant: str
@@ -516,11 +518,19 @@ class Signature:
     state: str = ""
     obstacle: str = ""
     deadlock: str = ""  # stall or no_progress
+    sector: str = ""  # collision: beam k, gap i-j or outside (nav_impl.sim.contact.sector)
+
+    def admits(self, other: Signature) -> bool:
+        """Whether a finding of signature ``other`` is of the class this one names: every field
+        equal, except that a sector of ``gap`` (``beam``) names every gap (beam) of the array."""
+        if self.sector in ("gap", "beam") and other.sector.split(" ")[0] == self.sector:
+            return replace(self, sector=other.sector) == other
+        return self == other
 
     def line(self) -> str:
         """The failure class in one line (without id and variant)."""
         parts = [("sonar", self.sonar), ("failure", self.failure), ("state", self.state)]
-        parts += [("obstacle", self.obstacle), ("deadlock", self.deadlock)]
+        parts += [("obstacle", self.obstacle), ("sector", self.sector), ("deadlock", self.deadlock)]
         return " ".join(f"{k}={v}" for k, v in parts if v)
 
 

@@ -21,6 +21,8 @@ from typing import Any
 from hypothesis import HealthCheck, Phase, Verbosity, given, reject, settings, target
 from hypothesis import seed as hypothesis_seed
 
+from nav_impl.sim.collision import Footprint
+from nav_impl.sim.contact import contact_sector
 from nav_impl.sim.deadlock import Limits
 from nav_impl.sim.episode import Episode
 from nav_impl.sim.kinematics import wrap
@@ -261,11 +263,12 @@ def _report(
             message=f"counterexample {file_name} does not replay bit for bit ({replay.outcome} vs {ep.outcome}): a toolkit bug",
             details=details,
         )
-    obstacle, reason = "", ep.reason
+    obstacle, sector, reason = "", "", ep.reason
     pose = tuple(round(x, 4) for x in ep.final_pose)
     if ep.contact is not None:
         ob = sc.world.obstacles[ep.contact.obstacle]
         obstacle, reason = f"{ep.contact.obstacle}:{type(ob).__name__.lower()}", ""
+        sector = contact_sector(ob, Footprint.of(sc.params), ep.contact.pose, sc.params, sc.sonar.aperture_rad)
         pose = (round(ep.contact.pose[0], 4), round(ep.contact.pose[1], 4), round(wrap(ep.contact.pose[2]), 4))
     witness = FuzzWitness(
         scenario=file_name,
@@ -277,6 +280,7 @@ def _report(
         obstacles=len(sc.world.obstacles),
         min_clearance_m=round(ep.min_clearance_m, 6),
         obstacle=obstacle,
+        sector=sector,
         reason=reason,
         feasible=feasible,
     )

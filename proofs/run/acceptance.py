@@ -12,6 +12,8 @@ A file (``format_version = 2``) holds ``[[accept]]`` tables, each naming a findi
     failure = "collision"         # collision, deadlock or timeout
     state = "Forward"             # collision: state at contact; deadlock "stall": the stalled state
     obstacle = "circle"           # collision: type of the obstacle hit
+    sector = "gap"                # collision: sonar sector it came through: beam K, gap I-J, outside,
+                                  # or beam / gap for every beam / gap of the array
     deadlock = "no_progress"      # deadlock: the rule that fired (stall or no_progress)
     reason = "why the risk is accepted"
 
@@ -57,9 +59,12 @@ FORMAT_VERSION = 2
 ACCEPTABLE_KINDS = ("fuzz", "sim")
 FAILURES = ("collision", "deadlock", "timeout")
 DEADLOCK_RULES = ("stall", "no_progress")
+#: How a collision's sonar sector is written (nav_impl.sim.contact.sector).
+#: An acceptance may name ``gap`` (``beam``) for every gap (beam) of the array.
+SECTOR = re.compile(r"beam( \d+)?|gap( \d+-\d+)?|outside")
 
 _REQUIRED = ("id", "variant", "sonar", "failure", "reason")
-_KEYS = (*_REQUIRED, "state", "obstacle", "deadlock")
+_KEYS = (*_REQUIRED, "state", "obstacle", "sector", "deadlock")
 
 
 @dataclass(frozen=True)
@@ -93,21 +98,21 @@ class Acceptance:
 def signature(result: Result) -> Signature | None:
     """The finding signature of a refuted closed-loop result (None for anything else).
 
-    The witness records no contact bearing, so the blind sector a collision came through is not
-    part of the signature; the state at contact and the obstacle type are.
+    A collision's class is its state at contact, the obstacle type and the sonar sector of the
+    touching point; a simulated scenario's (SimWitness) records deadlocks only.
     """
     w, d = result.witness, result.details
     if result.variant is None or result.verdict is not Verdict.refuted:
         return None
     if isinstance(w, FuzzWitness) and isinstance(d, FuzzDetails):
-        sonar, outcome, state, obstacle, reason = d.sensor, w.outcome, w.state, w.obstacle, w.reason
+        sonar, outcome, state, obstacle, reason, sector = d.sensor, w.outcome, w.state, w.obstacle, w.reason, w.sector
     elif isinstance(w, SimWitness) and isinstance(d, SimDetails):
         m = re.search(r"in state (\w+)", w.reason)
-        sonar, outcome, state, obstacle, reason = d.sensor, w.outcome, m.group(1) if m else "", "", w.reason
+        sonar, outcome, state, obstacle, reason, sector = d.sensor, w.outcome, m.group(1) if m else "", "", w.reason, ""
     else:
         return None
     if outcome == "collision":
-        return Signature(result.id, result.variant, sonar, outcome, state=state, obstacle=obstacle.split(":")[-1])
+        return Signature(result.id, result.variant, sonar, outcome, state=state, obstacle=obstacle.split(":")[-1], sector=sector)
     if outcome == "deadlock":
         rule = "stall" if reason.startswith("stall") else "no_progress"
         return Signature(result.id, result.variant, sonar, outcome, state=state if rule == "stall" else "", deadlock=rule)
@@ -160,7 +165,7 @@ def judge(results: Sequence[Result], acceptances: Sequence[Acceptance], strict: 
             stale.append((a, outcomes))
             status[id(a)] = "stale"
         else:
-            matched = [r for r in findings if signature(r) == a.signature]
+            matched = [r for r in findings if (sig := signature(r)) is not None and a.signature.admits(sig)]
             accepted += [(r, a) for r in matched]
             status[id(a)] = "matched" if matched else "unobserved"
     # A campaign reports one finding; an obligation may accept several classes. A finding no
@@ -275,11 +280,13 @@ def acceptances_from_dict(data: Mapping[str, Any], where: str = "accept") -> tup
         _check_choice(name, row, "sonar", SONAR_MODELS)
         _check_choice(name, row, "failure", FAILURES)
         failure = row["failure"]
-        need = {"collision": ("state", "obstacle"), "deadlock": ("deadlock",), "timeout": ()}[failure]
+        need = {"collision": ("state", "obstacle", "sector"), "deadlock": ("deadlock",), "timeout": ()}[failure]
         if failure == "deadlock":
             _check_choice(name, row, "deadlock", DEADLOCK_RULES)
             need = ("deadlock", "state") if row["deadlock"] == "stall" else need
-        for key in ("state", "obstacle", "deadlock"):
+        if "sector" in row and not SECTOR.fullmatch(row["sector"]):
+            raise InputError(f"{name}.sector={row['sector']!r}: expected 'beam K', 'gap I-J', 'beam', 'gap' or 'outside'")
+        for key in ("state", "obstacle", "sector", "deadlock"):
             if key in need and key not in row:
                 raise InputError(f"{name}.{key}=None: missing key (a {failure} signature needs {', '.join(need)})")
             if key not in need and key in row:
@@ -294,10 +301,11 @@ def acceptances_from_dict(data: Mapping[str, Any], where: str = "accept") -> tup
             row.get("state", ""),
             row.get("obstacle", ""),
             row.get("deadlock", ""),
+            row.get("sector", ""),
         )
         a = Acceptance(sig, " ".join(row["reason"].split()), where=name)
         for b in out:
-            if a.signature == b.signature:
+            if a.signature.admits(b.signature) or b.signature.admits(a.signature):
                 raise InputError(f"{name}={a.key!r}: this finding is accepted twice (also {b.where.split(': ')[-1]})")
         out.append(a)
     return tuple(out)

@@ -56,7 +56,9 @@ def result(
 WITNESS: dict[str, Witness] = {
     "symbolic": Point.of({"x": 1.0}),
     "smt": SmtWitness(Inputs((0.1,) * 8, 1.0), Behaviour("Forward", "EET"), "real"),
-    "fuzz": FuzzWitness("x.json", "clutter", "collision", 3.5, (1.0, 2.0, 0.5), "Forward", 4, 0.0, obstacle="2:circle"),
+    "fuzz": FuzzWitness(
+        "x.json", "clutter", "collision", 3.5, (1.0, 2.0, 0.5), "Forward", 4, 0.0, obstacle="2:circle", sector="gap 3-4"
+    ),
     "sim": SimWitness("paper.json", "deadlock", 30.0, (1.0, 2.0, 0.5), "stalled"),
 }
 

@@ -14,7 +14,7 @@ from proofs.run.acceptance import Acceptance, acceptances_from_dict, check_catal
 from spec.errors import InputError
 from tests.proofs.report.conftest import WITNESS, fuzz_details, result
 
-SIG = Signature("SIM-NO-COLLISION", "corrected", "ray", "collision", state="Forward", obstacle="circle")
+SIG = Signature("SIM-NO-COLLISION", "corrected", "ray", "collision", state="Forward", obstacle="circle", sector="gap 3-4")
 COLLISION = Acceptance(SIG, "a sensing limit", "accept.toml: accept[0]")
 
 
@@ -31,12 +31,13 @@ ENTRY = {
     "failure": "collision",
     "state": "Forward",
     "obstacle": "circle",
+    "sector": "gap 3-4",
     "reason": "r",
 }
 
 
-def test_signature_of_a_collision_names_state_and_obstacle_type() -> None:
-    """A collision's signature is its sonar, the state at contact and the obstacle's type."""
+def test_signature_of_a_collision_names_state_obstacle_type_and_sector() -> None:
+    """A collision's signature is its sonar, the state at contact, the obstacle's type and the sector it came through."""
     assert signature(finding()) == SIG  # type: ignore[arg-type]
 
 
@@ -63,6 +64,31 @@ def test_finding_of_a_new_class_fails_although_its_id_is_accepted() -> None:
     """A collision with another obstacle type than the accepted one fails the run."""
     j = judge([finding({"obstacle": "0:segment"})], (COLLISION,))  # type: ignore[list-item]
     assert j.overall.verdict is Overall.failed and len(j.mismatched) == 1 and not j.accepted
+
+
+def test_collision_through_another_sector_is_a_new_class() -> None:
+    """A collision through another sonar sector than the accepted one fails the run."""
+    j = judge([finding({"sector": "gap 2-3"})], (COLLISION,))  # type: ignore[list-item]
+    assert j.overall.verdict is Overall.failed and len(j.mismatched) == 1
+
+
+def test_sector_gap_admits_every_gap_and_no_beam() -> None:
+    """An acceptance naming sector "gap" admits a collision through any gap and none inside a beam."""
+    any_gap = Acceptance(replace(SIG, sector="gap"), "a sensing limit")
+    got = [judge([finding({"sector": s})], (any_gap,)).overall.verdict for s in ("gap 0-1", "gap 6-7", "beam 3")]  # type: ignore[list-item]
+    assert got == [Overall.accepted_risks, Overall.accepted_risks, Overall.failed]
+
+
+def test_accept_file_rejects_overlapping_classes() -> None:
+    """Accepting "gap" and "gap 3-4" for one finding class is a one-line input error."""
+    with pytest.raises(InputError, match="accepted twice"):
+        acceptances_from_dict({"format_version": 2, "accept": [ENTRY, ENTRY | {"sector": "gap"}]})
+
+
+def test_accept_file_rejects_a_malformed_sector() -> None:
+    """A sector that is not 'beam K', 'gap I-J' or 'outside' is a one-line input error naming the field."""
+    with pytest.raises(InputError, match=r"accept\[0\]\.sector='between 3 and 4'"):
+        acceptances_from_dict({"format_version": 2, "accept": [ENTRY | {"sector": "between 3 and 4"}]})
 
 
 def test_an_obligation_may_accept_several_classes() -> None:

@@ -12,7 +12,7 @@ from proofs.results import Verdict
 from proofs.run.acceptance import Acceptance, judge
 from tests.proofs.report.conftest import WITNESS, fuzz_details, result
 
-SIG = Signature("SIM-NO-COLLISION", "corrected", "ray", "collision", state="Forward", obstacle="circle")
+SIG = Signature("SIM-NO-COLLISION", "corrected", "ray", "collision", state="Forward", obstacle="circle", sector="gap 3-4")
 
 
 def _finding(**witness: str) -> object:
