@@ -51,11 +51,31 @@ class Step:
     contact: Contact | None
 
 
+def goal_polar_scalar(pose: Pose, goal_xy: Sequence[float]) -> tuple[float, float]:
+    """Eq. 8's (rho, xi) for one pose in scalar IEEE operations (libm hypot and atan2, the floored
+    modulo of ``wrap_angle``) that ``nav_impl.fast`` repeats bit for bit; numpy's vectorised
+    arctan2 may differ from libm in the last bit on some CPUs, so the loop does not use it."""
+    dx, dy = goal_xy[0] - pose[0], goal_xy[1] - pose[1]
+    return _hypot(dx, dy), _wrap_angle(_wrap_angle(math.atan2(dy, dx)) - pose[2])
+
+
+def _hypot(x: float, y: float) -> float:
+    """libm's hypot (numpy's; Python's math.hypot rounds differently in the last bit)."""
+    return float(np.hypot(x, y))
+
+
+def _wrap_angle(a: float) -> float:
+    """``nav_impl.geometry.wrap_angle`` for one float: (-pi, pi]."""
+    w = (a + math.pi) % (2 * math.pi) - math.pi
+    return math.pi if w == -math.pi else w
+
+
 def closed_loop_step(loop: Loop, pose: Pose, clearance_m: float, rng: np.random.Generator | None) -> Step:
     """Scan at ``pose``, decide with the compiled rule tree, drive the arc for one period and
     check the swept footprint against the world (``clearance_m`` is the clearance at ``pose``)."""
     d = scan(loop.world, pose, loop.controller.params, loop.sonar, rng)
-    dec = loop.controller.decide_pose(d.tolist(), pose, loop.goal_xy)
+    rho, xi = goal_polar_scalar(pose, loop.goal_xy)
+    dec = loop.controller.decide(d.tolist(), rho, xi)
     nxt = arc_pose(pose, dec.v_mps, dec.omega_radps, loop.period_s)
     c_next, _ = clearance(loop.world, loop.footprint, nxt, solid=False)
     hit = first_contact(
@@ -161,14 +181,14 @@ def run_episode(
     if c <= limits.contact_tol_m:
         raise InputError(f"start={list(start)!r}: the footprint touches obstacle {owner}")
     rng = np.random.default_rng(seed) if sonar.random else None
-    monitor = DeadlockMonitor(limits, dt, math.hypot(gx - start[0], gy - start[1]))
+    monitor = DeadlockMonitor(limits, dt, _hypot(gx - start[0], gy - start[1]))
     poses, clear, cmds, states, reads = [start], [c], [], [], []
     pose = start
     outcome, reason, contact, t_end = "timeout", f"no outcome within {limits.time_limit_s:g} s", None, 0.0
     last = ticks(limits.time_limit_s, dt)
     for k in range(last + 1):
         t = k * dt
-        rho = math.hypot(gx - pose[0], gy - pose[1])
+        rho = _hypot(gx - pose[0], gy - pose[1])
         if rho <= params.goal_tol_m:
             outcome, reason, t_end = "reached", f"rho={rho:.4f} m <= goal_tol_m={params.goal_tol_m:g}", t
             break

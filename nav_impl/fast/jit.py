@@ -1,0 +1,98 @@
+"""Compile the closed loop of one pipeline with numba, once per machine: the kernels' text and the
+pipeline's generated source are written into one module file named by their hash, whose functions
+numba compiles with ``cache=True`` (a cache lives beside a real file; exec'd source has none).
+
+Any change to the kernels, to the generated controller or to numba gives another file, so a stale
+cache is never loaded. The cache directory is ``$NAVPROOF_CACHE_DIR`` or ``~/.cache/navproof``;
+when it cannot be written the module compiles in memory, once per process.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+from types import ModuleType
+
+from nav_impl.compile import _NAMESPACE, CompiledPipeline
+from nav_impl.fast import kernels
+
+#: Whether numba is installed (otherwise ``nav_impl.fast`` uses its numpy path, nav_impl.fast.vector).
+AVAILABLE = importlib.util.find_spec("numba") is not None and not os.environ.get("NAVPROOF_NO_NUMBA")
+
+_TAIL = """
+
+# ---- compile every kernel and the pipeline's run with numba --------------------------------------
+from numba import njit as _njit  # noqa: E402
+
+for _name in KERNELS:
+    globals()[_name] = _njit(cache=CACHE, error_model="numpy")(globals()[_name])
+"""
+
+_MODULES: dict[str, ModuleType] = {}
+#: Seconds each pipeline's first episode spent compiling (or loading the cache), by module name.
+COMPILE_S: dict[str, float] = {}
+
+
+def _cache_dir() -> Path:
+    env = os.environ.get("NAVPROOF_CACHE_DIR")
+    base = Path(env) if env else Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "navproof"
+    return base / "loop"
+
+
+def source(program: CompiledPipeline) -> str:
+    """The module text for ``program``: the kernels, then the generated ``run`` (which replaces the
+    kernels' placeholder), then the numba decorations."""
+    text = Path(kernels.__file__).read_text()
+    assert set(_NAMESPACE) <= set(vars(kernels)), "the kernels define every name of the pipeline's namespace"
+    return f"{text}\n\n# ---- generated: the compiled pipeline (nav_impl.compile) ----\n{program.source}{_TAIL}"
+
+
+def module(program: CompiledPipeline) -> ModuleType:
+    """The compiled loop module of ``program`` (built and imported once per process)."""
+    assert AVAILABLE, "nav_impl.fast.jit needs numba"
+    import numba
+
+    text = source(program)
+    key = hashlib.sha256(f"{numba.__version__}\n{text}".encode()).hexdigest()[:20]
+    name = f"navproof_loop_{key}"
+    if name in _MODULES:
+        return _MODULES[name]
+    path = _write(name, text)
+    cache = path is not None
+    if path is None:
+        path = Path(tempfile.mkdtemp(prefix="navproof-loop-")) / f"{name}.py"
+        path.write_text(text)
+    spec = importlib.util.spec_from_file_location(name, path)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    mod.CACHE = cache  # type: ignore[attr-defined]
+    sys.modules[name] = mod  # numba's cache unpickles references to the module by name
+    spec.loader.exec_module(mod)
+    _MODULES[name] = mod
+    return mod
+
+
+def _write(name: str, text: str) -> Path | None:
+    """The module file in the cache directory (written atomically once), or None when it cannot be."""
+    try:
+        d = _cache_dir()
+        d.mkdir(parents=True, exist_ok=True)
+        path = d / f"{name}.py"
+        if not path.exists() or path.read_text() != text:
+            fd, tmp = tempfile.mkstemp(dir=d, suffix=".tmp")
+            with os.fdopen(fd, "w") as f:
+                f.write(text)
+            os.replace(tmp, path)
+        return path
+    except OSError:
+        return None
+
+
+def timed_first_call(name: str, t0: float) -> None:
+    """Record the first call's compile (or cache load) time of module ``name``."""
+    COMPILE_S.setdefault(name, time.perf_counter() - t0)
