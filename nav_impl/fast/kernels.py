@@ -87,10 +87,21 @@ def _clip01(x: float) -> float:
 # ---- sonar -------------------------------------------------------------------------------------------
 
 
-def _ray(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any) -> tuple[float, float]:
-    """World.ray_cast for one ray: (distance or inf, |cos| of the incidence)."""
+_FAR = 2.0**900  # |n| * _FAR >= |d| keeps n / d away from underflow, so its sign is n's sign times d's
+
+
+def _ray(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, rmax: float) -> tuple[float, float]:
+    """World.ray_cast for one ray: (distance or inf, |cos| of the incidence), where only a hit
+    within ``rmax`` matters (every caller loses a farther echo; a farther nearest hit may be
+    replaced by another farther one or inf).
+
+    Obstacles are skipped without dividing when the reference's test would fail anyway (behind the
+    ray, off the wall's ends, beyond range, by sign and magnitude arguments that are exact in IEEE
+    arithmetic), so every hit within range is the reference's to the bit.
+    """
     best = _INF
     cos_inc = 1.0
+    far = rmax * (1.0 + 1e-9)
     m = segs.shape[0]
     if m:
         j = 0
@@ -99,10 +110,17 @@ def _ray(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any) -> tu
             ax, ay, ex, ey = segs[i, 0], segs[i, 1], segs[i, 2], segs[i, 3]
             denom = ux * ey - uy * ex
             wx, wy = ax - ox, ay - oy
-            t = (wx * ey - wy * ex) / denom
-            s = (wx * uy - wy * ux) / denom
+            nt = wx * ey - wy * ex
+            ns = wx * uy - wy * ux
+            if denom == 0.0:
+                continue  # s = ns / 0 is +-inf or NaN: never in [0, 1]
+            an, asn, ad = (nt, ns, denom) if denom > 0.0 else (-nt, -ns, -denom)
+            if (an < 0.0 and -an * _FAR >= ad) or (asn < 0.0 and -asn * _FAR >= ad) or asn > 2.0 * ad or an > far * ad:
+                continue  # t < 0, s < 0, s > 1 or t > rmax
+            t = nt / denom
+            s = ns / denom
             if not ((t >= 0.0) and (s >= 0.0) and (s <= 1.0)):
-                t = _INF
+                continue
             if t < tb:
                 tb, j = t, i
         best = tb
@@ -116,13 +134,19 @@ def _ray(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any) -> tu
         for i in range(c):
             qx, qy = ox - circ[i, 0], oy - circ[i, 1]
             b = ux * qx + uy * qy
-            cc = qx * qx + qy * qy - circ[i, 2] * circ[i, 2]
-            disc = b * b - cc
-            t = -b - math.sqrt(disc) if disc >= 0.0 else _NAN
+            r = circ[i, 2]
+            cc = qx * qx + qy * qy - r * r
             if cc <= 0.0:
                 t = 0.0
-            if not (t >= 0.0):
-                t = _INF
+            else:
+                if b > 0.0 or -b > far + r:
+                    continue  # outside and moving away (t < 0), or every point beyond rmax
+                disc = b * b - cc
+                if not (disc >= 0.0):
+                    continue
+                t = -b - math.sqrt(disc)
+                if not (t >= 0.0):
+                    continue
             if t < tb:
                 tb, j = t, i
         if tb < best:
@@ -151,7 +175,7 @@ def _beam(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, son:
     """The nearest echo that is not lost of one transducer (inf for none): sonar.scan's minimum."""
     cos_crit, min_range = son[3], son[4]
     if son[0] <= 0.0:
-        dist, ci = _ray(ox, oy, ux, uy, segs, circ)
+        dist, ci = _ray(ox, oy, ux, uy, segs, circ, rmax)
         return _keep(dist, ci, _INF, cos_crit, min_range, rmax)
     cos_a, sin_a = son[1], son[2]
     best = _INF
@@ -171,9 +195,9 @@ def _beam(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, son:
         n, ok = _inside(segs[i, 5], segs[i, 6], ox, oy, ux, uy, cos_a)
         if ok:
             best = _keep(n, 1.0, best, cos_crit, min_range, rmax)
-    dist, ci = _ray(ox, oy, ux * cos_a + uy * sin_a, uy * cos_a - ux * sin_a, segs, circ)
+    dist, ci = _ray(ox, oy, ux * cos_a + uy * sin_a, uy * cos_a - ux * sin_a, segs, circ, rmax)
     best = _keep(dist, ci, best, cos_crit, min_range, rmax)
-    dist, ci = _ray(ox, oy, ux * cos_a - uy * sin_a, uy * cos_a + ux * sin_a, segs, circ)
+    dist, ci = _ray(ox, oy, ux * cos_a - uy * sin_a, uy * cos_a + ux * sin_a, segs, circ, rmax)
     return _keep(dist, ci, best, cos_crit, min_range, rmax)
 
 
@@ -221,16 +245,30 @@ def _cross_box(ax: float, ay: float, ex: float, ey: float, hx: float, hy: float)
 def clearance(
     x: float, y: float, th: float, segs: Any, seg_own: Any, circ: Any, circ_own: Any, off: float, hx: float, hy: float
 ) -> tuple[float, int]:
-    """collision.clearance with solid=False: (distance, obstacle index), (inf, -1) in an empty world."""
+    """collision.clearance with solid=False: (distance, obstacle index), (inf, -1) in an empty world.
+
+    An obstacle farther from the box centre than the best so far plus the half diagonal (with a
+    margin far above rounding) cannot be the nearest, so its exact distance is not computed: the
+    minimum and the first index attaining it are the reference's.
+    """
     c, s = math.cos(th), math.sin(th)
+    hd = math.sqrt(hx * hx + hy * hy)
+    bcx, bcy = x + off * c, y + off * s
     best, owner = _INF, -1
     m = segs.shape[0]
     if m:
         db, jb = _INF, 0
         for i in range(m):
+            wex, wey = segs[i, 2], segs[i, 3]
+            if db < _INF:
+                px, py = bcx - segs[i, 0], bcy - segs[i, 1]
+                tt = _clip01((px * wex + py * wey) * (segs[i, 4] * segs[i, 4]))
+                qx, qy = px - tt * wex, py - tt * wey
+                lim = (db + hd) * (1.0 + 1e-9) + 1e-9
+                if qx * qx + qy * qy > lim * lim:
+                    continue
             dx, dy = segs[i, 0] - x, segs[i, 1] - y
             ax, ay = c * dx + s * dy - off, c * dy - s * dx
-            wex, wey = segs[i, 2], segs[i, 3]
             ex, ey = c * wex + s * wey, c * wey - s * wex
             corner = _INF
             for sx, sy in ((-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)):
@@ -251,6 +289,12 @@ def clearance(
         db, jb = _INF, 0
         for i in range(n):
             dx, dy = circ[i, 0] - x, circ[i, 1] - y
+            cap = db if db < best else best
+            if cap < _INF:
+                ux, uy = circ[i, 0] - bcx, circ[i, 1] - bcy
+                lim = (cap + circ[i, 2] + hd) * (1.0 + 1e-9) + 1e-9
+                if ux * ux + uy * uy > lim * lim:
+                    continue
             qx, qy = c * dx + s * dy - off, c * dy - s * dx
             d = _npmax(_box_distance(qx, qy, hx, hy) - circ[i, 2], 0.0)
             if d != d:
@@ -479,15 +523,14 @@ def batch(
         out[e, 8], out[e, 9], out[e, 10], out[e, 11], out[e, 12], out[e, 13], out[e, 14], out[e, 15] = r[8:]
 
 
-def ray_kernel(x: Any, segs: Any, circ: Any, mount: Any, out: Any) -> None:
+def ray_kernel(x: Any, segs: Any, circ: Any, mount: Any, rmax: float, out: Any) -> None:
     """The bare ray-cast kernel of the benchmarks: every sensor's ray from every pose x[B, 3]."""
     for b in range(x.shape[0]):
         c, s = math.cos(x[b, 2]), math.sin(x[b, 2])
         for k in range(mount.shape[0]):
             bx, by, bc, bs = mount[k, 0], mount[k, 1], mount[k, 2], mount[k, 3]
-            out[b, k] = _ray(x[b, 0] + c * bx - s * by, x[b, 1] + s * bx + c * by, c * bc - s * bs, s * bc + c * bs, segs, circ)[
-                0
-            ]
+            ox, oy = x[b, 0] + c * bx - s * by, x[b, 1] + s * bx + c * by
+            out[b, k] = _ray(ox, oy, c * bc - s * bs, s * bc + c * bs, segs, circ, rmax)[0]
 
 
 #: The functions the generated module compiles (every function above, and the pipeline's ``run``).

@@ -42,6 +42,7 @@ class PackedWorld:
     circ_own: NDArray[np.int64]
 
     @staticmethod
+    @lru_cache(maxsize=1024)
     def of(world: World) -> PackedWorld:
         """Pack ``world`` (its cached arrays, in the reference's row order)."""
         ax, ay, ex, ey, inv = world.segment_columns
@@ -54,6 +55,7 @@ class PackedWorld:
         return (self.segs, self.seg_own, self.circ, self.circ_own)
 
 
+@lru_cache(maxsize=64)
 def sonar_row(model: SonarModel) -> Array:
     """The kernels' sonar row: half aperture, its cos and sin, cos critical angle, min range,
     noise std, dropout and invalid probabilities, random flag."""
@@ -83,6 +85,7 @@ def _mount(params: Params) -> Array:
     )
 
 
+@lru_cache(maxsize=64)
 def _cfg(params: Params, limits: Limits) -> Array:
     fp = Footprint.of(params)
     return np.array(
@@ -99,6 +102,7 @@ def _cfg(params: Params, limits: Limits) -> Array:
     )
 
 
+@lru_cache(maxsize=64)
 def _lim(params: Params, limits: Limits) -> Array:
     dt = params.period_s
     return np.array(
@@ -145,10 +149,27 @@ def _records(last: int, n: int) -> tuple[Array, Array, Array, NDArray[np.int64],
     )
 
 
-def _start(world: World, params: Params, start: Sequence[float]) -> tuple[Pose, float]:
+def _start(mod: ModuleType, world: World, params: Params, start: Sequence[float]) -> tuple[Pose, float]:
+    """The start pose and its clearance (``collision.clearance`` with solid=True: the kernel's
+    clearance, then the reference's inside-a-polygon test)."""
     pose = (float(start[0]), float(start[1]), float(start[2]))
-    c, owner = clearance(world, Footprint.of(params), pose)
+    fp = Footprint.of(params)
+    c = float(mod.clearance(*pose, *PackedWorld.of(world).arrays(), fp.offset_x_m, fp.half_length_m, fp.half_width_m)[0])
+    if c > 0.0 and world.polygon_edges.any():
+        x, y, th = pose
+        if world.polygon_at(x + fp.offset_x_m * math.cos(th), y + fp.offset_x_m * math.sin(th)) >= 0:
+            return pose, 0.0
     return pose, c
+
+
+@lru_cache(maxsize=64)
+def _state_names(controller: Controller) -> tuple[str, ...]:
+    return tuple(s.value for s in controller.tree.leaf_states)
+
+
+@lru_cache(maxsize=64)
+def _codes(controller: Controller) -> NDArray[np.int64]:
+    return controller.tree.leaf_codes.astype(np.int64)
 
 
 def run_episode(
@@ -167,7 +188,7 @@ def run_episode(
     dt = params.period_s
     mod = _module(controller)
     gx, gy = float(goal_xy[0]), float(goal_xy[1])
-    pose, c0 = _start(world, params, start)
+    pose, c0 = _start(mod, world, params, start)
     if c0 <= limits.contact_tol_m:
         raise InputError(
             f"start={list(pose)!r}: the footprint touches obstacle {clearance(world, Footprint.of(params), pose)[1]}"
@@ -176,15 +197,14 @@ def run_episode(
     poses, clear, cmds, leaves, reads = _records(last, len(params.sensors))
     rng = np.random.default_rng(seed if sonar.random else 0)
     args = (PackedWorld.of(world).arrays(), _mount(params), sonar_row(sonar), _cfg(params, limits), _lim(params, limits))
-    codes = controller.tree.leaf_codes.astype(np.int64)
-    r = mod.episode(*pose, c0, gx, gy, *args, codes, rng, poses, clear, cmds, leaves, reads, True)
+    r = mod.episode(*pose, c0, gx, gy, *args, _codes(controller), rng, poses, clear, cmds, leaves, reads, True)
     outcome, n = int(r[0]), int(r[1])
     if outcome == _ERROR:
         _raise(r, pose)
-    leaf_states = controller.tree.leaf_states
-    states = tuple(leaf_states[i].value for i in leaves[:n])
+    names = _state_names(controller)
+    states = tuple(names[i] for i in leaves[:n].tolist())
     rows = n + 1
-    times = np.array([k * dt for k in range(rows)])
+    times: Array = np.arange(rows, dtype=np.float64) * dt  # k * dt, as the reference computes each
     contact = None
     if outcome == 1:
         contact = Contact(float(r[10]), (float(r[11]), float(r[12]), float(r[13])), int(r[14]))
@@ -268,7 +288,7 @@ def run_batch(
     x0 = np.empty((e, 3))
     c0 = np.empty(e)
     for i, (w, s) in enumerate(zip(worlds, starts)):
-        pose, c = _start(w, params, s)
+        pose, c = _start(mod, w, params, s)
         if c <= limits.contact_tol_m:
             raise InputError(f"starts[{i}]={list(pose)!r}: the footprint touches an obstacle")
         x0[i], c0[i] = pose, c
@@ -282,7 +302,7 @@ def run_batch(
 
     rngs = List([np.random.default_rng(s if sonar.random else 0) for s in seeds])
     out = np.empty((e, 16))
-    codes = controller.tree.leaf_codes.astype(np.int64)
+    codes = _codes(controller)
     g = np.ascontiguousarray(np.array([[float(a), float(b)] for a, b in goals]).reshape(e, 2))
     cfg, lim = _cfg(params, limits), _lim(params, limits)
     mod.batch(

@@ -1,0 +1,229 @@
+"""Closed-loop step cost, side by side in one process: IR-SIM, navproof's reference step, the
+compiled single robot, the compiled batch and a bare ray-cast kernel, on the same world.
+
+The world: a 10 x 10 m room (4 walls) with 20 poles, 8 beams of 4 m, dt 0.1 s. Each round times
+every contender once, in turn (interleaved, so machine load hits all alike); the script prints each
+one's median time per robot-step over the rounds and the ratios. Not a test: nothing is asserted.
+Run after ``pip install -e ".[bench]"``: python benchmarks/bench_loop.py [--rounds 7] [--batch 256]
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import math
+import os
+import platform
+import statistics
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import replace
+
+import numpy as np
+
+from nav_impl.controller import Controller
+from nav_impl.fast import jit, loop
+from nav_impl.sim.deadlock import Limits
+from nav_impl.sim.episode import run_episode
+from nav_impl.sim.sonar import sonar_model
+from nav_impl.sim.world import Circle, Segment, World
+from spec.configs import CONFIGS
+
+ROOM_M = 10.0
+RADIUS_M = 0.15
+RANGE_M = 4.0
+LIMITS = Limits(time_limit_s=40.0, stall_s=0.0, progress_window_s=1000.0)
+
+
+def _poles(seed: int = 0) -> list[tuple[float, float]]:
+    """20 pole centres in the room, at least 0.6 m apart and clear of the start corner."""
+    rng = np.random.default_rng(seed)
+    out: list[tuple[float, float]] = []
+    while len(out) < 20:
+        x, y = (float(v) for v in rng.uniform(1.0, ROOM_M - 1.0, 2))
+        if math.hypot(x - 1.0, y - 1.0) > 1.0 and all(math.hypot(x - a, y - b) > 0.6 for a, b in out):
+            out.append((x, y))
+    return out
+
+
+def _world(poles: list[tuple[float, float]]) -> World:
+    walls = [(0, 0, ROOM_M, 0), (ROOM_M, 0, ROOM_M, ROOM_M), (ROOM_M, ROOM_M, 0, ROOM_M), (0, ROOM_M, 0, 0)]
+    return World((*(Circle(x, y, RADIUS_M) for x, y in poles), *(Segment(*map(float, w)) for w in walls)))
+
+
+def _starts(world: World, ctl: Controller, n: int) -> list[tuple[float, float, float]]:
+    """Start poses spread over the room whose footprint is clear."""
+    from nav_impl.sim.collision import Footprint, clearance
+
+    rng = np.random.default_rng(1)
+    fp = Footprint.of(ctl.params)
+    out: list[tuple[float, float, float]] = []
+    while len(out) < n:
+        x, y, th = (
+            float(rng.uniform(0.6, ROOM_M - 0.6)),
+            float(rng.uniform(0.6, ROOM_M - 0.6)),
+            float(rng.uniform(-math.pi, math.pi)),
+        )
+        if clearance(world, fp, (x, y, th))[0] > 0.1:
+            out.append((x, y, th))
+    return out
+
+
+def _irsim(poles: list[tuple[float, float]], workdir: str) -> Callable[[int], float] | str:
+    """IR-SIM's step on the same world (headless), or why it cannot run."""
+    try:
+        import irsim
+        import yaml
+    except ImportError as e:
+        return f"IR-SIM not importable ({e}); install the bench extra"
+    cfg = {
+        "world": {
+            "height": ROOM_M,
+            "width": ROOM_M,
+            "step_time": 0.1,
+            "sample_time": 0.1,
+            "offset": [0, 0],
+            "collision_mode": "unobstructed",
+        },
+        "robot": [
+            {
+                "kinematics": {"name": "diff"},
+                "shape": {"name": "rectangle", "length": 0.44, "width": 0.38},
+                "state": [1.0, 1.0, 0.0],
+                "goal": [9.0, 9.0, 0.0],
+                "behavior": {"name": "dash"},
+                "sensors": [{"name": "lidar2d", "range_min": 0.0, "range_max": RANGE_M, "angle_range": math.pi, "number": 8}],
+            }
+        ],
+        "obstacle": [
+            {
+                "number": len(poles),
+                "distribution": {"name": "manual"},
+                "shape": [{"name": "circle", "radius": RADIUS_M}],
+                "state": [[x, y, 0.0] for x, y in poles],
+            },
+            {
+                "number": 4,
+                "distribution": {"name": "manual"},
+                "shape": [
+                    {"name": "linestring", "vertices": v}
+                    for v in (
+                        [[0, 0], [ROOM_M, 0]],
+                        [[ROOM_M, 0], [ROOM_M, ROOM_M]],
+                        [[ROOM_M, ROOM_M], [0, ROOM_M]],
+                        [[0, ROOM_M], [0, 0]],
+                    )
+                ],
+                "state": [[0.0, 0.0, 0.0]] * 4,
+            },
+        ],
+    }
+    path = os.path.join(workdir, "bench_world.yaml")
+    with open(path, "w") as f:
+        yaml.safe_dump(cfg, f)
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        env = irsim.make(path, display=False, headless=True, log_level="ERROR")
+
+    def steps(n: int) -> float:
+        t0 = time.perf_counter()
+        for k in range(n):
+            if k % 60 == 0:
+                env.reset()  # keep the robot driving (dash reaches the goal in about 12 s)
+            env.step()
+        return (time.perf_counter() - t0) / n
+
+    return steps
+
+
+def main() -> None:
+    """Measure in interleaved rounds and print medians and ratios."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--rounds", type=int, default=7)
+    ap.add_argument("--batch", type=int, default=256)
+    ap.add_argument("--irsim-steps", type=int, default=120)
+    args = ap.parse_args()
+    cfg = CONFIGS["corrected"]
+    params = replace(cfg.params, range_max_m=RANGE_M)
+    ctl = Controller(cfg.variant, params, cfg.law, cfg.policy)
+    poles = _poles()
+    world = _world(poles)
+    sonar = sonar_model("ray")
+    goal = (9.0, 9.0)
+    starts = _starts(world, ctl, args.batch)
+    cpu = platform.processor() or platform.machine()
+    print(f"machine: {cpu}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}, numba {jit.AVAILABLE}")
+    room = f"{ROOM_M:g} x {ROOM_M:g} m room"
+    print(f"world: {len(poles)} poles of {RADIUS_M} m and 4 walls in a {room}, 8 beams of {RANGE_M:g} m, dt {params.period_s} s")
+    if not jit.AVAILABLE:
+        raise SystemExit("numba is not installed: the compiled contenders cannot run (pip install -e '.[bench]')")
+
+    t0 = time.perf_counter()
+    mod = loop._module(ctl)
+    print(f"compile (or cache load) of the loop: {time.perf_counter() - t0:.2f} s, first call")
+    loop.run_batch(ctl, [world], starts[:1], [goal], sonar, limits=LIMITS)  # the batch entry's first call
+    pw = loop.PackedWorld.of(world)
+    mount = loop._mount(params)
+    rays_poses = np.array(starts)
+    rays_out = np.empty((len(starts), 8))
+    mod.ray_kernel(rays_poses, pw.segs, pw.circ, mount, RANGE_M, rays_out)
+
+    def reference() -> float:
+        t0, ticks = time.perf_counter(), 0
+        for s in starts[:2]:
+            ticks += run_episode(ctl, world, s, goal, sonar, limits=Limits(time_limit_s=6.0, stall_s=0.0)).ticks
+        return (time.perf_counter() - t0) / ticks
+
+    def single() -> float:
+        t0, ticks = time.perf_counter(), 0
+        for s in starts[:16]:
+            ticks += loop.run_episode(ctl, world, s, goal, sonar, limits=LIMITS).ticks
+        return (time.perf_counter() - t0) / ticks
+
+    def batch() -> float:
+        t0 = time.perf_counter()
+        r = loop.run_batch(ctl, [world] * len(starts), starts, [goal] * len(starts), sonar, limits=LIMITS)
+        return (time.perf_counter() - t0) / int(r.ticks.sum())
+
+    def rays() -> float:
+        reps = 50
+        t0 = time.perf_counter()
+        for _ in range(reps):
+            mod.ray_kernel(rays_poses, pw.segs, pw.circ, mount, RANGE_M, rays_out)
+        return (time.perf_counter() - t0) / (reps * len(starts))
+
+    with tempfile.TemporaryDirectory() as tmp:
+        ir = _irsim(poles, tmp)
+        contenders: dict[str, Callable[[], float]] = {}
+        if callable(ir):
+            contenders["IR-SIM step"] = lambda: ir(args.irsim_steps)
+        else:
+            print(f"IR-SIM: {ir}")
+        contenders |= {
+            "navproof reference step": reference,
+            "compiled single robot": single,
+            "compiled batch (per robot)": batch,
+            "bare ray-cast kernel (8 rays)": rays,
+        }
+        times: dict[str, list[float]] = {k: [] for k in contenders}
+        for _ in range(args.rounds):
+            for name, f in contenders.items():
+                times[name].append(f())
+    med = {k: statistics.median(v) for k, v in times.items()}
+    print(f"\nmedian over {args.rounds} interleaved rounds, time per robot-step:")
+    for k, v in med.items():
+        print(f"  {k:32s} {v * 1e6:10.3f} us   ({1 / v:12,.0f} steps/s)")
+    print()
+    if "IR-SIM step" in med:
+        ir_s = med["IR-SIM step"]
+        print(f"IR-SIM ratio: navproof reference {ir_s / med['navproof reference step']:.1f}x")
+        print(f"IR-SIM ratio: compiled batch (per robot) {ir_s / med['compiled batch (per robot)']:.0f}x")
+        print(f"IR-SIM ratio: compiled single robot {ir_s / med['compiled single robot']:.0f}x")
+    print(f"reference / compiled single robot: {med['navproof reference step'] / med['compiled single robot']:.0f}x")
+    per_robot = med["compiled batch (per robot)"] / med["bare ray-cast kernel (8 rays)"]
+    print(f"batch per robot-step / bare ray-cast kernel: {per_robot:.2f}x")
+
+
+if __name__ == "__main__":
+    main()
