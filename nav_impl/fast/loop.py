@@ -42,9 +42,20 @@ class PackedWorld:
     circ_own: NDArray[np.int64]
 
     @staticmethod
-    @lru_cache(maxsize=1024)
     def of(world: World) -> PackedWorld:
-        """Pack ``world`` (its cached arrays, in the reference's row order)."""
+        """Pack ``world`` (its cached arrays, in the reference's row order); the last worlds packed
+        are remembered by identity (hashing a world costs more than a short episode)."""
+        hit = _PACKED.get(id(world))
+        if hit is not None and hit[0] is world:
+            return hit[1]
+        packed = PackedWorld._pack(world)
+        if len(_PACKED) >= 256:
+            del _PACKED[next(iter(_PACKED))]
+        _PACKED[id(world)] = (world, packed)
+        return packed
+
+    @staticmethod
+    def _pack(world: World) -> PackedWorld:
         ax, ay, ex, ey, inv = world.segment_columns
         seg = world.segments
         segs = np.ascontiguousarray(np.stack([ax, ay, ex, ey, inv, seg[:, 2], seg[:, 3]], axis=1).reshape(-1, 7))
@@ -55,7 +66,9 @@ class PackedWorld:
         return (self.segs, self.seg_own, self.circ, self.circ_own)
 
 
-@lru_cache(maxsize=64)
+_PACKED: dict[int, tuple[World, PackedWorld]] = {}
+
+
 def sonar_row(model: SonarModel) -> Array:
     """The kernels' sonar row: half aperture, its cos and sin, cos critical angle, min range,
     noise std, dropout and invalid probabilities, random flag."""
@@ -85,7 +98,6 @@ def _mount(params: Params) -> Array:
     )
 
 
-@lru_cache(maxsize=64)
 def _cfg(params: Params, limits: Limits) -> Array:
     fp = Footprint.of(params)
     return np.array(
@@ -102,7 +114,6 @@ def _cfg(params: Params, limits: Limits) -> Array:
     )
 
 
-@lru_cache(maxsize=64)
 def _lim(params: Params, limits: Limits) -> Array:
     dt = params.period_s
     return np.array(
@@ -119,7 +130,38 @@ def _lim(params: Params, limits: Limits) -> Array:
     )
 
 
+@dataclass(frozen=True)
+class _Compiled:
+    """What one controller's episodes share: the compiled module, mounts, leaf codes and state names."""
+
+    mod: ModuleType
+    mount: Array
+    codes: NDArray[np.int64]
+    names: tuple[str, ...]
+
+
+_BY_CONTROLLER: dict[int, tuple[Controller, _Compiled]] = {}
+
+
+def _compiled(controller: Controller) -> _Compiled:
+    """The controller's compiled loop, remembered by identity (hashing Params per episode is slow)."""
+    hit = _BY_CONTROLLER.get(id(controller))
+    if hit is not None and hit[0] is controller:
+        return hit[1]
+    c = _Compiled(
+        _module(controller),
+        _mount(controller.params),
+        controller.tree.leaf_codes.astype(np.int64),
+        tuple(s.value for s in controller.tree.leaf_states),
+    )
+    if len(_BY_CONTROLLER) >= 64:
+        del _BY_CONTROLLER[next(iter(_BY_CONTROLLER))]
+    _BY_CONTROLLER[id(controller)] = (controller, c)
+    return c
+
+
 def _module(controller: Controller) -> ModuleType:
+    """The compiled module of the controller's pipeline; its first call per process is warmed and timed."""
     t0 = time.perf_counter()
     mod = jit.module(controller.program)
     if mod.__name__ not in jit.COMPILE_S:
@@ -162,16 +204,6 @@ def _start(mod: ModuleType, world: World, params: Params, start: Sequence[float]
     return pose, c
 
 
-@lru_cache(maxsize=64)
-def _state_names(controller: Controller) -> tuple[str, ...]:
-    return tuple(s.value for s in controller.tree.leaf_states)
-
-
-@lru_cache(maxsize=64)
-def _codes(controller: Controller) -> NDArray[np.int64]:
-    return controller.tree.leaf_codes.astype(np.int64)
-
-
 def run_episode(
     controller: Controller,
     world: World,
@@ -186,7 +218,8 @@ def run_episode(
     limits = limits or Limits()
     params = controller.params
     dt = params.period_s
-    mod = _module(controller)
+    comp = _compiled(controller)
+    mod = comp.mod
     gx, gy = float(goal_xy[0]), float(goal_xy[1])
     pose, c0 = _start(mod, world, params, start)
     if c0 <= limits.contact_tol_m:
@@ -196,12 +229,12 @@ def run_episode(
     last = ticks(limits.time_limit_s, dt)
     poses, clear, cmds, leaves, reads = _records(last, len(params.sensors))
     rng = np.random.default_rng(seed if sonar.random else 0)
-    args = (PackedWorld.of(world).arrays(), _mount(params), sonar_row(sonar), _cfg(params, limits), _lim(params, limits))
-    r = mod.episode(*pose, c0, gx, gy, *args, _codes(controller), rng, poses, clear, cmds, leaves, reads, True)
+    args = (PackedWorld.of(world).arrays(), comp.mount, sonar_row(sonar), _cfg(params, limits), _lim(params, limits))
+    r = mod.episode(*pose, c0, gx, gy, *args, comp.codes, rng, poses, clear, cmds, leaves, reads, True)
     outcome, n = int(r[0]), int(r[1])
     if outcome == _ERROR:
         _raise(r, pose)
-    names = _state_names(controller)
+    names = comp.names
     states = tuple(names[i] for i in leaves[:n].tolist())
     rows = n + 1
     times: Array = np.arange(rows, dtype=np.float64) * dt  # k * dt, as the reference computes each
@@ -279,7 +312,8 @@ def run_batch(
     one compiled call; each row equals ``run_episode``'s key numbers for that task."""
     limits = limits or Limits()
     params = controller.params
-    mod = _module(controller)
+    comp = _compiled(controller)
+    mod = comp.mod
     e = len(worlds)
     if not (len(starts) == len(goals) == e) or (seeds is not None and len(seeds) != e):
         raise InputError(f"tasks={e!r}: worlds, starts, goals and seeds must have one entry per episode")
@@ -302,11 +336,11 @@ def run_batch(
 
     rngs = List([np.random.default_rng(s if sonar.random else 0) for s in seeds])
     out = np.empty((e, 16))
-    codes = _codes(controller)
+    codes = comp.codes
     g = np.ascontiguousarray(np.array([[float(a), float(b)] for a, b in goals]).reshape(e, 2))
     cfg, lim = _cfg(params, limits), _lim(params, limits)
     mod.batch(
-        x0, c0, g, segs, seg_own, seg_off, circ, circ_own, circ_off, _mount(params), sonar_row(sonar), cfg, lim, codes, rngs, out
+        x0, c0, g, segs, seg_own, seg_off, circ, circ_own, circ_off, comp.mount, sonar_row(sonar), cfg, lim, codes, rngs, out
     )
     bad = np.flatnonzero(out[:, 0] == _ERROR)
     if bad.size:
