@@ -201,13 +201,48 @@ def _beam(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, son:
     return _keep(dist, ci, best, cos_crit, min_range, rmax)
 
 
-def scan(X: float, Y: float, th: float, segs: Any, circ: Any, mount: Any, son: Any, rmax: float, rng: Any, out: Any) -> None:
-    """sonar.scan at (X, Y, th) into ``out[N]``: mounts ``mount[N, 4]`` rows (x, y, cos delta, sin delta)."""
+def scan(
+    X: float,
+    Y: float,
+    th: float,
+    segs: Any,
+    circ: Any,
+    mount: Any,
+    son: Any,
+    rmax: float,
+    ring: float,
+    rng: Any,
+    out: Any,
+    near_segs: Any,
+    near_circ: Any,
+) -> None:
+    """sonar.scan at (X, Y, th) into ``out[N]``: mounts ``mount[N, 4]`` rows (x, y, cos delta, sin delta).
+
+    Only obstacles within ``rmax`` plus the ring radius ``ring`` of the robot (copied, in order, into
+    the scratch ``near_*`` arrays) can give an echo that is not lost, so the beams see only those.
+    """
     c, s = math.cos(th), math.sin(th)
     n = mount.shape[0]
+    ks = 0
+    lim = (rmax + ring) * (1.0 + 1e-9) + 1e-9
+    for i in range(segs.shape[0]):
+        px, py = X - segs[i, 0], Y - segs[i, 1]
+        tt = _clip01((px * segs[i, 2] + py * segs[i, 3]) * (segs[i, 4] * segs[i, 4]))
+        qx, qy = px - tt * segs[i, 2], py - tt * segs[i, 3]
+        if qx * qx + qy * qy <= lim * lim or not (qx * qx + qy * qy < _INF):
+            near_segs[ks, :] = segs[i, :]
+            ks += 1
+    kc = 0
+    for i in range(circ.shape[0]):
+        dx, dy = circ[i, 0] - X, circ[i, 1] - Y
+        lc = lim + circ[i, 2] * (1.0 + 1e-9)
+        if dx * dx + dy * dy <= lc * lc or not (dx * dx + dy * dy < _INF):
+            near_circ[kc, :] = circ[i, :]
+            kc += 1
+    sg, cr = near_segs[:ks], near_circ[:kc]
     for k in range(n):
         bx, by, bc, bs = mount[k, 0], mount[k, 1], mount[k, 2], mount[k, 3]
-        out[k] = _beam(X + c * bx - s * by, Y + s * bx + c * by, c * bc - s * bs, s * bc + c * bs, segs, circ, son, rmax)
+        out[k] = _beam(X + c * bx - s * by, Y + s * bx + c * by, c * bc - s * bs, s * bc + c * bs, sg, cr, son, rmax)
     if son[8] > 0.0:
         # the reference draws n normals (noise on echoes only), then n uniforms for dropouts, then n for invalid readings
         for k in range(n):
@@ -416,6 +451,10 @@ def episode(
     window_ticks, progress_m, max_evals = int(lim[4]), lim[5], int(lim[6])
     n = mount.shape[0]
     d = np.empty(n)
+    near_segs, near_circ = np.empty_like(segs), np.empty_like(circ)
+    ring = 0.0
+    for k in range(n):
+        ring = max(ring, math.hypot(mount[k, 0], mount[k, 1]))
     x, y, th, c = x0, y0, th0, c0
     min_c = c0
     if record:
@@ -434,7 +473,7 @@ def episode(
         if k == last:
             t_end = t
             break
-        scan(x, y, th, segs, circ, mount, son, rmax, rng, d)
+        scan(x, y, th, segs, circ, mount, son, rmax, ring, rng, d, near_segs, near_circ)
         xi = _wrap_angle(_wrap_angle(math.atan2(gy - y, gx - x)) - th)
         r = run(d, rho, xi)
         leaf = r[0]
