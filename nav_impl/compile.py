@@ -12,11 +12,13 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import Any, cast, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from nav_impl.ops import NUMPY, Ops
 from spec.derived import param_values
 from spec.params import Params
 from spec.pipeline import Pipeline, eq5_distance
@@ -81,15 +83,18 @@ def _finite_only(f: Callable[[float], float]) -> Callable[[float], float]:
     return g
 
 
-_NAMESPACE: dict[str, Any] = {
-    "_sqrt": _safe_sqrt,
-    "_div": _div,
-    "_tan": _finite_only(math.tan),
-    "_cos": _finite_only(math.cos),
-    "_sin": _finite_only(math.sin),
-    "_atan2": math.atan2,
-    "_INF": math.inf,
-}
+#: The names the generated scalar source calls (read-only: the translation validation models each).
+SCALAR_NAMESPACE: Mapping[str, Any] = MappingProxyType(
+    {
+        "_sqrt": _safe_sqrt,
+        "_div": _div,
+        "_tan": _finite_only(math.tan),
+        "_cos": _finite_only(math.cos),
+        "_sin": _finite_only(math.sin),
+        "_atan2": math.atan2,
+        "_INF": math.inf,
+    }
+)
 
 
 @dataclass(frozen=True)
@@ -115,8 +120,8 @@ class CompiledTree:
 
     def batch(self, d: ArrayLike, rho: ArrayLike = math.inf) -> NDArray[np.int32]:
         """Leaf index for every row of raw readings d[B, N] (rho broadcasts to [B])."""
-        b = _batch(d, rho, 0.0, len(self.params.sensors))
-        return _leaves(self.batched, b)
+        with np.errstate(all="ignore"):
+            return _leaves(self.batched, make_batch(d, rho, 0.0, len(self.params.sensors)))
 
     def batch_states(self, d: ArrayLike, rho: ArrayLike = math.inf) -> NDArray[np.int8]:
         """State code for every row (see ``State.from_code``)."""
@@ -256,7 +261,7 @@ def _function(
 
 
 def _exec(src: str, name: str) -> Any:
-    namespace = dict(_NAMESPACE)
+    namespace = dict(SCALAR_NAMESPACE)
     exec(compile(src, "<navproof-supervisor>", "exec"), namespace)
     return namespace[name]
 
@@ -265,51 +270,36 @@ def _exec(src: str, name: str) -> Any:
 
 
 @dataclass
-class _Batch:
-    """One batch being evaluated: raw readings d[B, N], rho[B], xi[B], and the values of Named
-    quantities and distances computed so far."""
+class Batch:
+    """One batch being evaluated: raw readings d[B, N], rho[B], xi[B], the operators every
+    closure calls (numpy, or a symbolic implementation), and the values of Named quantities and
+    distances computed so far."""
 
     d: NDArray[np.float64]
     rho: NDArray[np.float64]
     xi: NDArray[np.float64]
+    ops: Ops = NUMPY
     named: dict[object, NDArray[Any]] = field(default_factory=dict)
 
 
-def _batch(d: ArrayLike, rho: ArrayLike, xi: ArrayLike, n: int) -> _Batch:
-    d = np.asarray(d, dtype=float)
-    assert d.ndim == 2 and d.shape[1] == n, d.shape
-    rows = d.shape[:1]
-    return _Batch(d, np.broadcast_to(np.asarray(rho, dtype=float), rows), np.broadcast_to(np.asarray(xi, dtype=float), rows))
+def make_batch(d: ArrayLike, rho: ArrayLike, xi: ArrayLike, n: int, ops: Ops = NUMPY) -> Batch:
+    """A batch of ``n``-reading rows with the operators ``ops`` (which read the inputs)."""
+    return Batch(*ops.inputs(d, rho, xi, n), ops=ops)
 
 
-_Column = Callable[[_Batch], NDArray[Any]]
+_Column = Callable[[Batch], NDArray[Any]]
 #: A tree's evaluation: write the leaf index of every row selected by ``mask`` into ``out``.
-_BatchTree = Callable[[_Batch, str, NDArray[np.bool_], NDArray[np.int32]], None]
+_BatchTree = Callable[[Batch, str, NDArray[np.bool_], NDArray[np.int32]], None]
 
-_NP_CMP = {"<": np.less, "<=": np.less_equal, ">": np.greater, ">=": np.greater_equal}
+_CMP = {"<": "less", "<=": "less_equal", ">": "greater", ">=": "greater_equal"}
 
 
-def _leaves(tree: _BatchTree, b: _Batch) -> NDArray[np.int32]:
-    out = np.full(b.d.shape[0], -1, dtype=np.int32)
-    tree(b, "", np.ones(b.d.shape[0], dtype=bool), out)
-    assert (out >= 0).all()
+def _leaves(tree: _BatchTree, b: Batch) -> NDArray[np.int32]:
+    ops = b.ops
+    out = ops.index_column(b.d, -1)
+    tree(b, "", ops.every_row(b.d), out)
+    assert ops.assigned(out)
     return out
-
-
-def _quiet(f: Callable[..., NDArray[Any]]) -> Callable[..., NDArray[Any]]:
-    """``f`` with numpy's floating-point warnings off: NaN and inf are values here, and
-    np.where evaluates both sides of every Select."""
-
-    def g(*args: NDArray[Any]) -> NDArray[Any]:
-        with np.errstate(all="ignore"):
-            return np.asarray(f(*args))
-
-    return g
-
-
-_TAN, _COS, _SIN, _ATAN2 = _quiet(np.tan), _quiet(np.cos), _quiet(np.sin), _quiet(np.arctan2)
-_MUL, _DIV, _SQRT = _quiet(np.multiply), _quiet(np.divide), _quiet(np.sqrt)
-_ADD, _SUB = _quiet(np.add), _quiet(np.subtract)
 
 
 @final
@@ -332,100 +322,102 @@ class _BatchGen(Algebra[_Column, _Column, _BatchTree]):
 
     def param(self, node: Param) -> _Column:
         value = self.values[node.name]
-        return lambda b: np.full(b.d.shape[0], value)
+        return lambda b: b.ops.full(b.d, value)
 
     def const(self, node: Const) -> _Column:
         value = float(node.value)
-        return lambda b: np.full(b.d.shape[0], value)
+        return lambda b: b.ops.full(b.d, value)
 
     def named(self, node: Named, expr: _Column) -> _Column:
         assert self.named_nodes.setdefault(node.name, node) == node, node.name  # names are unique
         return _cached(node, expr)
 
     def minimum(self, node: Min, args: tuple[_Column, ...]) -> _Column:
-        def column(b: _Batch) -> NDArray[Any]:
+        def column(b: Batch) -> NDArray[Any]:
             out = args[0](b)
             for a in args[1:]:
-                out = np.minimum(out, a(b))
+                out = b.ops.minimum(out, a(b))
             return out
 
         return column
 
     def add(self, node: Add, a: _Column, b: _Column) -> _Column:
-        return lambda x: _ADD(a(x), b(x))
+        return lambda x: x.ops.add(a(x), b(x))
 
     def sub(self, node: Sub, a: _Column, b: _Column) -> _Column:
-        return lambda x: _SUB(a(x), b(x))
+        return lambda x: x.ops.subtract(a(x), b(x))
 
     def reading(self, node: Reading) -> _Column:
-        return lambda b: b.d[:, node.index]
+        return lambda b: b.ops.column(b.d, node.index)
 
     def bearing(self, node: Bearing) -> _Column:
         return lambda b: b.xi
 
     def mul(self, node: Mul, a: _Column, b: _Column) -> _Column:
-        return lambda x: _MUL(a(x), b(x))
+        return lambda x: x.ops.multiply(a(x), b(x))
 
     def div(self, node: Div, a: _Column, b: _Column) -> _Column:
-        return lambda x: _DIV(a(x), b(x))
+        return lambda x: x.ops.divide(a(x), b(x))
 
     def neg(self, node: Neg, a: _Column) -> _Column:
-        return lambda x: -a(x)
+        return lambda x: x.ops.negative(a(x))
 
     def sqrt(self, node: Sqrt, a: _Column) -> _Column:
-        return lambda x: _SQRT(a(x))
+        return lambda x: x.ops.sqrt(a(x))
 
     def abs(self, node: Abs, a: _Column) -> _Column:
-        return lambda x: np.abs(a(x))
+        return lambda x: x.ops.abs(a(x))
 
     def select(self, node: Select, cond: _Column, a: _Column, b: _Column) -> _Column:
-        return lambda x: np.where(cond(x), a(x), b(x))
+        return lambda x: x.ops.where(cond(x), a(x), b(x))
 
     def tan(self, node: Tan, a: _Column) -> _Column:
-        return lambda x: _TAN(a(x))
+        return lambda x: x.ops.tan(a(x))
 
     def cos(self, node: Cos, a: _Column) -> _Column:
-        return lambda x: _COS(a(x))
+        return lambda x: x.ops.cos(a(x))
 
     def sin(self, node: Sin, a: _Column) -> _Column:
-        return lambda x: _SIN(a(x))
+        return lambda x: x.ops.sin(a(x))
 
     def atan2(self, node: Atan2, y: _Column, x: _Column) -> _Column:
-        return lambda b: _ATAN2(y(b), x(b))
+        return lambda b: b.ops.arctan2(y(b), x(b))
 
     def cmp(self, node: Cmp, a: _Column, b: _Column) -> _Column:
-        op = _quiet(_NP_CMP[node.op])
-        return lambda x: op(a(x), b(x))
+        op = _CMP[node.op]
+        return lambda x: getattr(x.ops, op)(a(x), b(x))
 
     def and_(self, node: And, args: tuple[_Column, ...]) -> _Column:
-        return lambda x: np.logical_and.reduce([a(x) for a in args])
+        return lambda x: x.ops.all_of([a(x) for a in args])
 
     def or_(self, node: Or, args: tuple[_Column, ...]) -> _Column:
-        return lambda x: np.logical_or.reduce([a(x) for a in args])
+        return lambda x: x.ops.any_of([a(x) for a in args])
 
     def not_(self, node: Not, arg: _Column) -> _Column:
-        return lambda x: ~arg(x)
+        return lambda x: x.ops.invert(arg(x))
 
     def invalid(self, node: Invalid) -> _Column:
-        def column(x: _Batch) -> NDArray[Any]:
-            col = x.d[:, node.index]
-            return ~((col >= 0.0) & (col < np.inf))
+        def column(x: Batch) -> NDArray[Any]:
+            ops = x.ops
+            col = ops.column(x.d, node.index)
+            return ops.invert(ops.both(ops.greater_equal(col, 0.0), ops.less(col, np.inf)))
 
         return column
 
     def leaf(self, node: Leaf) -> _BatchTree:
-        def assign(x: _Batch, path: str, mask: NDArray[np.bool_], out: NDArray[np.int32]) -> None:
-            out[mask] = self.leaf_index[path]
+        def assign(x: Batch, path: str, mask: NDArray[np.bool_], out: NDArray[np.int32]) -> None:
+            x.ops.put(out, mask, self.leaf_index[path])
 
         return assign
 
     def branch(self, node: Branch, cond: _Column, then: _BatchTree, else_: _BatchTree) -> _BatchTree:
-        def assign(x: _Batch, path: str, mask: NDArray[np.bool_], out: NDArray[np.int32]) -> None:
-            if not mask.any():
+        def assign(x: Batch, path: str, mask: NDArray[np.bool_], out: NDArray[np.int32]) -> None:
+            ops = x.ops
+            if not ops.any(mask):
                 return
             c = cond(x)
-            then(x, path + "T", mask & c, out)
-            else_(x, path + "E", mask & ~c, out)
+            then(x, path + "T", ops.both(mask, c), out)
+            else_(x, path + "E", ops.both(mask, ops.invert(c)), out)
 
         return assign
 
@@ -433,7 +425,7 @@ class _BatchGen(Algebra[_Column, _Column, _BatchTree]):
 def _cached(key: object, column: _Column) -> _Column:
     """``column`` computed once per batch."""
 
-    def get(b: _Batch) -> NDArray[Any]:
+    def get(b: Batch) -> NDArray[Any]:
         if key not in b.named:
             b.named[key] = column(b)
         return b.named[key]
@@ -523,8 +515,9 @@ class CompiledPipeline:
     def distance(self, d: ArrayLike, i: int) -> NDArray[np.float64]:
         """D_i of Eq. 5 with its clip for raw readings d[B, N]: the evaluator's own column, and
         nothing downstream of it (what the z3 doubles encoding inverts reading by reading)."""
-        b = _batch(d, math.inf, 0.0, len(self.tree.params.sensors))
-        return np.broadcast_to(self._distances[i](b), b.d.shape[:1])
+        with np.errstate(all="ignore"):
+            b = make_batch(d, math.inf, 0.0, len(self.tree.params.sensors))
+            return np.broadcast_to(self._distances[i](b), b.d.shape[:1])
 
     def run(self, d: Sequence[float], rho: float = math.inf, xi: float = 0.0) -> Run:
         """The decision for one raw reading vector, goal distance and goal bearing."""
@@ -533,16 +526,23 @@ class CompiledPipeline:
 
     def batch(self, d: ArrayLike, rho: ArrayLike = math.inf, xi: ArrayLike = 0.0) -> BatchRun:
         """The decisions for raw readings d[B, N] (rho and xi broadcast to [B])."""
-        b = _batch(d, rho, xi, len(self.tree.params.sensors))
+        with np.errstate(all="ignore"):
+            return self.evaluate(make_batch(d, rho, xi, len(self.tree.params.sensors)))
+
+    def evaluate(self, b: Batch) -> BatchRun:
+        """The decisions for a batch, every operation through the batch's operators (numpy's, or
+        a symbolic implementation of them: what the translation validation runs)."""
+        ops = b.ops
         leaf = _leaves(self.tree.batched, b)
-        codes = self.tree.leaf_codes[leaf]
-        v, w = np.zeros(len(leaf)), np.zeros(len(leaf))
+        codes = ops.take(self.tree.leaf_codes, leaf)
+        v, w = ops.full(b.d, 0.0), ops.full(b.d, 0.0)
         for code, (cv, cw) in enumerate(self._commands):
-            rows = codes == code
-            if rows.any():
-                v[rows], w[rows] = cv(b)[rows], cw(b)[rows]
-        invalid = np.stack([np.broadcast_to(col(b), leaf.shape) for col in self._invalid], axis=1)
-        reported = np.stack([np.broadcast_to(col(b), leaf.shape) for col in self._reported], axis=1)
+            rows = ops.equal(codes, code)
+            if ops.any(rows):
+                ops.put_rows(v, rows, cv(b))
+                ops.put_rows(w, rows, cw(b))
+        invalid = ops.stack([col(b) for col in self._invalid], leaf)
+        reported = ops.stack([col(b) for col in self._reported], leaf)
         return BatchRun(leaf, invalid, reported, v, w)
 
     def probe(
@@ -552,10 +552,13 @@ class CompiledPipeline:
         (Named quantities such as ``"x_k[Forward]"``, or ``"D0"``, ...) fixed to the given values, so
         that one stage of the decision runs on inputs of the caller's choosing through the
         evaluator's own code for everything downstream (what the IMPL-* checks sample)."""
+        with np.errstate(all="ignore"):
+            return self._probe(make_batch(d, rho, xi, len(self.tree.params.sensors)), given or {})
+
+    def _probe(self, b: Batch, given: Mapping[str, ArrayLike]) -> Probe:
         n = len(self.tree.params.sensors)
-        b = _batch(d, rho, xi, n)
         rows = b.d.shape[:1]
-        for name, value in (given or {}).items():
+        for name, value in given.items():
             key: object = ("D", int(name[1:])) if name in {f"D{i}" for i in range(n)} else self._named[name]
             b.named[key] = np.broadcast_to(np.asarray(value, dtype=float), rows)
         reported = np.stack([np.broadcast_to(col(b), rows) for col in self._reported], axis=1)
@@ -601,4 +604,14 @@ def compile_pipeline(pipeline: Pipeline, params: Params) -> CompiledPipeline:
     )
 
 
-__all__ = ["CompiledPipeline", "CompiledTree", "Probe", "compile_pipeline", "compile_tree"]
+__all__ = [
+    "SCALAR_NAMESPACE",
+    "Batch",
+    "BatchRun",
+    "CompiledPipeline",
+    "CompiledTree",
+    "Probe",
+    "compile_pipeline",
+    "compile_tree",
+    "make_batch",
+]
