@@ -535,7 +535,7 @@ class CompiledPipeline:
         ops = b.ops
         leaf = _leaves(self.tree.batched, b)
         codes = ops.take(self.tree.leaf_codes, leaf)
-        v, w = ops.full(b.d, 0.0), ops.full(b.d, 0.0)
+        v, w = ops.zeros(b.d), ops.zeros(b.d)
         for code, (cv, cw) in enumerate(self._commands):
             rows = ops.equal(codes, code)
             if ops.any(rows):

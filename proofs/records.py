@@ -284,6 +284,45 @@ class Behaviour:
 
 
 @dataclass(frozen=True)
+class Output:
+    """What one side of a translation validation computes on an input: the state and (v, omega);
+    ``error`` is the exception the code raised instead, if it did."""
+
+    state: str
+    v_mps: float
+    omega_radps: float
+    error: str = ""
+
+    def line(self) -> str:
+        """The output in one line."""
+        if self.error:
+            return f"raises={self.error}"
+        return f"state={self.state} v_mps={value_line(self.v_mps, 17)} omega_radps={value_line(self.omega_radps, 17)}"
+
+
+@dataclass(frozen=True)
+class Distinguishing:
+    """An input on which the generated code and the z3 model differ (``output`` names what
+    differs), replayed through the code and through the model's terms evaluated at the input."""
+
+    form: str
+    output: str
+    ranges_m: tuple[float, ...]
+    rho_m: float
+    xi_rad: float
+    code: Output
+    model: Output
+
+    def line(self) -> str:
+        """The distinguishing input and both outputs in one line."""
+        return (
+            f"form={self.form} differs={self.output} ranges_m={value_line(self.ranges_m, 17)} "
+            f"rho_m={value_line(self.rho_m, 17)} xi_rad={value_line(self.xi_rad, 17)} "
+            f"code: {self.code.line()} model: {self.model.line()}"
+        )
+
+
+@dataclass(frozen=True)
 class SmtWitness:
     """A replayed input (with its behaviour and semantics), or the unreachable state, or dead paths."""
 
@@ -292,9 +331,12 @@ class SmtWitness:
     semantics: str = ""
     unreachable_state: str = ""
     dead_paths: tuple[str, ...] = ()
+    distinguishing: Distinguishing | None = None  # IMPL-CONTROLLER-EQUIV
 
     def line(self) -> str:
         """The witness in one line."""
+        if self.distinguishing is not None:
+            return self.distinguishing.line()
         if self.inputs is not None:
             b = f" {self.behaviour.line()}" if self.behaviour is not None else ""
             return f"{self.inputs.line()}{b} semantics={self.semantics}"
@@ -317,6 +359,34 @@ class NodeCoverage:
 
 
 @dataclass(frozen=True)
+class EquivQuery:
+    """One question of a translation validation: is ``output`` the same at ``leaf`` (the model's
+    leaf path, "" for every input at once)? ``answer``: identical (the same z3 term), unsat
+    (proved by the solver), sat (a distinguishing model) or unknown."""
+
+    output: str
+    leaf: str
+    answer: str
+    seconds: float
+
+
+@dataclass(frozen=True)
+class Equivalence:
+    """What a translation validation proved, over which inputs, under which assumptions: the
+    form, the equality used, the helpers whose models were proved equal to an IEEE operation, the
+    outputs whose terms call an uninterpreted trigonometric function, and every question."""
+
+    form: str
+    equality: str
+    domain: str
+    assumptions: tuple[str, ...]
+    helpers: tuple[str, ...]
+    trig_outputs: tuple[str, ...]
+    queries: tuple[EquivQuery, ...]
+    build_s: float
+
+
+@dataclass(frozen=True)
 class SmtDetails:
     """What the prover asked: questions, semantics, per-node coverage, and an unreplayed model."""
 
@@ -325,6 +395,7 @@ class SmtDetails:
     coverage: tuple[NodeCoverage, ...] = ()
     dead_paths: tuple[str, ...] = ()
     unreplayed: Inputs | None = None
+    equivalence: Equivalence | None = None  # IMPL-CONTROLLER-EQUIV
 
     def node(self, path: str) -> NodeCoverage | None:
         """The coverage record of the node at ``path``, if there is one."""

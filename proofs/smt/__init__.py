@@ -22,8 +22,33 @@ def _check(prop: Property, config: Config, budget_s: float) -> Outcome:
     return decide(prop, supervisor_tree(config.variant, config.params), config.params, budget_s)
 
 
+def _equivalence(form: str, config: Config, budget_s: float) -> Outcome:
+    from nav_impl.controller import compiled_pipeline
+    from proofs.smt.equivalence import validate
+    from spec.pipeline import pipeline
+
+    c = config
+    cp = compiled_pipeline(c.variant, c.params, c.law, c.policy)
+    return validate(form, cp, pipeline(c.variant, c.params, c.law, c.policy), c.params, budget_s)
+
+
 def obligations(selected: Sequence[Selected]) -> list[Obligation]:
-    """One obligation per applicable catalogue property and selected configuration."""
+    """One obligation per applicable catalogue property and selected configuration, and the
+    translation validation of each generated form (IMPL-CONTROLLER-EQUIV-*)."""
+    equiv = [
+        Obligation(
+            id=f"IMPL-CONTROLLER-EQUIV-{form.upper()}",
+            kind="smt",
+            statement=f"the generated {form} controller computes the z3 model's (state, v, omega) bit for bit "
+            "(NaN equal to NaN) and never raises, for every double reading, rho and xi",
+            role=sel.role,
+            variant=sel.config.name,
+            check=partial(_equivalence, form, sel.config),
+            stage="smt",
+        )
+        for sel in selected
+        for form in ("scalar", "numpy")
+    ]
     return [
         Obligation(
             id=p.id,
@@ -36,4 +61,4 @@ def obligations(selected: Sequence[Selected]) -> list[Obligation]:
         )
         for sel in selected
         for p in properties_for(sel.config.variant)
-    ]
+    ] + equiv

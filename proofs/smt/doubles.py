@@ -204,10 +204,10 @@ class DoubleArithmetic:
             args = sorted(args, key=lambda x: x.get_id())
         out = args[0]
         for x in args[1:]:
-            keep = z3.If(z3.fpLT(x, out), x, out)
-            if self.flavour == "numpy":  # np.minimum propagates NaN from either side
-                keep = z3.If(z3.Or(z3.fpIsNaN(x), z3.fpIsNaN(out)), z3.fpNaN(F64), keep)
-            out = keep
+            if self.flavour == "numpy":  # np.minimum(out, x): NaN from either side, else x unless out < x
+                out = z3.If(z3.Or(z3.fpIsNaN(out), z3.fpIsNaN(x)), z3.fpNaN(F64), z3.If(z3.fpLT(out, x), out, x))
+            else:
+                out = z3.If(z3.fpLT(x, out), x, out)
         if order_free:
             self._order_free.add(out.get_id())
         return out
