@@ -31,6 +31,7 @@ from proofs.records import Distinguishing, Equivalence, EquivQuery, Output, SmtD
 from proofs.results import Verdict
 from proofs.smt.claims import Search
 from proofs.smt.doubles import DoubleArithmetic, DoubleEncoding, PipelineTerms, fp, pipeline_terms, to_float
+from proofs.smt.image import distance
 from proofs.smt.interpret import HELPERS, NotTheRunningCode, UnsupportedCode, helper_proved, run_source
 from proofs.smt.numpy_ops import Z3NumpyOps, map_ints
 from proofs.smt.term import TreeTerm
@@ -329,6 +330,11 @@ def validate(form: str, cp: CompiledPipeline, pipe: Pipeline, params: Params, bu
     return Outcome(Verdict.proved, message=msg, details=details())
 
 
+def _same_double(x: z3.FPRef, value: float) -> z3.BoolRef:
+    """x is exactly ``value`` (NaN for NaN)."""
+    return z3.fpIsNaN(x) if math.isnan(value) else x == fp(value)
+
+
 def _as_bitvector(t: z3.ExprRef) -> z3.BitVecRef:
     """An If-tree over small int constants as the same tree over 8-bit vectors."""
     if z3.is_int_value(t):
@@ -351,7 +357,7 @@ class _Search:
     def __init__(
         self, form: str, cp: CompiledPipeline, pipe: Pipeline, params: Params, model: PipelineTerms, code: CodeTerms, flavour: str
     ) -> None:
-        self.form, self.cp, self.model = form, cp, model
+        self.form, self.cp, self.model, self.params = form, cp, model, params
         self.enc = DoubleEncoding(params, "double")
         q = self.enc.point
         self.abstract = TreeTerm(pipe.tree, DoubleArithmetic(q, param_values(params), flavour))
@@ -378,9 +384,8 @@ class _Search:
         s = z3.Solver() if _calls_trig(c) or _calls_trig(m) else z3.SolverFor("QF_FP")
         # Over every input (the leaves identity settled cannot differ, and saying so slows z3).
         s.add(*self.enc.constraints(), differ)
-        p = self.model.point
+        p, q = self.model.point, self.enc.point
         search = Search()
-        last = ""
         for _ in range(MAX_ROUNDS):
             left = deadline - time.monotonic()
             if left <= 0:
@@ -402,10 +407,17 @@ class _Search:
             what = _differs(got, want)
             if what and not want.error:
                 return "sat", Distinguishing(self.form, what, tuple(d), rho, xi, got, want)
-            last = f"ranges_m={list(d)!r}, rho_m={rho!r}, xi_rad={xi!r}"
-            if not refine and not pins:
-                return "sat", f"a model that does not replay ({last}): toolkit bug"
-            s.add(*refine, *pins)  # the readings' true D_i, and the form's own trig values there
+            # The code may tell apart readings the model does not (a mutated guard: d = 0.0 vs a
+            # re-chosen reading of the same D_i): teach z3 the true D_i of its own readings too.
+            own = [to_float(mod.eval(x, model_completion=True)) for x in q.d]
+            facts = [
+                z3.Implies(x == fp(v), _same_double(X, distance(self.params, i, v)))
+                for i, (x, X, v) in enumerate(zip(q.d, q.D, own))
+            ]
+            facts = [f for f in facts if not z3.is_true(mod.eval(f, model_completion=True))]
+            if not refine and not pins and not facts:
+                return "sat", f"a model that does not replay (ranges_m={list(d)!r}, rho_m={rho!r}, xi_rad={xi!r}): toolkit bug"
+            s.add(*refine, *pins, *facts)  # the readings' true D_i, and the form's own trig values there
         return "unknown", None
 
 
