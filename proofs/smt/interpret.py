@@ -58,7 +58,7 @@ def libm_hypothesis(term: z3.FuncDeclRef, arg: z3.FPRef) -> z3.BoolRef:
 @dataclass(frozen=True)
 class Helper:
     """A namespace helper: its model over z3 doubles read off its source in nav_impl.compile, the
-    IEEE operation it is proved equal to (``proved_helpers``), and the cases the proof splits on."""
+    IEEE operation it is proved equal to (``helper_proved``)."""
 
     name: str
     arity: int
