@@ -369,6 +369,56 @@ class EpisodeLimits:
 
 
 @dataclass(frozen=True)
+class SeedRun:
+    """One seed's search at the campaign's budget: its verdict and the examples it drew (up to and
+    including the first failure); ``cut`` when the time budget ended it early."""
+
+    seed: int
+    verdict: Verdict
+    examples: int
+    cut: bool = False
+
+
+@dataclass(frozen=True)
+class SeedStability:
+    """The campaign run at several seeds with the same examples each: its verdict is stable when
+    every seed agrees, else seed-dependent, refuted at ``refuted`` of ``len(runs)`` seeds."""
+
+    examples_per_seed: int
+    runs: tuple[SeedRun, ...]
+    refuted: int
+    stable: bool
+
+    def __post_init__(self) -> None:
+        assert self.runs, "a stability record needs at least one seed"
+        assert self.refuted == sum(r.verdict is Verdict.refuted for r in self.runs), (self.refuted, self.runs)
+        assert self.stable == (self.refuted in (0, len(self.runs))), (self.stable, self.refuted)
+
+    @staticmethod
+    def of(examples_per_seed: int, runs: tuple[SeedRun, ...]) -> SeedStability:
+        """The record of ``runs``, with its counts."""
+        refuted = sum(r.verdict is Verdict.refuted for r in runs)
+        return SeedStability(examples_per_seed, runs, refuted, refuted in (0, len(runs)))
+
+    @property
+    def seeds(self) -> tuple[int, ...]:
+        """The seeds searched, in order."""
+        return tuple(r.seed for r in self.runs)
+
+    def rate(self) -> str:
+        """``refuted at 3/10 seeds``."""
+        return f"refuted at {self.refuted}/{len(self.runs)} seeds"
+
+    def line(self) -> str:
+        """``seed-dependent: refuted at 3/10 seeds (0, 4, 7), 50 examples each`` or ``stable: ...``."""
+        at = [str(r.seed) for r in self.runs if r.verdict is Verdict.refuted]
+        which = f" ({', '.join(at)})" if at and not self.stable else ""
+        span = f"seeds {self.runs[0].seed}-{self.runs[-1].seed}"
+        kind = "stable" if self.stable else "seed-dependent"
+        return f"{kind}: {self.rate()}{which} over {span}, {self.examples_per_seed} examples each"
+
+
+@dataclass(frozen=True)
 class FuzzDetails:
     """What a campaign searched: property, sonar, seed, counts, closest call, the saved scenario."""
 
@@ -386,6 +436,7 @@ class FuzzDetails:
     scenario_file: str = ""  # where the counterexample was saved
     scenario_json: str = ""  # the counterexample's scenario document, when it was not saved
     replayed: bool | None = None  # whether the saved counterexample replays bit for bit
+    stability: SeedStability | None = None  # the verdict over several seeds (check's budgets)
 
 
 @dataclass(frozen=True)

@@ -38,6 +38,8 @@ if TYPE_CHECKING:
 #: Most worker lanes ``--jobs`` may ask for: each lane is a process that forks one more per check,
 #: so a mistyped ``--jobs 100`` would fork far past any machine's cores instead of being refused.
 MAX_JOBS = 16
+#: Seeds every campaign of check searches (``--seed`` .. ``--seed + SEEDS - 1``).
+SEEDS = 10
 
 
 def budgets(fast: bool, seed: int, jobs: int) -> Budget:
@@ -46,9 +48,21 @@ def budgets(fast: bool, seed: int, jobs: int) -> Budget:
     from proofs.report.evidence import Budget
 
     sensors = SONAR_MODELS
+    # Each campaign runs at SEEDS seeds so that its verdict says whether it depends on the seed.
     if fast:
-        return Budget("fast", proof_timeout_s=60.0, search_timeout_s=120.0, examples=50, seed=seed, sensors=sensors, jobs=jobs)
-    return Budget("thorough", proof_timeout_s=120.0, search_timeout_s=300.0, examples=300, seed=seed, sensors=sensors, jobs=jobs)
+        return Budget(
+            "fast", proof_timeout_s=60.0, search_timeout_s=120.0, examples=50, seed=seed, seeds=SEEDS, sensors=sensors, jobs=jobs
+        )
+    return Budget(
+        "thorough",
+        proof_timeout_s=120.0,
+        search_timeout_s=900.0,
+        examples=300,
+        seed=seed,
+        seeds=SEEDS,
+        sensors=sensors,
+        jobs=jobs,
+    )
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -94,7 +108,9 @@ def obligations(sel: Sequence[Selected], budget: Budget, save_dir: Path) -> list
 
     return [
         *proof_obligations(sel),
-        *search_obligations(sel, examples=budget.examples, seed=budget.seed, sensors=budget.sensors, save_dir=str(save_dir)),
+        *search_obligations(
+            sel, examples=budget.examples, seed=budget.seed, seeds=budget.seeds, sensors=budget.sensors, save_dir=str(save_dir)
+        ),
     ]
 
 

@@ -11,8 +11,9 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from functools import partial
 
+from nav_impl.sim.episode import run_episode
 from nav_impl.sim.sonar import SONAR_MODELS
-from proofs.fuzz.campaign import PROPERTIES, run_campaign
+from proofs.fuzz.campaign import PROPERTIES, EpisodeRunner, run_campaign
 from proofs.fuzz.paper import STATEMENT, run_paper_experiment
 from proofs.obligation import Obligation, Outcome
 from spec.configs import Config, Selected
@@ -28,12 +29,23 @@ def _campaign_check(
     sensor: str,
     examples: int,
     seed: int,
+    seeds: int,
     save_dir: str | None,
     progress: ExampleProgress | None,
+    runner: EpisodeRunner,
     budget_s: float,
 ) -> Outcome:
     return run_campaign(
-        prop_id, sel.config, sensor, examples=examples, seed=seed, budget_s=budget_s, save_dir=save_dir, progress=progress
+        prop_id,
+        sel.config,
+        sensor,
+        examples=examples,
+        seed=seed,
+        seeds=seeds,
+        budget_s=budget_s,
+        save_dir=save_dir,
+        progress=progress,
+        runner=runner,
     )
 
 
@@ -45,12 +57,17 @@ def obligations(
     sensors: Sequence[str],
     save_dir: str | None,
     progress: ExampleProgress | None = None,
+    seeds: int = 1,
+    runner: EpisodeRunner = run_episode,
 ) -> list[Obligation]:
-    """Collision and deadlock campaigns for every selected configuration and sonar model."""
+    """Collision and deadlock campaigns for every selected configuration and sonar model, each at
+    seeds ``seed`` .. ``seed + seeds - 1`` with ``examples`` each; ``runner`` runs the episodes."""
     if isinstance(examples, bool) or not isinstance(examples, int) or examples < 1:
         raise InputError(f"examples={examples!r}: expected a positive integer")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise InputError(f"seed={seed!r}: expected a non-negative integer")
+    if isinstance(seeds, bool) or not isinstance(seeds, int) or seeds < 1:
+        raise InputError(f"seeds={seeds!r}: expected a positive integer")
     for s in sensors:
         if s not in SONAR_MODELS:
             raise InputError(f"sensor={s!r}: expected one of {', '.join(SONAR_MODELS)}")
@@ -59,7 +76,7 @@ def obligations(
         for sensor in sensors:
             for prop in PROPERTIES.values():
                 ob_id = f"{prop.id}-{sensor.upper()}"
-                check = partial(_campaign_check, prop.id, sel, sensor, examples, seed, save_dir, progress)
+                check = partial(_campaign_check, prop.id, sel, sensor, examples, seed, seeds, save_dir, progress, runner)
                 out.append(
                     Obligation(
                         id=ob_id,

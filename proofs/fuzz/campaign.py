@@ -1,8 +1,10 @@
 """Falsification campaigns: hypothesis searches generated worlds for a collision or a deadlock.
 
 A campaign checks one property for one configuration and one sonar model. Each example is a
-whole closed-loop episode through the compiled controller; ``hypothesis.target`` climbs toward
-failures (toward zero clearance for collisions, toward long stagnation for deadlocks). A failure
+whole closed-loop episode through the compiled controller; ``hypothesis.target`` drives the
+episode's robustness down (``proofs.fuzz.robustness``: clearance and time to contact for
+collisions, stagnation and goal progress for deadlocks). Each seed draws the same examples in any
+process (``proofs.fuzz.seeding``); over several seeds, the details say at how many it was refuted. A failure
 is shrunk by hypothesis, saved as a scenario file and replayed from that file's text, bit for
 bit, before it is reported ``refuted``. A campaign that finds nothing reports ``not_refuted``
 with the number of examples it tried: never ``proved``.
@@ -14,23 +16,25 @@ import math
 import time
 from collections import Counter
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
 
 from hypothesis import HealthCheck, Phase, Verbosity, given, reject, settings, target
 from hypothesis import seed as hypothesis_seed
 
+from nav_impl.controller import Controller
 from nav_impl.sim.deadlock import Limits
-from nav_impl.sim.episode import Episode
+from nav_impl.sim.episode import Episode, run_episode
 from nav_impl.sim.kinematics import wrap
 from nav_impl.sim.reachability import reachable
 from nav_impl.sim.scenario import Scenario, loads_scenario
 from nav_impl.sim.sonar import sonar_model
 from proofs import __version__
+from proofs.fuzz.robustness import collision_robustness, deadlock_robustness
+from proofs.fuzz.seeding import campaign_seed, pinned_constants
 from proofs.fuzz.worlds import FAMILIES, FuzzCase, fuzz_cases
 from proofs.obligation import Outcome
-from proofs.records import EpisodeLimits, FuzzDetails, FuzzWitness, SonarSetup, Tally
+from proofs.records import EpisodeLimits, FuzzDetails, FuzzWitness, SeedRun, SeedStability, SonarSetup, Tally
 from proofs.render.atomic import write_text_atomic
 from proofs.results import Verdict
 from spec.configs import Config
@@ -41,33 +45,38 @@ FUZZ_LIMITS = Limits(time_limit_s=90.0, stall_s=3.0, progress_window_s=20.0, pro
 
 Progress = Callable[[int, int], None]
 
+#: Runs one episode: ``nav_impl.sim.episode.run_episode``'s signature (the compiled loop has it too).
+EpisodeRunner = Callable[..., Episode]
+
 
 @dataclass(frozen=True)
 class Property:
-    """A closed-loop property a campaign tries to refute: what refutes it, and what
-    ``hypothesis.target`` maximises to get there (larger is nearer to a failure)."""
+    """A closed-loop property a campaign tries to refute: what refutes it, and its robustness
+    (``proofs.fuzz.robustness``: larger is farther from failing), which ``hypothesis.target``
+    drives down."""
 
     id: str
     statement: str
     needs_feasibility: bool
     fails: Callable[[Episode, bool | None], bool]
-    score: Callable[[Episode, bool | None], float]
+    robustness: Callable[[Episode, bool | None, FuzzCase], float]
 
 
 def _collides(episode: Episode, feasible: bool | None) -> bool:
     return episode.outcome == "collision"
 
 
-def _closeness(episode: Episode, feasible: bool | None) -> float:
-    return -min(episode.min_clearance_m, 100.0)  # an empty world has infinite clearance
+def _clearance_robustness(episode: Episode, feasible: bool | None, case: FuzzCase) -> float:
+    return collision_robustness(episode)
 
 
 def _deadlocks(episode: Episode, feasible: bool | None) -> bool:
     return episode.outcome == "deadlock" and bool(feasible)
 
 
-def _stagnation(episode: Episode, feasible: bool | None) -> float:
-    return episode.stagnation_s if feasible else 0.0
+def _progress_robustness(episode: Episode, feasible: bool | None, case: FuzzCase) -> float:
+    # An infeasible world cannot refute the property: nothing to climb toward there.
+    return deadlock_robustness(episode, case.goal, FUZZ_LIMITS.progress_window_s) if feasible else 2.0
 
 
 PROPERTIES = {
@@ -76,7 +85,7 @@ PROPERTIES = {
         "From a collision-free start, the robot's footprint never touches an obstacle in any generated world.",
         False,
         _collides,
-        _closeness,
+        _clearance_robustness,
     ),
     "SIM-NO-DEADLOCK": Property(
         "SIM-NO-DEADLOCK",
@@ -84,7 +93,7 @@ PROPERTIES = {
         "the robot never deadlocks (stalls or stops making progress; thresholds in details).",
         True,
         _deadlocks,
-        _stagnation,
+        _progress_robustness,
     ),
 }
 
@@ -119,6 +128,92 @@ def _key(case: FuzzCase) -> str:
     return repr((case.world.obstacles, case.start, case.goal))
 
 
+@dataclass
+class _Search:
+    """What one seed's search saw (mutable while hypothesis runs it)."""
+
+    seed: int
+    examples: int = 0
+    shrink_episodes: int = 0
+    infeasible: int = 0
+    min_clearance_m: float = math.inf
+    out_of_time: bool = False
+    outcomes: Counter[str] = field(default_factory=Counter)
+    families: Counter[str] = field(default_factory=Counter)
+    failing: list[tuple[FuzzCase, Scenario, Episode, bool | None]] = field(default_factory=list)
+    failing_keys: set[str] = field(default_factory=set)
+
+
+def _search(
+    prop: Property,
+    config: Config,
+    sensor: str,
+    seed: int,
+    *,
+    examples: int,
+    t_end: float,
+    families: tuple[str, ...],
+    targeting: bool,
+    shrink: bool,
+    runner: EpisodeRunner,
+    on_example: Callable[[], None],
+) -> _Search:
+    """One hypothesis search at one seed: stops at the first failure (shrunk when ``shrink``)."""
+    found = _Search(seed)
+    controller = Controller(config.variant, config.params, law=config.law, policy_name=config.policy)
+    phases = [Phase.generate, *([Phase.target] if targeting else []), *([Phase.shrink] if shrink else [])]
+
+    @settings(
+        max_examples=examples,
+        database=None,
+        deadline=None,
+        derandomize=False,
+        print_blob=False,
+        report_multiple_bugs=False,
+        verbosity=Verbosity.quiet,
+        suppress_health_check=list(HealthCheck),
+        phases=phases,
+    )
+    @hypothesis_seed(campaign_seed(seed, prop.id, config.name, sensor))
+    @given(case=fuzz_cases(config.params, families))
+    def search(case: FuzzCase) -> None:
+        if time.monotonic() > t_end:
+            found.out_of_time = True
+            if not found.failing:
+                reject()
+            # Out of time while shrinking: answer from memory so that shrinking stops at once
+            # and hypothesis's final replay of its best example still fails.
+            if _key(case) in found.failing_keys:
+                raise _Refuted
+            return
+        sc = scenario_for(case, config, sensor, seed)
+        ep = runner(controller, sc.world, sc.start, sc.goal, sc.sonar, seed=sc.seed, limits=sc.limits)
+        feasible = _feasible(case, config) if prop.needs_feasibility else None
+        if found.failing:
+            found.shrink_episodes += 1
+        else:
+            found.examples += 1
+            found.outcomes[ep.outcome] += 1
+            found.families[case.family] += 1
+            found.min_clearance_m = min(found.min_clearance_m, ep.min_clearance_m)
+            found.infeasible += feasible is False
+            on_example()
+        # One label, not one per family: the optimiser then spends its whole budget climbing from the
+        # closest call so far (benchmarks/bench_search.py measured per-family labels as no help).
+        target(-prop.robustness(ep, feasible, case), label=prop.id)
+        if prop.fails(ep, feasible):
+            found.failing.append((case, sc, ep, feasible))
+            found.failing_keys.add(_key(case))
+            raise _Refuted
+
+    with pinned_constants():
+        try:
+            search()
+        except _Refuted:
+            pass
+    return found
+
+
 def run_campaign(
     prop: str | Property,
     config: Config,
@@ -131,91 +226,97 @@ def run_campaign(
     progress: Progress | None = None,
     families: tuple[str, ...] = FAMILIES,
     targeting: bool = True,
+    seeds: int = 1,
+    runner: EpisodeRunner = run_episode,
 ) -> Outcome:
-    """Search for a counterexample to one property (by id, or given) over worlds of ``families``;
-    see the module docstring. ``targeting=False`` drops hypothesis's target phase (to measure
-    what targeting buys)."""
+    """Search for a counterexample to one property (by id, or given) over worlds of ``families``,
+    at seeds ``seed`` .. ``seed + seeds - 1`` with ``examples`` each; see the module docstring.
+    Refuted when any seed refutes (the counterexample of the first such seed, from ``seed`` on, is
+    shrunk and reported); with more than one seed the details say at how many seeds it was refuted.
+    ``targeting=False`` drops hypothesis's target phase (to measure what targeting buys);
+    ``runner`` runs each episode (the reference simulator unless another loop is injected)."""
     prop = PROPERTIES[prop] if isinstance(prop, str) else prop
-    prop_id = prop.id
-    t_end = time.monotonic() + max(1.0, 0.85 * budget_s - 1.0)
-    stats: dict[str, Any] = {"examples": 0, "shrink_episodes": 0, "infeasible": 0, "min_clearance_m": math.inf}
-    outcomes: Counter[str] = Counter()
-    family_counts: Counter[str] = Counter()
-    failing: list[tuple[FuzzCase, Scenario, Episode, bool | None]] = []
-    failing_keys: set[str] = set()
-    out_of_time = False
+    assert seeds >= 1, seeds
+    t0 = time.monotonic()
+    t_stop = t0 + max(1.0, 0.85 * budget_s - 1.0)
+    done = 0
 
-    @settings(
-        max_examples=examples,
-        database=None,
-        deadline=None,
-        derandomize=False,
-        print_blob=False,
-        report_multiple_bugs=False,
-        verbosity=Verbosity.quiet,
-        suppress_health_check=list(HealthCheck),
-        phases=(Phase.generate, Phase.target, Phase.shrink) if targeting else (Phase.generate, Phase.shrink),
-    )
-    @hypothesis_seed(seed)
-    @given(case=fuzz_cases(config.params, families))
-    def search(case: FuzzCase) -> None:
-        nonlocal out_of_time
-        if time.monotonic() > t_end:
-            out_of_time = True
-            if not failing:
-                reject()
-            # Out of time while shrinking: answer from memory so that shrinking stops at once
-            # and hypothesis's final replay of its best example still fails.
-            if _key(case) in failing_keys:
-                raise _Refuted
-            return
-        sc = scenario_for(case, config, sensor, seed)
-        ep = sc.run()
-        feasible = _feasible(case, config) if prop.needs_feasibility else None
-        if failing:
-            stats["shrink_episodes"] += 1
-        else:
-            stats["examples"] += 1
-            outcomes[ep.outcome] += 1
-            family_counts[case.family] += 1
-            stats["min_clearance_m"] = min(stats["min_clearance_m"], ep.min_clearance_m)
-            stats["infeasible"] += feasible is False
-            if progress:
-                progress(stats["examples"], examples)
-        # One label, not one per family: the optimiser then spends its whole budget climbing from the
-        # closest call so far (benchmarks/bench_search.py measured per-family labels as no help).
-        target(prop.score(ep, feasible), label=prop_id)
-        if prop.fails(ep, feasible):
-            failing.append((case, sc, ep, feasible))
-            failing_keys.add(_key(case))
-            raise _Refuted
+    def tick() -> None:
+        nonlocal done
+        done += 1
+        if progress:
+            progress(done, examples * seeds)
 
-    try:
-        search()
-    except _Refuted:
-        pass
+    runs: list[_Search] = []
+    for k in range(seeds):
+        s = seed + k
+        # Each seed gets an even share of what is left, so a slow seed cannot starve the rest.
+        t_end = time.monotonic() + (t_stop - time.monotonic()) / (seeds - k)
+        # Only the first seed shrinks as it goes; a later seed's failure is shrunk by a rerun.
+        runs.append(
+            _search(
+                prop,
+                config,
+                sensor,
+                s,
+                examples=examples,
+                t_end=t_end,
+                families=families,
+                targeting=targeting,
+                shrink=k == 0,
+                runner=runner,
+                on_example=tick,
+            )
+        )
+    reported = next((r for r in runs if r.failing), runs[0])
+    if reported.failing and reported is not runs[0]:
+        # The same seed draws the same examples again (proofs.fuzz.seeding), now shrinking.
+        reported = _search(
+            prop,
+            config,
+            sensor,
+            reported.seed,
+            examples=examples,
+            t_end=max(t_stop, time.monotonic() + 1.0),
+            families=families,
+            targeting=targeting,
+            shrink=True,
+            runner=runner,
+            on_example=lambda: None,
+        )
+    stability = None
+    if seeds > 1:
+        stability = SeedStability.of(
+            examples,
+            tuple(
+                SeedRun(r.seed, Verdict.refuted if r.failing else Verdict.not_refuted, r.examples, r.out_of_time) for r in runs
+            ),
+        )
     sonar = sonar_model(sensor)
     details = FuzzDetails(
-        property=prop_id,
+        property=prop.id,
         sensor=sensor,
         sonar=SonarSetup(sonar.name, **{k: v for k, v in sonar.to_dict().items() if k != "model"}),
-        seed=seed,
-        examples=stats["examples"],
-        shrink_episodes=stats["shrink_episodes"],
-        outcomes=tuple(Tally(k, n) for k, n in outcomes.items()),
-        families=tuple(Tally(k, n) for k, n in family_counts.items()),
-        min_clearance_m=float(stats["min_clearance_m"]),
+        seed=reported.seed,
+        examples=reported.examples,
+        shrink_episodes=reported.shrink_episodes,
+        outcomes=tuple(Tally(k, n) for k, n in reported.outcomes.items()),
+        families=tuple(Tally(k, n) for k, n in reported.families.items()),
+        min_clearance_m=float(min(r.min_clearance_m for r in runs)),
         limits=EpisodeLimits(**FUZZ_LIMITS.to_dict()),
-        infeasible_worlds=stats["infeasible"] if prop.needs_feasibility else None,
+        infeasible_worlds=reported.infeasible if prop.needs_feasibility else None,
+        stability=stability,
     )
-    budget_note = " (time budget reached)" if out_of_time else ""
-    if not failing:
+    budget_note = " (time budget reached)" if any(r.out_of_time for r in runs) else ""
+    over = f"; {stability.line()}" if stability is not None else ""
+    if not reported.failing:
+        total = sum(r.examples for r in runs)
         return Outcome(
             Verdict.not_refuted,
-            message=f"no counterexample in {stats['examples']} examples{budget_note}; a search, not a proof",
+            message=f"no counterexample in {total} examples{budget_note}{over}; a search, not a proof",
             details=details,
         )
-    return _report(prop, config, sensor, seed, failing[-1], save_dir, details, budget_note)
+    return _report(prop, config, sensor, reported.seed, reported.failing[-1], save_dir, details, budget_note + over)
 
 
 def _report(

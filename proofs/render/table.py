@@ -5,7 +5,7 @@ from __future__ import annotations
 import textwrap
 from collections.abc import Sequence
 
-from proofs.records import SymbolicDetails
+from proofs.records import FuzzDetails, SymbolicDetails
 from proofs.results import Counts, Result
 from proofs.run.acceptance import Judgement
 
@@ -14,11 +14,19 @@ def _fit(text: str, width: int) -> str:
     return text if len(text) <= width else text[: width - 1] + "…"
 
 
+def seed_note(r: Result) -> str:
+    """``3/10 seeds`` for a campaign whose verdict depends on the seed, else ""."""
+    st = r.details.stability if isinstance(r.details, FuzzDetails) else None
+    return "" if st is None or st.stable else f"{st.refuted}/{len(st.runs)} seeds"
+
+
 def verdict_text(r: Result) -> str:
-    """The verdict word; a sampled comparison says so (it is never a proof)."""
+    """The verdict word; a sampled comparison says so (it is never a proof), and so does a
+    campaign verdict that depends on the seed (refuted at only some seeds)."""
     if isinstance(r.details, SymbolicDetails) and r.details.sampling is not None:
         return f"{r.verdict.value} (sampled)"
-    return r.verdict.value
+    seeds = seed_note(r)
+    return f"{r.verdict.value} ({seeds})" if seeds else r.verdict.value
 
 
 def results_table(results: Sequence[Result], witness_width: int = 60) -> str:

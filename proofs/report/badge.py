@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from proofs.render.table import verdict_text
+from proofs.render.table import seed_note, verdict_text
 from proofs.report.document import Badge
 from proofs.results import Result, Verdict
 from proofs.run.acceptance import Judgement
@@ -20,9 +20,11 @@ def tone(result: Result, judgement: Judgement) -> str:
 
 
 def label(result: Result, judgement: Judgement) -> str:
-    """The verdict word, marked when an acceptance covers it or when it rests on samples only."""
+    """The verdict word, marked when an acceptance covers it, when it rests on samples only or
+    when it depends on the seed."""
     if judgement.acceptance_for(result) is not None:
-        return f"{result.verdict.value} (accepted)"
+        seeds = seed_note(result)
+        return f"{result.verdict.value} (accepted{', ' + seeds if seeds else ''})"
     return verdict_text(result)
 
 

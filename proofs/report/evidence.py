@@ -20,8 +20,9 @@ class Budget:
     name: str  # "fast" (the CI budget) or "thorough" (the default)
     proof_timeout_s: float  # per symbolic / SMT obligation
     search_timeout_s: float  # per falsification campaign or simulated experiment
-    examples: int  # hypothesis examples per falsification campaign
-    seed: int  # seed of every falsification campaign
+    examples: int  # hypothesis examples per falsification campaign and seed
+    seed: int  # first seed of every falsification campaign
+    seeds: int  # seeds each campaign searches (seed .. seed + seeds - 1), for its seed stability
     sensors: tuple[str, ...]  # sonar models the campaigns search with
     jobs: int  # parallel worker lanes
 

@@ -58,11 +58,18 @@ def _campaign_rows(fuzz: Sequence[Result], ev: Evidence) -> tuple[tuple[Text, ..
                 (Code(r.id),),
                 (verdict_badge(r, ev.judgement),),
                 (str(n) if n is not None else "-",),
+                (_seeds(r),),
                 (f"{r.seconds:.1f}",),
                 (Link(scen, f"{ev.scenario_dir}/{scen}"),) if scen else ("-",),
             )
         )
     return tuple(rows)
+
+
+def _seeds(r: Result) -> str:
+    """The verdict over the seeds searched (``stable: refuted at 10/10 seeds ...``), or "-"."""
+    st = r.details.stability if isinstance(r.details, FuzzDetails) else None
+    return "-" if st is None else st.line()
 
 
 def _counts(fuzz: Sequence[Result]) -> Table:
@@ -111,6 +118,8 @@ def _counterexample(r: Result, ev: Evidence, plot: Plot) -> Section:
         facts += [("outcome", r.witness.outcome), ("time_s", r.witness.time_s)]
     if isinstance(r.details, FuzzDetails):
         facts += [("min_clearance_m", r.details.min_clearance_m), ("seed", r.details.seed), ("examples", r.details.examples)]
+        if r.details.stability is not None:
+            facts.append(("over seeds", r.details.stability.line()))
     if scen:
         facts.append(("scenario file", scen))
     rows = tuple(((k,), (Link(str(v), f"{ev.scenario_dir}/{v}") if k == "scenario file" else Code(_fmt(v)),)) for k, v in facts)
@@ -157,7 +166,7 @@ def falsification_section(ev: Evidence, plot: Plot) -> Section:
     blocks.append(_counts(fuzz))
     blocks.append(
         Table(
-            ("variant", "sonar model", "property", "verdict", "examples", "seconds", "scenario"),
+            ("variant", "sonar model", "property", "verdict", "examples", "over seeds", "seconds", "scenario"),
             _campaign_rows(fuzz, ev),
             caption="Every campaign",
         )

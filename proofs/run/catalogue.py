@@ -18,13 +18,22 @@ def proof_obligations(selected: Sequence[Selected]) -> list[Obligation]:
 
 
 def search_obligations(
-    selected: Sequence[Selected], *, examples: int, seed: int, sensors: Sequence[str], save_dir: str | None
+    selected: Sequence[Selected],
+    *,
+    examples: int,
+    seed: int,
+    sensors: Sequence[str],
+    save_dir: str | None,
+    seeds: int = 1,
 ) -> list[Obligation]:
-    """Falsification campaigns (hypothesis) per sonar model, and the paper's experiment with the
-    first of ``sensors``: what ``navproof fuzz`` runs. Campaigns report their examples to the runner."""
+    """Falsification campaigns (hypothesis) per sonar model, each at ``seeds`` seeds from ``seed``,
+    and the paper's experiment with the first of ``sensors``: what ``navproof fuzz`` runs.
+    Campaigns report their examples to the runner."""
     from proofs.fuzz import obligations, paper_obligations
 
-    campaigns = obligations(selected, examples=examples, seed=seed, sensors=sensors, save_dir=save_dir, progress=report_progress)
+    campaigns = obligations(
+        selected, examples=examples, seed=seed, seeds=seeds, sensors=sensors, save_dir=save_dir, progress=report_progress
+    )
     return [*campaigns, *paper_obligations(selected, sensor=sensors[0])]
 
 

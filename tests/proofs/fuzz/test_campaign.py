@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import math
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -33,7 +35,7 @@ def test_thin_poles_refute_no_collision(tmp_path: Path) -> None:
 
 def test_a_search_that_finds_nothing_is_not_refuted() -> None:
     """A property no episode can fail ends not_refuted with the number of examples tried, never proved."""
-    never = Property("SIM-NEVER", "never fails", False, lambda ep, f: False, lambda ep, f: 0.0)
+    never = Property("SIM-NEVER", "never fails", False, lambda ep, f: False, lambda ep, f, case: 0.0)
     out = run_campaign(never, CORRECTED, "ray", examples=4, seed=1, budget_s=60, save_dir=None, families=("clutter",))
     assert out.verdict is Verdict.not_refuted and isinstance(out.details, FuzzDetails)
     assert out.details.examples == 4 and "not a proof" in out.message
@@ -85,3 +87,43 @@ def test_default_campaign_refutes_corrected_with_the_ray_model(prop: str, tmp_pa
     assert isinstance(out.witness, FuzzWitness)
     sc = load_scenario(tmp_path / out.witness.scenario)
     assert sc.expected is not None and sc.run().digest() == sc.expected.digest
+
+
+def test_every_seed_refuting_is_a_stable_verdict() -> None:
+    """A property every episode near an obstacle fails is refuted at each seed searched, and the record says stable."""
+    always = Property(
+        "SIM-ALWAYS", "fails near anything", False, lambda ep, f: math.isfinite(ep.min_clearance_m), lambda ep, f, c: 0.0
+    )
+    out = run_campaign(always, CORRECTED, "ray", examples=3, seed=5, seeds=3, budget_s=120, save_dir=None, families=("clutter",))
+    assert out.verdict is Verdict.refuted and isinstance(out.details, FuzzDetails)
+    st = out.details.stability
+    assert st is not None and st.stable and st.refuted == 3 and st.seeds == (5, 6, 7)
+    assert "stable: refuted at 3/3 seeds" in out.message
+
+
+def test_a_seed_dependent_verdict_says_its_rate() -> None:
+    """A refutation at some seeds only is seed-dependent: the record, the table's verdict and the message give the rate."""
+    from proofs.records import SeedRun, SeedStability
+    from proofs.render.table import verdict_text
+
+    st = SeedStability.of(
+        50, tuple(SeedRun(s, Verdict.refuted if s in (0, 4, 7) else Verdict.not_refuted, 50) for s in range(10))
+    )
+    assert not st.stable and st.rate() == "refuted at 3/10 seeds" and "seed-dependent" in st.line() and "(0, 4, 7)" in st.line()
+    out = run_campaign(
+        "SIM-NO-COLLISION", CORRECTED, "ray", examples=2, seed=0, budget_s=60, save_dir=None, families=("clutter",)
+    )
+    assert isinstance(out.details, FuzzDetails)
+    details = replace(out.details, stability=st)
+    r = Result(
+        "SIM-NO-COLLISION-RAY", "fuzz", "corrected", "requirement", out.verdict, 0.0, "s", out.witness, out.message, details
+    )
+    assert verdict_text(r) == f"{out.verdict.value} (3/10 seeds)"
+
+
+def test_one_seed_campaign_has_no_stability_record() -> None:
+    """A campaign at one seed makes no claim about other seeds."""
+    out = run_campaign(
+        "SIM-NO-COLLISION", CORRECTED, "ray", examples=2, seed=0, budget_s=60, save_dir=None, families=("clutter",)
+    )
+    assert isinstance(out.details, FuzzDetails) and out.details.stability is None

@@ -31,7 +31,7 @@ from proofs.run.acceptance import Acceptance, judge
 from spec.configs import select
 from spec.supervisor import supervisor_tree
 
-BUDGET = Budget("fast", proof_timeout_s=5.0, search_timeout_s=5.0, examples=3, seed=0, sensors=("ray",), jobs=1)
+BUDGET = Budget("fast", proof_timeout_s=5.0, search_timeout_s=5.0, examples=3, seed=0, seeds=1, sensors=("ray",), jobs=1)
 
 
 def result(
@@ -135,6 +135,6 @@ def real_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Evidence, Path]:
     from proofs.cli.check import execute
 
     out = tmp_path_factory.mktemp("report")
-    budget = Budget("fast", proof_timeout_s=60.0, search_timeout_s=60.0, examples=3, seed=0, sensors=("ray",), jobs=2)
+    budget = Budget("fast", proof_timeout_s=60.0, search_timeout_s=60.0, examples=3, seed=0, seeds=1, sensors=("ray",), jobs=2)
     ev = execute(select("all"), budget, out, only=REAL_ONLY, progress_stream=io.StringIO())
     return ev, out
