@@ -473,6 +473,63 @@ class FuzzWitness:
         return " ".join(f"{k}={value_line(v)}" for k, v in parts)
 
 
+# --- campaign (Monte-Carlo) ----------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Rate:
+    """How often the episodes of a Monte-Carlo campaign ended one way, with the 95 % Wilson interval."""
+
+    outcome: str
+    count: int
+    episodes: int
+    rate: float
+    low: float
+    high: float
+
+    def line(self) -> str:
+        """``collision 2.10% [1.38%, 3.19%] (21/1000)``."""
+        return f"{self.outcome} {self.rate:.2%} [{self.low:.2%}, {self.high:.2%}] ({self.count}/{self.episodes})"
+
+
+@dataclass(frozen=True)
+class EpisodeRecord:
+    """One Monte-Carlo episode: its index (which, with the seed, redraws its world), family, end,
+    least clearance and collision robustness, and the scenario file it was saved as (failures)."""
+
+    index: int
+    family: str
+    outcome: str
+    time_s: float
+    min_clearance_m: float
+    robustness_m: float
+    scenario_file: str = ""
+
+
+@dataclass(frozen=True)
+class CampaignDetails:
+    """A Monte-Carlo campaign: independent episodes in random worlds of the families, each world
+    drawn from (seed, index); outcome rates, the worst episodes by clearance, the saved failures."""
+
+    sensor: str
+    sonar: SonarSetup
+    seed: int
+    episodes: int
+    families: tuple[Tally, ...]
+    backend: str
+    workers: int
+    episodes_per_s: float
+    rates: tuple[Rate, ...]
+    worst: tuple[EpisodeRecord, ...]
+    failures: tuple[EpisodeRecord, ...]  # collisions and deadlocks, saved as scenario files (up to a cap)
+    failures_total: int
+    limits: EpisodeLimits
+
+    def rate(self, outcome: str) -> Rate | None:
+        """The rate of ``outcome``, if any episode ended so or it was counted."""
+        return next((r for r in self.rates if r.outcome == outcome), None)
+
+
 # --- sim -----------------------------------------------------------------------------------------
 
 
@@ -659,9 +716,21 @@ class Judged:
     findings: tuple[FindingRecord, ...]
 
 
-Details = SymbolicDetails | SmtDetails | FuzzDetails | SimDetails
+Details = SymbolicDetails | SmtDetails | FuzzDetails | SimDetails | CampaignDetails
 Witness = Point | SmtWitness | FuzzWitness | SimWitness
 
 #: The details and witness class of each kind of obligation.
-DETAILS: dict[str, type] = {"symbolic": SymbolicDetails, "smt": SmtDetails, "fuzz": FuzzDetails, "sim": SimDetails}
-WITNESSES: dict[str, type] = {"symbolic": Point, "smt": SmtWitness, "fuzz": FuzzWitness, "sim": SimWitness}
+DETAILS: dict[str, type] = {
+    "symbolic": SymbolicDetails,
+    "smt": SmtDetails,
+    "fuzz": FuzzDetails,
+    "sim": SimDetails,
+    "campaign": CampaignDetails,
+}
+WITNESSES: dict[str, type] = {
+    "symbolic": Point,
+    "smt": SmtWitness,
+    "fuzz": FuzzWitness,
+    "sim": SimWitness,
+    "campaign": FuzzWitness,
+}

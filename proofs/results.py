@@ -29,7 +29,9 @@ class Verdict(enum.StrEnum):
     error = "error"
 
 
-KINDS = ("symbolic", "smt", "fuzz", "sim")
+KINDS = ("symbolic", "smt", "fuzz", "sim", "campaign")
+#: Kinds decided by running episodes: they can fail to refute, never prove.
+SEARCH_KINDS = ("fuzz", "sim", "campaign")
 ROLES = ("requirement", "audit")
 
 
@@ -58,7 +60,7 @@ class Result:
         assert self.details is None or isinstance(self.details, DETAILS[self.kind]), (self.id, type(self.details))
         assert self.witness is None or isinstance(self.witness, WITNESSES[self.kind]), (self.id, type(self.witness))
         # Falsification can fail to refute, never prove; z3 proofs never merely "not refute".
-        assert not (self.kind in ("fuzz", "sim") and self.verdict is Verdict.proved), self.id
+        assert not (self.kind in SEARCH_KINDS and self.verdict is Verdict.proved), self.id
         assert not (self.kind == "smt" and self.verdict is Verdict.not_refuted), self.id
         assert not (self.verdict is Verdict.refuted and self.witness is None), self.id
 

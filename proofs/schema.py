@@ -23,7 +23,7 @@ from importlib import resources
 from typing import Any
 
 from proofs.records import DETAILS, WITNESSES, Coordinate, Judged, Point, Value
-from proofs.results import KINDS, ROLES, Result, RunResults, Verdict, _jsonable
+from proofs.results import KINDS, ROLES, SEARCH_KINDS, Result, RunResults, Verdict, _jsonable
 from spec.errors import InputError
 
 #: Version of the results document; bump it on any change a reader of the old one would misread.
@@ -254,7 +254,7 @@ def results_schema() -> dict[str, Any]:
         # A refutation always carries its witness; a search or a sample never proves.
         {"if": {"properties": {"verdict": {"const": "refuted"}}}, "then": {"properties": {"witness": {"not": {"type": "null"}}}}},
         {
-            "if": {"properties": {"kind": {"enum": ["fuzz", "sim"]}}},
+            "if": {"properties": {"kind": {"enum": list(SEARCH_KINDS)}}},
             "then": {"properties": {"verdict": {"not": {"const": "proved"}}}},
         },
     ]

@@ -104,19 +104,20 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 def obligations(sel: Sequence[Selected], budget: Budget, save_dir: Path) -> list[Obligation]:
     """Every obligation of the selected configurations, from every backend."""
-    from proofs.run.catalogue import proof_obligations, search_obligations
+    from proofs.run.catalogue import montecarlo_obligations, proof_obligations, search_obligations
 
     return [
         *proof_obligations(sel),
         *search_obligations(
             sel, examples=budget.examples, seed=budget.seed, seeds=budget.seeds, sensors=budget.sensors, save_dir=str(save_dir)
         ),
+        *montecarlo_obligations(sel, episodes=budget.episodes, seed=budget.seed, sensors=budget.sensors, save_dir=str(save_dir)),
     ]
 
 
 def _run_order(obs: Sequence[Obligation]) -> list[Obligation]:
     # Longest kinds first, so the lanes finish together instead of one waiting on a late campaign.
-    rank = {"sim": 0, "fuzz": 1, "smt": 2, "symbolic": 3}
+    rank = {"sim": 0, "fuzz": 1, "campaign": 2, "smt": 3, "symbolic": 4}
     return sorted(obs, key=lambda ob: rank.get(ob.kind, len(rank)))
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import textwrap
 from collections.abc import Sequence
 
-from proofs.records import FuzzDetails, SymbolicDetails
+from proofs.records import CampaignDetails, FuzzDetails, SymbolicDetails
 from proofs.results import Counts, Result
 from proofs.run.acceptance import Judgement
 
@@ -94,3 +94,31 @@ def closing_lines(judgement: Judgement, width: int = 100) -> list[str]:
         textwrap.fill(item, width=width, subsequent_indent="    ", break_long_words=False, break_on_hyphens=False)
         for item in items
     ]
+
+
+def campaign_table(results: Sequence[Result]) -> str:
+    """Each Monte-Carlo campaign: its verdict, the outcome rates with 95 % Wilson intervals, the
+    worst episodes by least clearance and where its failures were saved."""
+    blocks = []
+    for r in results:
+        d = r.details
+        if not isinstance(d, CampaignDetails):
+            continue
+        lines = [
+            f"{r.id} ({r.variant}, {d.sensor} sonar): {verdict_text(r)} in {d.episodes} episodes, "
+            f"{d.episodes_per_s:.1f} episodes/s on {d.workers} {d.backend} worker(s), seed {d.seed}",
+            f"  {'outcome':<10} {'count':>8} {'rate':>8}  95% Wilson interval",
+        ]
+        lines += [f"  {x.outcome:<10} {x.count:>8} {x.rate:>8.2%}  [{x.low:.2%}, {x.high:.2%}]" for x in d.rates]
+        lines.append(f"  worst episodes by least clearance (episode i redraws with --seed {d.seed}):")
+        lines += [
+            f"    #{e.index:<7} {e.family:<10} {e.outcome:<9} min_clearance_m={e.min_clearance_m:.4f} "
+            f"robustness_m={e.robustness_m:.4f} t={e.time_s:.1f}s"
+            for e in d.worst
+        ]
+        saved = [e.scenario_file for e in d.failures if e.scenario_file]
+        if d.failures_total:
+            lines.append(f"  failures: {d.failures_total}, {len(saved)} saved (replay with 'navproof replay FILE')")
+            lines += [f"    {f}" for f in saved[:10]] + ([f"    ... and {len(saved) - 10} more"] if len(saved) > 10 else [])
+        blocks.append("\n".join(lines))
+    return "\n\n".join(blocks)

@@ -25,6 +25,7 @@ class Budget:
     seeds: int  # seeds each campaign searches (seed .. seed + seeds - 1), for its seed stability
     sensors: tuple[str, ...]  # sonar models the campaigns search with
     jobs: int  # parallel worker lanes
+    episodes: int = 0  # episodes per Monte-Carlo campaign (0: none run)
 
 
 @dataclass(frozen=True)

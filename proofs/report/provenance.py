@@ -37,6 +37,7 @@ def _budget(ev: Evidence) -> Table:
         ("examples per falsification campaign and seed", str(b.examples)),
         ("falsification seed", str(b.seed)),
         ("seeds per campaign (verdict stability)", f"{b.seeds} ({b.seed}-{b.seed + b.seeds - 1})"),
+        ("episodes per Monte-Carlo campaign", str(b.episodes)),
         ("sonar models searched", ", ".join(b.sensors)),
         ("worker lanes", str(b.jobs)),
         ("configurations", ev.selection),

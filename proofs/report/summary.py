@@ -22,9 +22,17 @@ KIND_MEANING = {
     "fuzz": "hypothesis searches of closed-loop episodes in the kinematic simulator with sonar physics; "
     "not_refuted means no counterexample among the examples tried, which is evidence, not a proof.",
     "sim": "simulated runs of fixed scenarios such as the paper's experiment; they show one trajectory, not all of them.",
+    "campaign": "Monte-Carlo campaigns: independent episodes in random worlds of the same families, with outcome rates "
+    "and 95 % Wilson intervals; a rate bounds how often a failure occurs in these worlds, it proves nothing.",
 }
 
-KIND_TITLES = {"symbolic": "symbolic (sympy)", "smt": "SMT (z3)", "fuzz": "falsification (hypothesis)", "sim": "simulation"}
+KIND_TITLES = {
+    "symbolic": "symbolic (sympy)",
+    "smt": "SMT (z3)",
+    "fuzz": "falsification (hypothesis)",
+    "sim": "simulation",
+    "campaign": "Monte-Carlo campaigns",
+}
 
 #: What no obligation of navproof addresses, whatever its verdicts (static prose).
 OUT_OF_SCOPE = (

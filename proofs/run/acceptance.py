@@ -34,6 +34,7 @@ from typing import Any
 
 from proofs.records import (
     AcceptanceRecord,
+    CampaignDetails,
     FindingRecord,
     FuzzDetails,
     FuzzWitness,
@@ -54,7 +55,7 @@ from spec.tomlfile import read_toml
 DEFAULT_FILE = "navproof-accept.toml"
 FORMAT_VERSION = 2
 #: Kinds of obligation whose findings can be accepted: closed-loop searches and simulations.
-ACCEPTABLE_KINDS = ("fuzz", "sim")
+ACCEPTABLE_KINDS = ("fuzz", "sim", "campaign")
 FAILURES = ("collision", "deadlock", "timeout")
 DEADLOCK_RULES = ("stall", "no_progress")
 
@@ -99,7 +100,7 @@ def signature(result: Result) -> Signature | None:
     w, d = result.witness, result.details
     if result.variant is None or result.verdict is not Verdict.refuted:
         return None
-    if isinstance(w, FuzzWitness) and isinstance(d, FuzzDetails):
+    if isinstance(w, FuzzWitness) and isinstance(d, (FuzzDetails, CampaignDetails)):
         sonar, outcome, state, obstacle, reason = d.sensor, w.outcome, w.state, w.obstacle, w.reason
     elif isinstance(w, SimWitness) and isinstance(d, SimDetails):
         m = re.search(r"in state (\w+)", w.reason)
@@ -153,7 +154,7 @@ def judge(results: Sequence[Result], acceptances: Sequence[Acceptance], strict: 
         if not outcomes:
             not_applicable.append(a)
             status[id(a)] = "not_applicable"
-        elif not findings and all(r.kind == "fuzz" and r.verdict is Verdict.not_refuted for r in outcomes):
+        elif not findings and all(r.kind in ("fuzz", "campaign") and r.verdict is Verdict.not_refuted for r in outcomes):
             # A search that found nothing at its budget is no evidence the accepted failure is gone.
             status[id(a)] = "unobserved"
         elif not findings:

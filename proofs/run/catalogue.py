@@ -37,11 +37,28 @@ def search_obligations(
     return [*campaigns, *paper_obligations(selected, sensor=sensors[0])]
 
 
+def montecarlo_obligations(
+    selected: Sequence[Selected], *, episodes: int, seed: int, sensors: Sequence[str], save_dir: str | None
+) -> list[Obligation]:
+    """Monte-Carlo campaigns (kind ``campaign``) of the requirement configurations, one per sonar
+    model: collision rates with confidence intervals beside the searches (none when ``episodes`` is 0)."""
+    from proofs.fuzz.montecarlo import obligations
+
+    if episodes < 1:
+        return []
+    required = [s for s in selected if s.role == "requirement"]
+    return obligations(required, episodes=episodes, seed=seed, sensors=sensors, save_dir=save_dir, progress=report_progress)
+
+
 def catalogue_kinds() -> dict[str, str]:
     """Obligation id -> kind over every configuration and sonar model: what an acceptance may name."""
     from nav_impl.sim.sonar import SONAR_MODELS
     from spec.configs import select
 
     sel = select("all")
-    obs = [*proof_obligations(sel), *search_obligations(sel, examples=1, seed=0, sensors=SONAR_MODELS, save_dir=None)]
+    obs = [
+        *proof_obligations(sel),
+        *search_obligations(sel, examples=1, seed=0, sensors=SONAR_MODELS, save_dir=None),
+        *montecarlo_obligations(sel, episodes=1, seed=0, sensors=SONAR_MODELS, save_dir=None),
+    ]
     return {ob.id: ob.kind for ob in obs}

@@ -25,7 +25,7 @@ from multiprocessing.sharedctypes import Synchronized
 from typing import Protocol
 
 from proofs.obligation import Obligation, Outcome
-from proofs.results import Result, Verdict
+from proofs.results import SEARCH_KINDS, Result, Verdict
 
 #: A budget in seconds for each obligation.
 BudgetOf = Callable[[Obligation], float]
@@ -151,14 +151,16 @@ def run_one(ob: Obligation, budget_s: float, advanced: Callable[[int, int], None
     else:
         assert isinstance(msg[1], Outcome), type(msg[1])
         outcome = msg[1]
-    return _result(ob, outcome, elapsed)
+    return outcome_result(ob, outcome, elapsed)
 
 
-def _result(ob: Obligation, outcome: Outcome, seconds: float) -> Result:
+def outcome_result(ob: Obligation, outcome: Outcome, seconds: float) -> Result:
+    """The Result of ``ob`` from its check's outcome; a refutation without a witness, or a search
+    that claims a proof, is a toolkit error."""
     verdict, witness, message = outcome.verdict, outcome.witness, outcome.message
     if verdict is Verdict.refuted and witness is None:
         verdict, message = Verdict.error, "refuted without a witness: a toolkit bug"
-    elif ob.kind in ("fuzz", "sim") and verdict is Verdict.proved:
+    elif ob.kind in SEARCH_KINDS and verdict is Verdict.proved:
         verdict, witness, message = Verdict.error, None, "a search claimed a proof: a toolkit bug"
     return Result(ob.id, ob.kind, ob.variant, ob.role, verdict, seconds, ob.statement, witness, message, outcome.details)
 
