@@ -39,7 +39,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="sonar model: %(choices)s",
     )
     p.add_argument("--examples", type=int, default=100, metavar="N", help="examples per campaign")
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="hypothesis seed")
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="hypothesis seed (the same seed draws the same examples)")
+    p.add_argument("--seeds", type=int, default=1, metavar="K", help="search at seeds S .. S+K-1 and report the verdict's rate")
     p.add_argument("--save", default=DEFAULT_SAVE_DIR, metavar="DIR", help="folder for shrunk counterexample scenarios")
     p.add_argument("--only", nargs="+", default=[], metavar="PATTERN", help="obligation id patterns, e.g. 'SIM-NO-COLL*'")
     p.add_argument("--timeout", type=float, default=900.0, metavar="SECONDS", help="budget per campaign")
@@ -67,12 +68,14 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"timeout={args.timeout!r}: must be a positive number of seconds")
     if args.examples < 1:
         raise InputError(f"examples={args.examples!r}: must be at least 1")
+    if not 1 <= args.seeds <= 1000:
+        raise InputError(f"seeds={args.seeds!r}: must be from 1 to 1000")
     output_dir(args.save, "save")
     outputs.validate(args)
     sel = select_configs(args.variant, args.params)
     acceptances, _ = acceptances_arg(args.accept)
     sensors = list(sonar_models()) if args.sensor == "all" else [args.sensor]
-    found = search_obligations(sel, examples=args.examples, seed=args.seed, sensors=sensors, save_dir=args.save)
+    found = search_obligations(sel, examples=args.examples, seed=args.seed, seeds=args.seeds, sensors=sensors, save_dir=args.save)
     obs = select_obligations(found, args.only)
     if not obs:
         raise InputError(f"only={args.only!r}: no obligation matches")

@@ -8,7 +8,7 @@ from collections.abc import Callable, Sequence
 from pathlib import PurePath
 from typing import Any
 
-from proofs.records import FuzzDetails, FuzzWitness, SimDetails
+from proofs.records import CampaignDetails, FuzzDetails, FuzzWitness, SimDetails
 from proofs.report.badge import config_name, note, verdict_badge
 from proofs.report.document import Block, Code, Figure, Link, Note, Para, Section, Table, Text
 from proofs.report.evidence import Evidence
@@ -46,6 +46,16 @@ def scenario_of(r: Result) -> str | None:
     return None
 
 
+def _collision_rate(r: Result, ev: Evidence) -> str:
+    """The Monte-Carlo collision rate of the same configuration and sonar model, beside a search."""
+    for m in ev.run.results:
+        d = m.details
+        if isinstance(d, CampaignDetails) and m.variant == r.variant and d.sensor == sonar_of(r):
+            c = d.rate("collision")
+            return "-" if c is None else c.line().removeprefix("collision ")
+    return "-"
+
+
 def _campaign_rows(fuzz: Sequence[Result], ev: Evidence) -> tuple[tuple[Text, ...], ...]:
     rows = []
     for r in fuzz:
@@ -59,6 +69,7 @@ def _campaign_rows(fuzz: Sequence[Result], ev: Evidence) -> tuple[tuple[Text, ..
                 (verdict_badge(r, ev.judgement),),
                 (str(n) if n is not None else "-",),
                 (_seeds(r),),
+                (_collision_rate(r, ev) if r.id.startswith("SIM-NO-COLLISION") else "-",),
                 (f"{r.seconds:.1f}",),
                 (Link(scen, f"{ev.scenario_dir}/{scen}"),) if scen else ("-",),
             )
@@ -144,6 +155,29 @@ def _counterexample(r: Result, ev: Evidence, plot: Plot) -> Section:
     return Section(f"cex-{r.id}-{config_name(r)}-{sonar or 'x'}".lower(), title, tuple(blocks))
 
 
+def _montecarlo(mc: Sequence[Result], ev: Evidence) -> Table:
+    """Every Monte-Carlo campaign: its verdict and each outcome's rate with its 95 % Wilson interval."""
+    rows = []
+    for r in mc:
+        assert isinstance(r.details, CampaignDetails)
+        d = r.details
+        rates = "; ".join(x.line() for x in d.rates)
+        worst = ", ".join(f"#{e.index} {e.outcome} {e.min_clearance_m:.3f} m" for e in d.worst[:3])
+        rows.append(((config_name(r),), (d.sensor,), (Code(r.id),), (verdict_badge(r, ev.judgement),), (rates,), (worst,)))
+    return Table(
+        (
+            "variant",
+            "sonar model",
+            "campaign",
+            "verdict",
+            "outcome rates [95 % Wilson interval]",
+            "worst episodes (least clearance)",
+        ),
+        tuple(rows),
+        caption="Monte-Carlo campaigns: independent episodes in random worlds of the same families",
+    )
+
+
 def _fmt(v: Any) -> str:
     return value_text(v)
 
@@ -166,11 +200,24 @@ def falsification_section(ev: Evidence, plot: Plot) -> Section:
     blocks.append(_counts(fuzz))
     blocks.append(
         Table(
-            ("variant", "sonar model", "property", "verdict", "examples", "over seeds", "seconds", "scenario"),
+            (
+                "variant",
+                "sonar model",
+                "property",
+                "verdict",
+                "examples",
+                "over seeds",
+                "Monte-Carlo collision rate (95 %)",
+                "seconds",
+                "scenario",
+            ),
             _campaign_rows(fuzz, ev),
             caption="Every campaign",
         )
     )
+    mc = [r for r in ev.run.results if isinstance(r.details, CampaignDetails)]
+    if mc:
+        blocks.append(_montecarlo(mc, ev))
     cex = [r for r in fuzz if r.verdict is Verdict.refuted]
     if cex:
         blocks.append(
