@@ -1,0 +1,98 @@
+"""A cross-entropy optimiser over world parameters: robustness-guided falsification.
+
+Falsifiers of cyber-physical systems (S-TaLiRo, VerifAI) treat a scenario as a point in a box of
+parameters and minimise the robustness of the run over that box: a failure is a point of
+robustness at most 0. The cross-entropy method keeps a Gaussian over the box, draws a population,
+refits the Gaussian to its best (elite) fraction and repeats, so the draws concentrate where the
+robustness is low. numpy only; the first population is uniform over the box, so the method never
+does worse than uniform random search until its first refit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from nav_impl.geometry import Array
+
+
+@dataclass(frozen=True)
+class Box:
+    """The parameter space: named parameters, each in [low, high]."""
+
+    names: tuple[str, ...]
+    low: tuple[float, ...]
+    high: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        assert len(self.names) == len(self.low) == len(self.high), self
+        assert all(lo < hi for lo, hi in zip(self.low, self.high)), self
+
+    def uniform(self, rng: np.random.Generator, n: int) -> Array:
+        """``n`` points drawn uniformly from the box."""
+        return rng.uniform(self.low, self.high, (n, len(self.names)))
+
+
+@dataclass(frozen=True)
+class Search:
+    """How a search went: evaluations until the first failure (None: none within the budget), the
+    least robustness seen and where."""
+
+    first_failure: int | None
+    evaluations: int
+    best_robustness: float
+    best_point: tuple[float, ...]
+
+
+def uniform_search(robustness: Callable[[Array], float], box: Box, rng: np.random.Generator, budget: int) -> Search:
+    """Uniform random search: ``budget`` independent points, stopping at the first failure."""
+    best, where = np.inf, box.uniform(rng, 1)[0]
+    for k, x in enumerate(box.uniform(rng, budget), start=1):
+        r = robustness(x)
+        if r < best:
+            best, where = r, x
+        if r <= 0.0:
+            return Search(k, k, r, tuple(map(float, x)))
+    return Search(None, budget, float(best), tuple(map(float, where)))
+
+
+def cross_entropy(
+    robustness: Callable[[Array], float],
+    box: Box,
+    rng: np.random.Generator,
+    budget: int,
+    *,
+    population: int = 10,
+    elite: float = 0.3,
+    smoothing: float = 0.7,
+    min_std: float = 0.02,
+) -> Search:
+    """Minimise ``robustness`` over ``box`` with the cross-entropy method, stopping at the first
+    point of robustness <= 0 or after ``budget`` evaluations. ``smoothing`` blends each refit
+    with the previous Gaussian; ``min_std`` (a fraction of each side) keeps it from collapsing."""
+    low, high = np.array(box.low), np.array(box.high)
+    span = high - low
+    mean, std = (low + high) / 2, span / 2
+    best, where, k = np.inf, mean, 0
+    first = True
+    while k < budget:
+        n = min(population, budget - k)
+        xs = box.uniform(rng, n) if first else np.clip(rng.normal(mean, std, (n, len(span))), low, high)
+        first = False
+        scores = np.empty(n)
+        for i, x in enumerate(xs):
+            k += 1
+            scores[i] = robustness(x)
+            if scores[i] < best:
+                best, where = float(scores[i]), x
+            if scores[i] <= 0.0:
+                return Search(k, k, float(scores[i]), tuple(map(float, x)))
+        top = xs[np.argsort(scores, kind="stable")[: max(2, int(round(elite * n)))]]
+        mean = smoothing * top.mean(axis=0) + (1 - smoothing) * mean
+        std = np.maximum(smoothing * top.std(axis=0) + (1 - smoothing) * std, min_std * span)
+    return Search(None, k, float(best), tuple(map(float, where)))
+
+
+__all__ = ["Box", "Search", "cross_entropy", "uniform_search"]
