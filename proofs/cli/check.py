@@ -48,20 +48,32 @@ def budgets(fast: bool, seed: int, jobs: int) -> Budget:
     from proofs.report.evidence import Budget
 
     sensors = SONAR_MODELS
-    # Each campaign runs at SEEDS seeds so that its verdict says whether it depends on the seed.
+    # Each campaign runs at SEEDS seeds so that its verdict says whether it depends on the seed. With
+    # the reference simulator (about 0.3 s an example on two shared cores) that caps the fast budget
+    # at 20 examples a seed, 200 a campaign; each Monte-Carlo campaign runs `episodes` episodes.
     if fast:
         return Budget(
-            "fast", proof_timeout_s=60.0, search_timeout_s=120.0, examples=50, seed=seed, seeds=SEEDS, sensors=sensors, jobs=jobs
+            "fast",
+            proof_timeout_s=60.0,
+            # Measured: 26-200 s a campaign on two shared cores; a cone episode alone can take 45 s.
+            search_timeout_s=600.0,
+            examples=20,
+            seed=seed,
+            seeds=SEEDS,
+            sensors=sensors,
+            jobs=jobs,
+            episodes=60,
         )
     return Budget(
         "thorough",
         proof_timeout_s=120.0,
-        search_timeout_s=900.0,
+        search_timeout_s=1800.0,
         examples=300,
         seed=seed,
         seeds=SEEDS,
         sensors=sensors,
         jobs=jobs,
+        episodes=1000,
     )
 
 

@@ -178,8 +178,8 @@ def _search(
     @given(case=fuzz_cases(config.params, families))
     def search(case: FuzzCase) -> None:
         if time.monotonic() > t_end:
-            found.out_of_time = True
             if not found.failing:
+                found.out_of_time = True  # the search itself was cut, not only its shrinking
                 reject()
             # Out of time while shrinking: answer from memory so that shrinking stops at once
             # and hypothesis's final replay of its best example still fails.
@@ -270,8 +270,9 @@ def run_campaign(
         )
     reported = next((r for r in runs if r.failing), runs[0])
     if reported.failing and reported is not runs[0]:
-        # The same seed draws the same examples again (proofs.fuzz.seeding), now shrinking.
-        reported = _search(
+        # The same seed draws the same examples again (proofs.fuzz.seeding), now shrinking; should
+        # the rerun run out of time before its failure, the unshrunk failure is reported.
+        rerun = _search(
             prop,
             config,
             sensor,
@@ -284,6 +285,7 @@ def run_campaign(
             runner=runner,
             on_example=lambda: None,
         )
+        reported = rerun if rerun.failing else reported
     stability = None
     if seeds > 1:
         stability = SeedStability.of(
