@@ -3,7 +3,7 @@ and write the safety report.
 
 Defaults: ``--variant all`` (navproof's ``corrected`` configuration is held to its requirements
 and the paper's ``printed`` and ``prose`` configurations are audited beside it), the thorough
-budget (about ten minutes on two cores; ``--fast`` is the CI budget of a few minutes), the report
+budget (``--fast`` is the CI budget: 18 minutes measured on two busy cores, every campaign at ten seeds), the report
 in ``reports/``, acceptances from ``navproof-accept.toml`` when that file exists.
 
 Exit codes: 0 PASS (no selected requirement refuted) and PASS WITH ACCEPTED RISKS (every refuted
