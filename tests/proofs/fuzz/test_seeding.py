@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import subprocess
 import sys
@@ -15,6 +16,7 @@ from hypothesis.internal.conjecture import providers
 from proofs.fuzz.campaign import Property, run_campaign
 from proofs.fuzz.seeding import campaign_seed, pinned_constants
 from proofs.fuzz.worlds import FuzzCase
+from proofs.schema import encode
 from spec.configs import CONFIGS
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -101,3 +103,36 @@ def test_campaign_seeds_differ_per_campaign() -> None:
     ]
     seeds = {campaign_seed(0, *n) for n in names} | {campaign_seed(1, *names[0])}
     assert len(seeds) == 4 and all(0 <= s < 2**63 for s in seeds)
+
+
+@pytest.mark.slow
+def test_cli_and_api_campaigns_agree_at_a_seed(tmp_path: Path) -> None:
+    """`navproof fuzz` in a fresh process and run_campaign in this one report the same search for one seed."""
+    out = tmp_path / "r.json"
+    argv = [
+        "fuzz",
+        "--only",
+        "SIM-NO-COLLISION-RAY",
+        "--examples",
+        "8",
+        "--seed",
+        "4",
+        "--save",
+        str(tmp_path),
+        "--json",
+        str(out),
+    ]
+    proc = subprocess.run(
+        [sys.executable, "-m", "proofs.cli", *argv],
+        cwd=ROOT,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+        timeout=600,
+        check=False,
+    )
+    assert proc.returncode in (0, 1)
+    [cli] = [o for o in json.loads(out.read_text(encoding="utf-8"))["obligations"] if o["id"] == "SIM-NO-COLLISION-RAY"]
+    api = run_campaign("SIM-NO-COLLISION", CONFIGS["corrected"], "ray", examples=8, seed=4, budget_s=600, save_dir=None)
+    assert api.details is not None
+    mine = encode(api.details)
+    for key in ("examples", "shrink_episodes", "outcomes", "families", "min_clearance_m"):
+        assert cli["details"][key] == mine[key], key
