@@ -440,6 +440,56 @@ class EpisodeLimits:
 
 
 @dataclass(frozen=True)
+class SeedRun:
+    """One seed's search at the campaign's budget: its verdict and the examples it drew (up to and
+    including the first failure); ``cut`` when the time budget ended it early."""
+
+    seed: int
+    verdict: Verdict
+    examples: int
+    cut: bool = False
+
+
+@dataclass(frozen=True)
+class SeedStability:
+    """The campaign run at several seeds with the same examples each: its verdict is stable when
+    every seed agrees, else seed-dependent, refuted at ``refuted`` of ``len(runs)`` seeds."""
+
+    examples_per_seed: int
+    runs: tuple[SeedRun, ...]
+    refuted: int
+    stable: bool
+
+    def __post_init__(self) -> None:
+        assert self.runs, "a stability record needs at least one seed"
+        assert self.refuted == sum(r.verdict is Verdict.refuted for r in self.runs), (self.refuted, self.runs)
+        assert self.stable == (self.refuted in (0, len(self.runs))), (self.stable, self.refuted)
+
+    @staticmethod
+    def of(examples_per_seed: int, runs: tuple[SeedRun, ...]) -> SeedStability:
+        """The record of ``runs``, with its counts."""
+        refuted = sum(r.verdict is Verdict.refuted for r in runs)
+        return SeedStability(examples_per_seed, runs, refuted, refuted in (0, len(runs)))
+
+    @property
+    def seeds(self) -> tuple[int, ...]:
+        """The seeds searched, in order."""
+        return tuple(r.seed for r in self.runs)
+
+    def rate(self) -> str:
+        """``refuted at 3/10 seeds``."""
+        return f"refuted at {self.refuted}/{len(self.runs)} seeds"
+
+    def line(self) -> str:
+        """``seed-dependent: refuted at 3/10 seeds (0, 4, 7), 50 examples each`` or ``stable: ...``."""
+        at = [str(r.seed) for r in self.runs if r.verdict is Verdict.refuted]
+        which = f" ({', '.join(at)})" if at and not self.stable else ""
+        span = f"seeds {self.runs[0].seed}-{self.runs[-1].seed}"
+        kind = "stable" if self.stable else "seed-dependent"
+        return f"{kind}: {self.rate()}{which} over {span}, {self.examples_per_seed} examples each"
+
+
+@dataclass(frozen=True)
 class FuzzDetails:
     """What a campaign searched: property, sonar, seed, counts, closest call, the saved scenario."""
 
@@ -457,6 +507,7 @@ class FuzzDetails:
     scenario_file: str = ""  # where the counterexample was saved
     scenario_json: str = ""  # the counterexample's scenario document, when it was not saved
     replayed: bool | None = None  # whether the saved counterexample replays bit for bit
+    stability: SeedStability | None = None  # the verdict over several seeds (check's budgets)
 
 
 @dataclass(frozen=True)
@@ -492,6 +543,63 @@ class FuzzWitness:
         if self.feasible is not None:
             parts.append(("feasible", self.feasible))
         return " ".join(f"{k}={value_line(v)}" for k, v in parts)
+
+
+# --- campaign (Monte-Carlo) ----------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Rate:
+    """How often the episodes of a Monte-Carlo campaign ended one way, with the 95 % Wilson interval."""
+
+    outcome: str
+    count: int
+    episodes: int
+    rate: float
+    low: float
+    high: float
+
+    def line(self) -> str:
+        """``collision 2.10% [1.38%, 3.19%] (21/1000)``."""
+        return f"{self.outcome} {self.rate:.2%} [{self.low:.2%}, {self.high:.2%}] ({self.count}/{self.episodes})"
+
+
+@dataclass(frozen=True)
+class EpisodeRecord:
+    """One Monte-Carlo episode: its index (which, with the seed, redraws its world), family, end,
+    least clearance and collision robustness, and the scenario file it was saved as (failures)."""
+
+    index: int
+    family: str
+    outcome: str
+    time_s: float
+    min_clearance_m: float
+    robustness_m: float
+    scenario_file: str = ""
+
+
+@dataclass(frozen=True)
+class CampaignDetails:
+    """A Monte-Carlo campaign: independent episodes in random worlds of the families, each world
+    drawn from (seed, index); outcome rates, the worst episodes by clearance, the saved failures."""
+
+    sensor: str
+    sonar: SonarSetup
+    seed: int
+    episodes: int
+    families: tuple[Tally, ...]
+    backend: str
+    workers: int
+    episodes_per_s: float
+    rates: tuple[Rate, ...]
+    worst: tuple[EpisodeRecord, ...]
+    failures: tuple[EpisodeRecord, ...]  # collisions and deadlocks, saved as scenario files (up to a cap)
+    failures_total: int
+    limits: EpisodeLimits
+
+    def rate(self, outcome: str) -> Rate | None:
+        """The rate of ``outcome``, if any episode ended so or it was counted."""
+        return next((r for r in self.rates if r.outcome == outcome), None)
 
 
 # --- sim -----------------------------------------------------------------------------------------
@@ -689,9 +797,21 @@ class Judged:
     findings: tuple[FindingRecord, ...]
 
 
-Details = SymbolicDetails | SmtDetails | FuzzDetails | SimDetails
+Details = SymbolicDetails | SmtDetails | FuzzDetails | SimDetails | CampaignDetails
 Witness = Point | SmtWitness | FuzzWitness | SimWitness
 
 #: The details and witness class of each kind of obligation.
-DETAILS: dict[str, type] = {"symbolic": SymbolicDetails, "smt": SmtDetails, "fuzz": FuzzDetails, "sim": SimDetails}
-WITNESSES: dict[str, type] = {"symbolic": Point, "smt": SmtWitness, "fuzz": FuzzWitness, "sim": SimWitness}
+DETAILS: dict[str, type] = {
+    "symbolic": SymbolicDetails,
+    "smt": SmtDetails,
+    "fuzz": FuzzDetails,
+    "sim": SimDetails,
+    "campaign": CampaignDetails,
+}
+WITNESSES: dict[str, type] = {
+    "symbolic": Point,
+    "smt": SmtWitness,
+    "fuzz": FuzzWitness,
+    "sim": SimWitness,
+    "campaign": FuzzWitness,
+}

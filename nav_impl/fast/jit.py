@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 from types import ModuleType
 
-from nav_impl.compile import _NAMESPACE, CompiledPipeline
+from nav_impl.compile import SCALAR_NAMESPACE, CompiledPipeline
 from nav_impl.fast import kernels
 
 #: Whether numba is installed (otherwise ``nav_impl.fast`` uses its numpy path, nav_impl.fast.vector).
@@ -48,7 +48,7 @@ def source(program: CompiledPipeline) -> str:
     """The module text for ``program``: the kernels, then the generated ``run`` (which replaces the
     kernels' placeholder), then the numba decorations."""
     text = Path(kernels.__file__).read_text()
-    assert set(_NAMESPACE) <= set(vars(kernels)), "the kernels define every name of the pipeline's namespace"
+    assert set(SCALAR_NAMESPACE) <= set(vars(kernels)), "the kernels define every name of the pipeline's namespace"
     return f"{text}\n\n# ---- generated: the compiled pipeline (nav_impl.compile) ----\n{program.source}{_TAIL}"
 
 

@@ -3,7 +3,7 @@ and write the safety report.
 
 Defaults: ``--variant all`` (navproof's ``corrected`` configuration is held to its requirements
 and the paper's ``printed`` and ``prose`` configurations are audited beside it), the thorough
-budget (about ten minutes on two cores; ``--fast`` is the CI budget of a few minutes), the report
+budget (``--fast`` is the CI budget: 18 minutes measured on two busy cores, every campaign at ten seeds), the report
 in ``reports/``, acceptances from ``navproof-accept.toml`` when that file exists.
 
 Exit codes: 0 PASS (no selected requirement refuted) and PASS WITH ACCEPTED RISKS (every refuted
@@ -38,6 +38,8 @@ if TYPE_CHECKING:
 #: Most worker lanes ``--jobs`` may ask for: each lane is a process that forks one more per check,
 #: so a mistyped ``--jobs 100`` would fork far past any machine's cores instead of being refused.
 MAX_JOBS = 16
+#: Seeds every campaign of check searches (``--seed`` .. ``--seed + SEEDS - 1``).
+SEEDS = 10
 
 
 def budgets(fast: bool, seed: int, jobs: int) -> Budget:
@@ -46,9 +48,33 @@ def budgets(fast: bool, seed: int, jobs: int) -> Budget:
     from proofs.report.evidence import Budget
 
     sensors = SONAR_MODELS
+    # Each campaign runs at SEEDS seeds so that its verdict says whether it depends on the seed. With
+    # the reference simulator (about 0.3 s an example on two shared cores) that caps the fast budget
+    # at 20 examples a seed, 200 a campaign; each Monte-Carlo campaign runs `episodes` episodes.
     if fast:
-        return Budget("fast", proof_timeout_s=60.0, search_timeout_s=120.0, examples=50, seed=seed, sensors=sensors, jobs=jobs)
-    return Budget("thorough", proof_timeout_s=120.0, search_timeout_s=300.0, examples=300, seed=seed, sensors=sensors, jobs=jobs)
+        return Budget(
+            "fast",
+            proof_timeout_s=60.0,
+            # Measured: 26-200 s a campaign on two shared cores; a cone episode alone can take 45 s.
+            search_timeout_s=600.0,
+            examples=20,
+            seed=seed,
+            seeds=SEEDS,
+            sensors=sensors,
+            jobs=jobs,
+            episodes=60,
+        )
+    return Budget(
+        "thorough",
+        proof_timeout_s=120.0,
+        search_timeout_s=1800.0,
+        examples=300,
+        seed=seed,
+        seeds=SEEDS,
+        sensors=sensors,
+        jobs=jobs,
+        episodes=1000,
+    )
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -90,17 +116,20 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 def obligations(sel: Sequence[Selected], budget: Budget, save_dir: Path) -> list[Obligation]:
     """Every obligation of the selected configurations, from every backend."""
-    from proofs.run.catalogue import proof_obligations, search_obligations
+    from proofs.run.catalogue import montecarlo_obligations, proof_obligations, search_obligations
 
     return [
         *proof_obligations(sel),
-        *search_obligations(sel, examples=budget.examples, seed=budget.seed, sensors=budget.sensors, save_dir=str(save_dir)),
+        *search_obligations(
+            sel, examples=budget.examples, seed=budget.seed, seeds=budget.seeds, sensors=budget.sensors, save_dir=str(save_dir)
+        ),
+        *montecarlo_obligations(sel, episodes=budget.episodes, seed=budget.seed, sensors=budget.sensors, save_dir=str(save_dir)),
     ]
 
 
 def _run_order(obs: Sequence[Obligation]) -> list[Obligation]:
     # Longest kinds first, so the lanes finish together instead of one waiting on a late campaign.
-    rank = {"sim": 0, "fuzz": 1, "smt": 2, "symbolic": 3}
+    rank = {"sim": 0, "fuzz": 1, "campaign": 2, "smt": 3, "symbolic": 4}
     return sorted(obs, key=lambda ob: rank.get(ob.kind, len(rank)))
 
 

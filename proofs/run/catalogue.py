@@ -18,14 +18,36 @@ def proof_obligations(selected: Sequence[Selected]) -> list[Obligation]:
 
 
 def search_obligations(
-    selected: Sequence[Selected], *, examples: int, seed: int, sensors: Sequence[str], save_dir: str | None
+    selected: Sequence[Selected],
+    *,
+    examples: int,
+    seed: int,
+    sensors: Sequence[str],
+    save_dir: str | None,
+    seeds: int = 1,
 ) -> list[Obligation]:
-    """Falsification campaigns (hypothesis) per sonar model, and the paper's experiment with the
-    first of ``sensors``: what ``navproof fuzz`` runs. Campaigns report their examples to the runner."""
+    """Falsification campaigns (hypothesis) per sonar model, each at ``seeds`` seeds from ``seed``,
+    and the paper's experiment with the first of ``sensors``: what ``navproof fuzz`` runs.
+    Campaigns report their examples to the runner."""
     from proofs.fuzz import obligations, paper_obligations
 
-    campaigns = obligations(selected, examples=examples, seed=seed, sensors=sensors, save_dir=save_dir, progress=report_progress)
+    campaigns = obligations(
+        selected, examples=examples, seed=seed, seeds=seeds, sensors=sensors, save_dir=save_dir, progress=report_progress
+    )
     return [*campaigns, *paper_obligations(selected, sensor=sensors[0])]
+
+
+def montecarlo_obligations(
+    selected: Sequence[Selected], *, episodes: int, seed: int, sensors: Sequence[str], save_dir: str | None
+) -> list[Obligation]:
+    """Monte-Carlo campaigns (kind ``campaign``) of the requirement configurations, one per sonar
+    model: collision rates with confidence intervals beside the searches (none when ``episodes`` is 0)."""
+    from proofs.fuzz.montecarlo import obligations
+
+    if episodes < 1:
+        return []
+    required = [s for s in selected if s.role == "requirement"]
+    return obligations(required, episodes=episodes, seed=seed, sensors=sensors, save_dir=save_dir, progress=report_progress)
 
 
 def catalogue_kinds() -> dict[str, str]:
@@ -34,5 +56,9 @@ def catalogue_kinds() -> dict[str, str]:
     from spec.configs import select
 
     sel = select("all")
-    obs = [*proof_obligations(sel), *search_obligations(sel, examples=1, seed=0, sensors=SONAR_MODELS, save_dir=None)]
+    obs = [
+        *proof_obligations(sel),
+        *search_obligations(sel, examples=1, seed=0, sensors=SONAR_MODELS, save_dir=None),
+        *montecarlo_obligations(sel, episodes=1, seed=0, sensors=SONAR_MODELS, save_dir=None),
+    ]
     return {ob.id: ob.kind for ob in obs}
