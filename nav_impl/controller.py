@@ -21,6 +21,7 @@ from spec.errors import InputError
 from spec.params import Params
 from spec.pipeline import pipeline
 from spec.rules import State
+from spec.substitution import on_change
 from spec.supervisor import supervisor_tree
 
 
@@ -52,6 +53,11 @@ def compiled(variant: str, params: Params) -> CompiledTree:
 def compiled_pipeline(variant: str, params: Params, law: str, policy: str) -> CompiledPipeline:
     """The whole decision of ``variant`` compiled at ``params`` with a law and a policy (cached)."""
     return compile_pipeline(pipeline(variant, params, law, policy), params)
+
+
+# A substitution (spec.substitution) changes what a variant compiles to: forget the old forms.
+on_change(compiled.cache_clear)
+on_change(compiled_pipeline.cache_clear)
 
 
 @dataclass(frozen=True)

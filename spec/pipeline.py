@@ -56,7 +56,8 @@ from spec.rules import (
     gt,
     lt,
 )
-from spec.supervisor import quantities, supervisor_tree
+from spec.substitution import replacement
+from spec.supervisor import quantities, written_tree
 
 LAWS = ("eq16", "arc")
 
@@ -229,7 +230,15 @@ def _command(state: State, steer: Steering, law: str, params: Params, d_obs: Exp
 
 
 def pipeline(variant: str, params: Params, law: str = "eq16", policy: str = "sector") -> Pipeline:
-    """The whole decision of ``variant`` at ``params`` with a velocity law and a direction policy."""
+    """The whole decision of ``variant`` at ``params`` with a velocity law and a direction policy;
+    while a substitution for ``variant`` is in force (``spec.substitution``), its replacement."""
+    original = written_pipeline(variant, params, law, policy)
+    sub = replacement(variant)
+    return original if sub is None else sub(original, params)
+
+
+def written_pipeline(variant: str, params: Params, law: str = "eq16", policy: str = "sector") -> Pipeline:
+    """The whole decision of ``variant`` as written here, ignoring any substitution."""
     if law not in LAWS:
         raise InputError(f"law={law!r}: expected one of {', '.join(LAWS)}")
     if policy not in STEERING:
@@ -251,7 +260,7 @@ def pipeline(variant: str, params: Params, law: str = "eq16", policy: str = "sec
     steer = STEERING[policy]
     return Pipeline(
         distances=tuple(eq5_distance(params, i) for i in range(n)),
-        tree=supervisor_tree(variant, params),
+        tree=written_tree(variant, params),
         invalid=tuple(Invalid(i) for i in range(n)),
         reported=reported,
         commands=tuple(_command(s, steer, law, params, q.Dmin) for s in State),

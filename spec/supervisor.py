@@ -31,6 +31,7 @@ from spec.rules import (
     gt,
     lt,
 )
+from spec.substitution import replacement
 
 VARIANTS = ("printed", "prose", "corrected")
 
@@ -199,9 +200,19 @@ def variant_tree(variant: str, params: Params) -> Tree:
     return _BUILDERS[variant](quantities(regions(params)))
 
 
-def supervisor_tree(variant: str, params: Params) -> Tree:
-    """The guarded tree that every backend compiles: guard(variant_tree)."""
+def written_tree(variant: str, params: Params) -> Tree:
+    """The guarded tree as written here, ignoring any substitution: guard(variant_tree)."""
     return guard(variant_tree(variant, params), len(params.sensors))
 
 
-__all__ = ["VARIANTS", "Quantities", "guard", "quantities", "supervisor_tree", "variant_tree"]
+def supervisor_tree(variant: str, params: Params) -> Tree:
+    """The guarded tree that every backend compiles: the substituted pipeline's tree while a
+    substitution for ``variant`` is in force (``spec.substitution``), else ``written_tree``."""
+    if replacement(variant) is None:
+        return written_tree(variant, params)
+    from spec.pipeline import pipeline
+
+    return pipeline(variant, params).tree
+
+
+__all__ = ["VARIANTS", "Quantities", "guard", "quantities", "supervisor_tree", "variant_tree", "written_tree"]
