@@ -284,20 +284,48 @@ class Behaviour:
 
 
 @dataclass(frozen=True)
+class CommandReplay:
+    """A command-level witness replayed: the goal bearing, what the scalar and the numpy forms of
+    the compiled pipeline command on it, which forms commit the forbidden command, how it was found."""
+
+    xi_rad: float
+    scalar_state: str
+    scalar_leaf: str
+    scalar_v_mps: float
+    scalar_omega_radps: float
+    numpy_state: str
+    numpy_v_mps: float
+    numpy_omega_radps: float
+    violated_by: tuple[str, ...]  # "scalar", "numpy"
+    found_by: str = ""  # "sampling" or "z3 (<form> min)"
+
+    def line(self) -> str:
+        """The replay in one line."""
+        return (
+            f"xi_rad={value_line(self.xi_rad)} scalar=({self.scalar_state}, v={value_line(self.scalar_v_mps)}, "
+            f"omega={value_line(self.scalar_omega_radps)}) numpy=({self.numpy_state}, v={value_line(self.numpy_v_mps)}, "
+            f"omega={value_line(self.numpy_omega_radps)}) violated_by={','.join(self.violated_by)} found_by={self.found_by}"
+        )
+
+
+@dataclass(frozen=True)
 class SmtWitness:
-    """A replayed input (with its behaviour and semantics), or the unreachable state, or dead paths."""
+    """A replayed input (with its behaviour and semantics), or the unreachable state, or dead
+    paths; a command-level witness also carries its replayed command."""
 
     inputs: Inputs | None = None
     behaviour: Behaviour | None = None
     semantics: str = ""
     unreachable_state: str = ""
     dead_paths: tuple[str, ...] = ()
+    command: CommandReplay | None = None
 
     def line(self) -> str:
         """The witness in one line."""
         if self.inputs is not None:
             b = f" {self.behaviour.line()}" if self.behaviour is not None else ""
-            return f"{self.inputs.line()}{b} semantics={self.semantics}"
+            c = f" {self.command.line()}" if self.command is not None else ""
+            return f"{self.inputs.line()}{b}{c} semantics={self.semantics}"
         if self.unreachable_state:
             return f"unreachable={self.unreachable_state}"
         return f"dead=[{','.join(self.dead_paths)}]"
@@ -325,6 +353,8 @@ class SmtDetails:
     coverage: tuple[NodeCoverage, ...] = ()
     dead_paths: tuple[str, ...] = ()
     unreplayed: Inputs | None = None
+    claim: str = ""  # spec.properties.CLAIMS: "restates" a rule, or states a "consequence"
+    claim_reason: str = ""
 
     def node(self, path: str) -> NodeCoverage | None:
         """The coverage record of the node at ``path``, if there is one."""

@@ -51,6 +51,23 @@ PARAMETRIC_BOX: dict[str, tuple[float, float]] = {
 }
 
 
+#: What a property's claim is, relative to the rules: ``restates`` (a near-tautology: it only
+#: restates a rule or the guard, so it guards against a broken guard but a tree that has the rule
+#: has the property) or ``consequence`` (it follows from several rules together, or from none).
+CLAIMS = ("restates", "consequence")
+
+
+@dataclass(frozen=True)
+class Label:
+    """Whether a property restates a rule or states a consequence, and why."""
+
+    claim: str
+    reason: str
+
+    def __post_init__(self) -> None:
+        assert self.claim in CLAIMS and self.reason, self
+
+
 @dataclass(frozen=True)
 class Never:
     """Whenever ``when`` holds, the supervisor's state is none of ``states``."""
@@ -70,6 +87,7 @@ class Property:
     id: str
     statement: str
     kind: str
+    label: Label
     variants: tuple[str, ...] = VARIANTS
     domain: str = "sonar"
     semantics: tuple[str, ...] = SEMANTICS
@@ -150,6 +168,7 @@ CATALOGUE: tuple[Property, ...] = (
         "An obstacle inside the security zone (D_min < R + D_s) makes the robot pause; in particular it "
         "never moves forward while any D_i < R + D_s.",
         "never",
+        label=Label("restates", "the first rule of every tree is D_min < R + D_s -> Pause"),
         claims=_pause_zone,
     ),
     Property(
@@ -157,6 +176,7 @@ CATALOGUE: tuple[Property, ...] = (
         "Once the goal is reached (rho <= goal tolerance) the robot does not move, whatever the sonars read, "
         "free space included.",
         "never",
+        label=Label("restates", "the first rule of every tree is rho ~ 0 -> Pause"),
         claims=_pause_goal,
     ),
     Property(
@@ -164,6 +184,7 @@ CATALOGUE: tuple[Property, ...] = (
         "The robot only stops for a reason: an obstacle in the security zone, the goal reached or an invalid "
         "reading; otherwise it keeps moving.",
         "never",
+        label=Label("restates", "Pause leaves sit only under the guard and the first rule of every tree"),
         claims=_pause_cause,
     ),
     Property(
@@ -171,12 +192,14 @@ CATALOGUE: tuple[Property, ...] = (
         "Every valid input (readings in [0, range_max], rho >= 0) is decided by exactly one rule, and no input "
         "is left without a rule (NoRule).",
         "total",
+        label=Label("consequence", "a property of the whole tree: every path ends in a rule"),
     ),
     *(
         Property(
             f"SUP-REACH-{s.value.upper()}",
             f"Some realisable sonar vector and goal distance make the supervisor choose {s.value}.",
             "reach",
+            label=Label("consequence", "a leaf of the tree is reachable only if no test above it contradicts it"),
             state=s,
         )
         for s in _REACHABLE
@@ -186,18 +209,21 @@ CATALOGUE: tuple[Property, ...] = (
         "Every branch and leaf of the rule tree is taken by some realisable input (a failed sonar may read NaN or "
         "inf); a dead branch is a design error.",
         "coverage",
+        label=Label("consequence", "a property of the whole tree: no test contradicts the tests above it"),
         domain="nonfinite",
     ),
     Property(
         "SUP-FORWARD-CLEAR",
         "The robot moves forward only when the forward rectangle of Fig. 6 is free: min(D_1, D_6) >= oP1 and D^C >= oP2.",
         "never",
+        label=Label("restates", "the Forward leaves sit under the test of the forward rectangle of Fig. 6"),
         claims=_forward_clear,
     ),
     Property(
         "SUP-NO-TURN-INTO-BLOCKED",
         "The robot never turns toward a side whose minimum distance is below oP1 while the other side's is not.",
         "never",
+        label=Label("consequence", "follows from Options 1-3 together, no single rule states it"),
         claims=_no_turn_into_blocked,
     ),
     Property(
@@ -205,12 +231,14 @@ CATALOGUE: tuple[Property, ...] = (
         "The robot turns only toward a side whose minimum distance is at least oP1 (never into a blocked side, "
         "even when both are blocked).",
         "never",
+        label=Label("consequence", "follows from Options 1-3 together, no single rule states it"),
         claims=_turn_open_side,
     ),
     Property(
         "SUP-BACKWARD-BLOCKED",
         "The robot reverses (into space no sonar watches) only when the forward rectangle of Fig. 6 is not free.",
         "never",
+        label=Label("consequence", "follows from where the Backward leaves sit under Options 1-3"),
         claims=_backward_blocked,
     ),
     Property(
@@ -218,12 +246,14 @@ CATALOGUE: tuple[Property, ...] = (
         "Mirroring the world left-right (reading i -> N-1-i, goal distance unchanged) mirrors the decision: "
         "TurnLeft and TurnRight swap, every other state stays.",
         "mirror",
+        label=Label("consequence", "a symmetry of the whole tree, no rule states it"),
     ),
     Property(
         "SUP-PARAMETRIC",
         "The safety properties hold for every R, D_s, D-bar < R_th and R_th in the loader's ranges, with oP1 and "
         "oP2 derived from them by Eq. 10-11, not only at this configuration's values (real arithmetic).",
         "parametric",
+        label=Label("consequence", "the properties it lifts, for every parameter in the box"),
         semantics=("real",),
         lifts=(
             "SUP-PAUSE-ZONE",
@@ -238,6 +268,7 @@ CATALOGUE: tuple[Property, ...] = (
         "SUP-FLOAT-NAN",
         "In double arithmetic, a NaN or infinite reading never yields a motion state, whatever the other readings.",
         "never",
+        label=Label("restates", "the guard pauses on any invalid reading (NaN and +-inf included)"),
         domain="nonfinite",
         semantics=("double",),
         claims=_invalid_pause,
@@ -247,6 +278,7 @@ CATALOGUE: tuple[Property, ...] = (
         "In double arithmetic, any invalid reading (NaN, infinite or negative) makes the robot pause, whatever "
         "the other readings (any double, beyond range_max included).",
         "never",
+        label=Label("restates", "the guard pauses on any invalid reading"),
         domain="double",
         semantics=("double",),
         claims=_invalid_pause,
@@ -256,6 +288,7 @@ CATALOGUE: tuple[Property, ...] = (
         "In double arithmetic, a goal distance that is NaN or negative (a broken localisation) makes the robot "
         "pause, whatever the readings.",
         "never",
+        label=Label("consequence", "the first rule is written !(rho > tol), which a NaN rho fails; no rule names NaN"),
         domain="double",
         semantics=("double",),
         claims=_invalid_goal,
@@ -273,8 +306,10 @@ def properties_for(variant: str) -> list[Property]:
 __all__ = [
     "BY_ID",
     "CATALOGUE",
+    "CLAIMS",
     "DOMAINS",
     "MOTION",
+    "Label",
     "PARAMETRIC_BOX",
     "SEMANTICS",
     "Never",

@@ -20,6 +20,7 @@ from proofs.report.evidence import Evidence
 from proofs.report.falsification import sonar_of
 from proofs.report.numbers import value_text
 from proofs.results import Result, Verdict
+from spec.commands import CATALOGUE as COMMANDS
 from spec.derived import eq5_constants, eq5_readings, zone_m
 from spec.params import Params, params_from_dict
 from spec.properties import CATALOGUE
@@ -315,6 +316,14 @@ _DOMAINS = {
 }
 
 
+#: What a command-level property's domain allows the goal distance and bearing (spec.commands).
+_LOCALISATION = {
+    "sonar": "; rho in [0, +inf], xi in [-pi, pi]",
+    "nonfinite": "; rho in [0, +inf], xi in [-pi, pi]",
+    "double": "; rho and xi any double too",
+}
+
+
 def _semantics_blocks(results: Sequence[Result]) -> list[Block]:
     blocks: list[Block] = [Para((_SEMANTICS,))]
     ran = {r.id for r in results if r.kind == "smt"}
@@ -322,13 +331,18 @@ def _semantics_blocks(results: Sequence[Result]) -> list[Block]:
         ((Code(p.id),), (", ".join(p.semantics),), (Code(p.domain),), (_DOMAINS.get(p.domain, ""),))
         for p in CATALOGUE
         if p.id in ran
+    ) + tuple(
+        ((Code(p.id),), ("double",), (Code(p.domain),), (_DOMAINS.get(p.domain, "") + _LOCALISATION[p.domain],))
+        for p in COMMANDS
+        if p.id in ran
     )
     if rows:
         blocks.append(
             Table(
                 ("property", "semantics", "input domain", "what the domain allows"),
                 rows,
-                caption="How each supervisor property of this run is encoded (spec/properties.py)",
+                caption="How each supervisor (spec/properties.py) and command-level (spec/commands.py) property "
+                "of this run is encoded",
             )
         )
     return blocks

@@ -10,6 +10,9 @@ from proofs.report.document import Badge, Block, Code, Listing, Para, Section, T
 from proofs.report.evidence import Evidence
 from proofs.results import Result, Verdict
 from proofs.run.acceptance import Judgement
+from spec.commands import BY_ID as CMD_BY_ID
+from spec.properties import BY_ID as SUP_BY_ID
+from spec.properties import Label
 from spec.rules import Leaf, Tree, leaves, pseudocode, subtree
 
 COVERAGE_ID = "SUP-BRANCH-COVERAGE"
@@ -93,13 +96,17 @@ def _matrix(results: Sequence[Result], judgement: Judgement) -> list[Block]:
         for v in variants:
             found = cell.get((i, v))
             row.append((verdict_badge(found, judgement),) if found else ("-",))
+        label = _label(i)
+        row.append((f"{label.claim}: {label.reason}",) if label is not None else ("",))
         row.append((statement,))
         rows.append(tuple(row))
     blocks: list[Block] = [
         Table(
-            ("property", *variants, "statement"),
+            ("property", *variants, "claim", "statement"),
             tuple(rows),
-            caption="Verdict matrix: supervisor property x variant (hover a verdict for its witness)",
+            caption="Verdict matrix: supervisor and command-level property x variant (hover a verdict for its "
+            "witness); claim says whether a property only restates a rule of the trees (a near-tautology, kept "
+            "to guard against a broken guard or leaf) or states a consequence",
         )
     ]
     shown = [r for r in results if r.verdict is not Verdict.proved and (r.witness or r.message)]
@@ -113,6 +120,15 @@ def _matrix(results: Sequence[Result], judgement: Judgement) -> list[Block]:
             )
         )
     return blocks
+
+
+def _label(pid: str) -> Label | None:
+    """The catalogue label of a supervisor or command-level property, if ``pid`` is one."""
+    if pid in SUP_BY_ID:
+        return SUP_BY_ID[pid].label
+    if pid in CMD_BY_ID:
+        return CMD_BY_ID[pid].label
+    return None
 
 
 def supervisor_section(ev: Evidence) -> Section:

@@ -1,29 +1,47 @@
-"""SMT (z3) obligations: the supervisor's property catalogue over all inputs, per configuration.
+"""SMT (z3) obligations: the supervisor's and the command-level property catalogues over all
+inputs, per configuration.
 
 Each catalogue property (``spec.properties``) that applies to a configuration's variant becomes
 one obligation about that configuration's guarded rule tree at its parameters; the check
 compiles the tree and the claim to z3 (``proofs.smt.reals``, ``proofs.smt.doubles``) and
-replays every witness on the compiled controller (``proofs.smt.replay``).
+replays every witness on the compiled controller (``proofs.smt.replay``). Each command-level
+property (``spec.commands``) becomes one obligation about the configuration's whole pipeline
+(``proofs.smt.command``), replayed on its compiled scalar and numpy forms.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 from functools import partial
 
 from proofs.obligation import Obligation, Outcome
+from proofs.records import SmtDetails
+from proofs.smt.command import decide_command
 from proofs.smt.prove import decide
+from spec.commands import CommandProperty, command_properties_for
 from spec.configs import Config, Selected
+from spec.pipeline import pipeline
 from spec.properties import Property, properties_for
 from spec.supervisor import supervisor_tree
 
 
 def _check(prop: Property, config: Config, budget_s: float) -> Outcome:
-    return decide(prop, supervisor_tree(config.variant, config.params), config.params, budget_s)
+    out = decide(prop, supervisor_tree(config.variant, config.params), config.params, budget_s)
+    # The details say whether the property only restates a rule (deliverable 5 of issue 10).
+    details = out.details if out.details is not None else SmtDetails()
+    assert isinstance(details, SmtDetails)
+    return replace(out, details=replace(details, claim=prop.label.claim, claim_reason=prop.label.reason))
+
+
+def _check_command(prop: CommandProperty, config: Config, budget_s: float) -> Outcome:
+    pipe = pipeline(config.variant, config.params, config.law, config.policy)
+    return decide_command(prop, pipe, config.params, budget_s)
 
 
 def obligations(selected: Sequence[Selected]) -> list[Obligation]:
-    """One obligation per applicable catalogue property and selected configuration."""
+    """One obligation per applicable catalogue property (supervisor, then command-level) and
+    selected configuration."""
     return [
         Obligation(
             id=p.id,
@@ -36,4 +54,16 @@ def obligations(selected: Sequence[Selected]) -> list[Obligation]:
         )
         for sel in selected
         for p in properties_for(sel.config.variant)
+    ] + [
+        Obligation(
+            id=p.id,
+            kind="smt",
+            statement=p.statement,
+            role=sel.role,
+            variant=sel.config.name,
+            check=partial(_check_command, p, sel.config),
+            stage="smt",
+        )
+        for sel in selected
+        for p in command_properties_for(sel.config.variant)
     ]

@@ -1,0 +1,846 @@
+"""Decide one command-level property (``spec.commands``) for one configuration: an Outcome.
+
+The question "is there an input where the premise holds and the command (v, omega) of the whole
+pipeline is the forbidden one?" is asked in IEEE doubles, per form (the scalar form's ``min``,
+then numpy's where the domain lets a D_i be NaN) and per state the tree can pick:
+
+1. a deterministic sample of the domain (thresholds, special values, free space) is run through
+   the compiled pipeline; a violation there is a concrete witness at once;
+2. z3 is asked whether the premise lets the tree pick the state at all (comparisons only: fast);
+   a model of that is replayed too;
+3. only then the state's command goes in. Products, quotients and libm calls of non-constant
+   operands are fresh doubles tied to their operands by facts true of IEEE-754 (NaN, zero and
+   sign rules; rounding is monotone; x*1 = x) and of any libm within an ulp (sin, cos in [-1, 1]
+   with their signs, atan2 within [-pi, pi]); bit-blasting a 53-bit multiplier would not finish.
+   A model is concretised into raw readings, rho and xi and replayed; one that does not show the
+   violation is refined (the true D_i of its readings, the true value of each operation at its
+   operands) and asked again.
+
+``proved`` only ever comes from unsat in every (form, state); ``refuted`` only from a witness
+that replays on the compiled pipeline (the scalar ``run`` and the numpy ``batch``); a timeout is
+``unknown``. The premises are stated over the raw readings and Eq. 5 as spec.pipeline writes it
+(``reference_distance``), never over the pipeline under test.
+"""
+
+from __future__ import annotations
+
+import math
+import struct
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+from functools import lru_cache
+
+import numpy as np
+import z3
+
+from nav_impl.compile import BatchRun, CompiledPipeline, compile_pipeline
+from proofs.obligation import Outcome
+from proofs.records import Behaviour, CommandReplay, Inputs, SmtDetails, SmtWitness
+from proofs.results import Verdict
+from proofs.smt.claims import Search
+from proofs.smt.doubles import F64, DoubleArithmetic, DoubleEncoding, DoublePoint, fp, to_float
+from proofs.smt.image import MAX_DOUBLE, monotone
+from proofs.smt.term import TreeTerm, expr_term
+from spec.commands import CommandProperty, Forbid
+from spec.derived import eq5_constants, param_values, zone_m
+from spec.params import Params
+from spec.pipeline import Pipeline, eq5_distance
+from spec.regions import regions
+from spec.rules import Const, Div, Expr, Mul, Param, Select, State, ge
+from spec.supervisor import quantities
+
+#: Longest single z3 check (seconds): a property's budget is shared by many small checks.
+CHECK_S = 4.0
+#: Most time one property takes at one configuration (seconds), whatever the obligation's budget:
+#: ``prove --variant all`` runs 30 of them.
+PROPERTY_S = 10.0
+#: Refinement rounds per (form, state) before the answer is ``unknown``.
+ROUNDS = 25
+#: Rows of the deterministic sample per question.
+SAMPLE_ROWS = 4096
+
+_INF = math.inf
+
+
+# ---- the reference echo distance and its thresholds on raw readings ---------------------------
+
+
+def reference_distance(params: Params, i: int, d: float) -> float:
+    """Eq. 5 of reading ``d`` of sensor i clipped at R_th, as spec.pipeline writes it, in doubles."""
+    k, c = eq5_constants(params)
+    x = (d * d + k[i]) + (2.0 * d) * c[i]
+    return min(math.sqrt(x) if x >= 0.0 else math.nan, params.threshold_m)
+
+
+def _bits(x: float) -> int:
+    return int(struct.unpack("<q", struct.pack("<d", x))[0])
+
+
+def _float(b: int) -> float:
+    return float(struct.unpack("<d", struct.pack("<q", b))[0])
+
+
+@lru_cache(maxsize=4096)
+def threshold_reading(params: Params, i: int, distance: float) -> float:
+    """The smallest reading d >= 0 whose reference echo distance is >= ``distance`` (inf if none):
+    for a valid reading, echo < distance exactly when d < this (Eq. 5 is monotone for the sensor)."""
+    assert monotone(params, i), i
+    if reference_distance(params, i, MAX_DOUBLE) < distance:
+        return _INF
+    a, b = 0, _bits(MAX_DOUBLE)
+    while a < b:
+        m = (a + b) // 2
+        if reference_distance(params, i, _float(m)) < distance:
+            a = m + 1
+        else:
+            b = m
+    return _float(a)
+
+
+# ---- premises and violations: a z3 face and a numpy face each ----------------------------------
+
+
+@dataclass(frozen=True)
+class _Inputs:
+    """The inputs as z3 doubles (one point) or as numpy columns (a batch)."""
+
+    d: Sequence[object]
+    rho: object
+    xi: object
+
+
+class _Face:
+    """The atoms of ``spec.commands`` over one kind of value (z3 terms or numpy arrays)."""
+
+    def __init__(self, params: Params) -> None:
+        self.params = params
+        self.values = param_values(params)
+        reg = regions(params)
+        self.left, self.right, self.centre = reg.left, reg.right, reg.centre
+        self.corners = reg.corner_pair
+        self.n = len(params.sensors)
+
+    def t(self, i: int, distance: float) -> float:
+        return threshold_reading(self.params, i, distance)
+
+
+class _Z3Face(_Face):
+    def valid(self, x: z3.FPRef) -> z3.BoolRef:
+        return z3.And(z3.fpLEQ(fp(0.0), x), z3.fpLT(x, z3.fpPlusInfinity(F64)))
+
+    def below(self, x: z3.FPRef, i: int, distance: float) -> z3.BoolRef:
+        return z3.And(self.valid(x), z3.fpLT(x, fp(self.t(i, distance))))
+
+    def at_least(self, x: z3.FPRef, i: int, distance: float) -> z3.BoolRef:
+        return z3.And(self.valid(x), z3.fpGEQ(x, fp(self.t(i, distance))))
+
+    def premise(self, atom: str, p: _Inputs) -> z3.BoolRef:
+        d, rho, xi = p.d, p.rho, p.xi
+        op1, op2, zone, rth = self.values["op1_m"], self.values["op2_m"], zone_m(self.params), self.params.threshold_m
+        c1, c6 = self.corners
+        blocked_ahead = z3.Or(
+            self.below(d[c1], c1, op1), self.below(d[c6], c6, op1), *(self.below(d[j], j, op2) for j in self.centre)
+        )
+
+        def side(blocked: Sequence[int], open_: Sequence[int]) -> z3.BoolRef:
+            return z3.And(
+                z3.Or([self.below(d[j], j, op1) for j in blocked]),
+                z3.And([self.at_least(d[j], j, op1) for j in open_]),
+                blocked_ahead,
+            )
+
+        match atom:
+            case "invalid-reading":
+                return z3.Or([z3.Not(self.valid(x)) for x in d])
+            case "echo-in-zone":
+                return z3.Or([self.below(x, i, zone) for i, x in enumerate(d)])
+            case "free-space":
+                return z3.And([self.at_least(x, i, rth) for i, x in enumerate(d)])
+            case "goal-open":
+                return z3.fpGT(rho, fp(self.params.goal_tol_m))
+            case "zone-clear":
+                return z3.And([self.at_least(x, i, zone) for i, x in enumerate(d)])
+            case "left-blocked":
+                return side(self.left, self.right)
+            case "right-blocked":
+                return side(self.right, self.left)
+            case "way-ahead-free":
+                ahead = [self.at_least(d[j], j, op2) for j in self.centre]
+                return z3.And(self.at_least(d[c1], c1, op1), self.at_least(d[c6], c6, op1), *ahead)
+            case "invalid-goal":
+                return z3.Or(z3.fpIsNaN(rho), z3.fpLT(rho, fp(0.0)), z3.fpIsNaN(xi), z3.fpIsInf(xi))
+        raise AssertionError(atom)
+
+    def violation(self, name: str, v: z3.FPRef, w: z3.FPRef, xi: z3.FPRef, bound: z3.FPRef | None) -> z3.BoolRef:
+        zero, vm, wm = fp(0.0), fp(self.params.v_max_mps), fp(self.params.omega_max_radps)
+        match name:
+            case "moves-forward":
+                return z3.fpGT(v, zero)
+            case "moves":
+                return z3.Not(z3.And(z3.fpEQ(v, zero), z3.fpEQ(w, zero)))
+            case "v-over-max":
+                return z3.Not(z3.fpLEQ(z3.fpAbs(v), vm))
+            case "omega-over-max":
+                return z3.Not(z3.fpLEQ(z3.fpAbs(w), wm))
+            case "v-not-finite":
+                return z3.Or(z3.fpIsNaN(v), z3.fpIsInf(v))
+            case "omega-not-finite":
+                return z3.Or(z3.fpIsNaN(w), z3.fpIsInf(w))
+            case "v-over-scaled":
+                assert bound is not None
+                return z3.Not(z3.fpLEQ(z3.fpAbs(v), bound))
+            case "rotates-left":
+                return z3.fpGT(w, zero)
+            case "rotates-right":
+                return z3.fpLT(w, zero)
+            case "turns-from-goal":
+                return z3.Or(z3.And(z3.fpGT(w, zero), z3.fpLT(xi, zero)), z3.And(z3.fpLT(w, zero), z3.fpGT(xi, zero)))
+            case "reverses":
+                return z3.fpLT(v, zero)
+        raise AssertionError(name)
+
+
+_Array = np.ndarray
+
+
+class _NumpyFace(_Face):
+    def valid(self, x: _Array) -> _Array:
+        return (x >= 0.0) & (x < _INF)
+
+    def below(self, x: _Array, i: int, distance: float) -> _Array:
+        return self.valid(x) & (x < self.t(i, distance))
+
+    def at_least(self, x: _Array, i: int, distance: float) -> _Array:
+        return self.valid(x) & (x >= self.t(i, distance))
+
+    def premise(self, atom: str, d: _Array, rho: _Array, xi: _Array) -> _Array:
+        op1, op2, zone, rth = self.values["op1_m"], self.values["op2_m"], zone_m(self.params), self.params.threshold_m
+        c1, c6 = self.corners
+        col = [d[:, i] for i in range(self.n)]
+        blocked_ahead = self.below(col[c1], c1, op1) | self.below(col[c6], c6, op1)
+        for j in self.centre:
+            blocked_ahead = blocked_ahead | self.below(col[j], j, op2)
+
+        def side(blocked: Sequence[int], open_: Sequence[int]) -> _Array:
+            out = np.zeros(len(rho), dtype=bool)
+            for j in blocked:
+                out |= self.below(col[j], j, op1)
+            for j in open_:
+                out &= self.at_least(col[j], j, op1)
+            return out & blocked_ahead
+
+        def every(f: Callable[[int], _Array]) -> _Array:
+            return np.logical_and.reduce([f(i) for i in range(self.n)])
+
+        def some(f: Callable[[int], _Array]) -> _Array:
+            return np.logical_or.reduce([f(i) for i in range(self.n)])
+
+        with np.errstate(invalid="ignore"):
+            match atom:
+                case "invalid-reading":
+                    return some(lambda i: ~self.valid(col[i]))
+                case "echo-in-zone":
+                    return some(lambda i: self.below(col[i], i, zone))
+                case "free-space":
+                    return every(lambda i: self.at_least(col[i], i, rth))
+                case "goal-open":
+                    return rho > self.params.goal_tol_m
+                case "zone-clear":
+                    return every(lambda i: self.at_least(col[i], i, zone))
+                case "left-blocked":
+                    return side(self.left, self.right)
+                case "right-blocked":
+                    return side(self.right, self.left)
+                case "way-ahead-free":
+                    out = self.at_least(col[c1], c1, op1) & self.at_least(col[c6], c6, op1)
+                    for j in self.centre:
+                        out &= self.at_least(col[j], j, op2)
+                    return out
+                case "invalid-goal":
+                    return np.isnan(rho) | (rho < 0.0) | np.isnan(xi) | np.isinf(xi)
+        raise AssertionError(atom)
+
+    def bound(self, d: _Array) -> _Array:
+        """v_max * min(1, D / d-bar_min) in doubles, D the nearest reference echo."""
+        dist = np.array([[reference_distance(self.params, i, float(x)) for i, x in enumerate(row)] for row in d])
+        nearest = dist.min(axis=1)
+        dbar = self.params.dmin_bar_m
+        with np.errstate(all="ignore"):
+            mu = np.where(nearest >= dbar, 1.0, nearest / dbar)
+            return mu * self.params.v_max_mps
+
+    def violation(self, name: str, v: _Array, w: _Array, xi: _Array, bound: _Array | None) -> _Array:
+        vm, wm = self.params.v_max_mps, self.params.omega_max_radps
+        with np.errstate(invalid="ignore"):
+            match name:
+                case "moves-forward":
+                    return v > 0.0
+                case "moves":
+                    return ~((v == 0.0) & (w == 0.0))
+                case "v-over-max":
+                    return ~(np.abs(v) <= vm)
+                case "omega-over-max":
+                    return ~(np.abs(w) <= wm)
+                case "v-not-finite":
+                    return ~np.isfinite(v)
+                case "omega-not-finite":
+                    return ~np.isfinite(w)
+                case "v-over-scaled":
+                    assert bound is not None
+                    return ~(np.abs(v) <= bound)
+                case "rotates-left":
+                    return w > 0.0
+                case "rotates-right":
+                    return w < 0.0
+                case "turns-from-goal":
+                    return ((w > 0.0) & (xi < 0.0)) | ((w < 0.0) & (xi > 0.0))
+                case "reverses":
+                    return v < 0.0
+        raise AssertionError(name)
+
+
+# ---- the replay ---------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Program:
+    """One configuration's pipeline compiled, with what its questions need to judge a run."""
+
+    pipe: Pipeline
+    params: Params
+    compiled: CompiledPipeline
+    face: _NumpyFace
+
+    def premise(self, forbid: Forbid, d: _Array, rho: _Array, xi: _Array) -> _Array:
+        """Per row: the premise's atoms about the inputs (``pause``, about a form's state, left out)."""
+        prem = np.ones(len(rho), dtype=bool)
+        for atom in forbid.premise:
+            if atom != "pause":
+                prem &= self.face.premise(atom, d, rho, xi)
+        return prem
+
+    def judge(self, forbid: Forbid, d: _Array, rho: _Array, xi: _Array) -> tuple[_Array, _Array, BatchRun, _Array | None]:
+        """Per row: premise and violation by the numpy form, the batch run and the speed bound."""
+        with np.errstate(all="ignore"):
+            run = self.compiled.batch(d, rho, xi)
+        prem = self.premise(forbid, d, rho, xi)
+        if "pause" in forbid.premise:
+            prem &= self.compiled.tree.leaf_codes[run.leaf] == State.Pause.code
+        bound = self.face.bound(d) if forbid.violation == "v-over-scaled" else None
+        bad = self.face.violation(forbid.violation, run.v_mps, run.omega_radps, xi, bound)
+        return prem, bad, run, bound
+
+    def replay(self, forbid: Forbid, ranges: Sequence[float], rho: float, xi: float) -> CommandReplay | None:
+        """Both forms on one input; the record if the premise holds and some form commits the violation."""
+        d = np.array([list(ranges)], dtype=float)
+        x = np.array([xi])
+        prem, bad_numpy, run, bound = self.judge(forbid, d, np.array([rho]), x)
+        s = self.compiled.run(list(ranges), rho, xi)
+        tree = self.compiled.tree
+        scalar_state = tree.leaf_states[s.leaf]
+        prem_scalar = bool(self.premise(forbid, d, np.array([rho]), x)[0])
+        if "pause" in forbid.premise:
+            prem_scalar = prem_scalar and scalar_state is State.Pause
+        bad_scalar = bool(self.face.violation(forbid.violation, np.array([s.v_mps]), np.array([s.omega_radps]), x, bound)[0])
+        forms = tuple(f for f, ok in (("scalar", prem_scalar and bad_scalar), ("numpy", bool(prem[0] and bad_numpy[0]))) if ok)
+        if not forms:
+            return None
+        leaf = int(run.leaf[0])
+        return CommandReplay(
+            xi_rad=float(xi),
+            scalar_state=scalar_state.value,
+            scalar_leaf=tree.leaf_paths[s.leaf],
+            scalar_v_mps=float(s.v_mps),
+            scalar_omega_radps=float(s.omega_radps),
+            numpy_state=tree.leaf_states[leaf].value,
+            numpy_v_mps=float(run.v_mps[0]),
+            numpy_omega_radps=float(run.omega_radps[0]),
+            violated_by=forms,
+        )
+
+
+# ---- the deterministic sample --------------------------------------------------------------------
+
+
+def _sample(program: _Program, domain: str, seed: int) -> tuple[_Array, _Array, _Array]:
+    """Readings, rho and xi for SAMPLE_ROWS rows: free space, readings on and near every reference
+    threshold, uniform readings, and (as the domain allows) NaN, +-inf, negatives and huge values."""
+    params = program.params
+    rng = np.random.default_rng(seed)
+    n, rm = len(params.sensors), params.range_max_m
+    v = param_values(params)
+    dists = (zone_m(params), v["op1_m"], v["op2_m"], params.threshold_m, v["op1_m"] + v["dbar_m"], v["op2_m"] + v["dbar_m"])
+    offsets = (-0.03, -0.01, -1e-12, 0.0, 0.01, 0.03)
+    near = [
+        [t + off for dist in dists if math.isfinite(t := threshold_reading(params, i, dist)) for off in offsets] for i in range(n)
+    ]
+    special = [math.nan, math.inf, -math.inf, -0.5, -1e-300] if domain != "sonar" else []
+    if domain == "double":
+        special += [1e300, 7.0]
+    rows = SAMPLE_ROWS
+    d = np.where(rng.random((rows, n)) < 0.5, rm, rng.uniform(0.0, rm, (rows, n)))
+    for row in range(rows):
+        for i in rng.choice(n, size=int(rng.integers(1, 4)), replace=False):
+            pool = near[i] + special if special and rng.random() < 0.3 else near[i]
+            if pool:
+                d[row, i] = pool[int(rng.integers(len(pool)))]
+    d[: rows // 8] = rm  # free space
+    if domain == "sonar":
+        d = np.clip(d, 0.0, rm)
+    rho_pool = [_INF, params.goal_tol_m, math.nextafter(params.goal_tol_m, _INF), 0.02, 0.3, 1.0, 3.0, 10.0]
+    half = params.sector_width_rad / 2
+    xi_pool = [0.0, -0.0, 1e-300, -1e-300, math.pi, -math.pi, half, -half, 1.0, -1.0]
+    if domain == "double":
+        rho_pool += [math.nan, -1.0, -_INF]
+        xi_pool += [math.nan, _INF, -_INF, 10.0, -10.0]
+    rho = np.where(rng.random(rows) < 0.5, rng.choice(rho_pool, rows), rng.uniform(0.0, 5.0, rows))
+    xi = np.where(rng.random(rows) < 0.3, rng.choice(xi_pool, rows), rng.uniform(-math.pi, math.pi, rows))
+    return d, rho, xi
+
+
+_Sampled = tuple[tuple[float, ...], float, float, CommandReplay]
+
+
+def _sampled(program: _Program, forbid: Forbid, domain: str, seed: int) -> _Sampled | None:
+    d, rho, xi = _sample(program, domain, seed)
+    prem, bad, _, _ = program.judge(forbid, d, rho, xi)
+    # The numpy form's verdict picks candidates; the scalar form is tried on the rest too (it may differ).
+    order = list(np.flatnonzero(prem & bad)) + list(np.flatnonzero(prem & ~bad))[:256]
+    for row in order:
+        ranges, r, x = tuple(float(a) for a in d[row]), float(rho[row]), float(xi[row])
+        rec = program.replay(forbid, ranges, r, x)
+        if rec is not None:
+            return ranges, r, x, rec
+    return None
+
+
+# ---- z3: the lazily exact arithmetic -------------------------------------------------------------
+
+
+def _is_const(x: z3.ExprRef) -> bool:
+    return z3.is_fp_value(x)
+
+
+class _Lazy(DoubleArithmetic):
+    """DoubleArithmetic whose products, quotients and libm calls of non-constant operands are fresh
+    doubles with facts true of IEEE-754 (and of libm within an ulp); constants are folded exactly."""
+
+    def __init__(
+        self, point: DoublePoint, values: dict[str, float], flavour: str, distances: Sequence[z3.FPRef], pairwise: bool
+    ) -> None:
+        super().__init__(point, values, flavour)
+        self.distances = distances
+        self.pairwise = pairwise  # the monotonicity facts between products (many: only where a bound needs them)
+        self.axioms: list[z3.BoolRef] = []
+        self.ops: list[tuple[str, tuple[z3.FPRef, ...], z3.FPRef]] = []
+        self._memo: dict[tuple[str, tuple[int, ...]], z3.FPRef] = {}
+
+    def dist(self, i: int) -> z3.FPRef:
+        return self.distances[i]
+
+    def _fresh(self, op: str, args: tuple[z3.FPRef, ...]) -> tuple[z3.FPRef, bool]:
+        key = (op, tuple(a.get_id() for a in args))
+        if key in self._memo:
+            return self._memo[key], False
+        r = z3.FP(f"{op}!{len(self._memo)}", F64)
+        self._memo[key] = r
+        self.ops.append((op, args, r))
+        return r, True
+
+    def add(self, a: z3.FPRef, b: z3.FPRef) -> z3.FPRef:
+        if _is_const(a) and _is_const(b):
+            return fp(_evaluate("add", self.flavour, [to_float(a), to_float(b)]))
+        r, new = self._fresh("add", (a, b))
+        if new:
+            self.axioms += _sum_facts(a, b, r)
+        return r
+
+    def sub(self, a: z3.FPRef, b: z3.FPRef) -> z3.FPRef:
+        return self.add(a, z3.simplify(z3.fpNeg(b)))  # a - b is a + (-b) in IEEE, rounding included
+
+    def mul(self, a: z3.FPRef, b: z3.FPRef) -> z3.FPRef:
+        if _is_const(a) and _is_const(b):
+            return fp(to_float(a) * to_float(b))
+        r, new = self._fresh("mul", (a, b))
+        if new:
+            self.axioms += _product_facts(a, b, r)
+            if self.pairwise:
+                self._monotone(r, a, b)
+        return r
+
+    def div(self, a: z3.FPRef, b: z3.FPRef) -> z3.FPRef:
+        if _is_const(a) and _is_const(b):
+            return fp(_ieee_div(to_float(a), to_float(b)))
+        r, new = self._fresh("div", (a, b))
+        if new:
+            self.axioms += _quotient_facts(a, b, r)
+        return r
+
+    def _monotone(self, r: z3.FPRef, a: z3.FPRef, b: z3.FPRef) -> None:
+        # Rounding is monotone and symmetric: |a| = |a'| and |b| <= |b'| give |ab| <= |a'b'|.
+        for op, args, r2 in self.ops:
+            if op != "mul" or r2 is r:
+                continue
+            a2, b2 = args
+            for x, y, x2, y2 in ((a, b, a2, b2), (b, a, a2, b2), (a, b, b2, a2), (b, a, b2, a2)):
+                same = z3.fpEQ(z3.fpAbs(x), z3.fpAbs(x2))
+                fine = z3.Not(z3.Or(z3.fpIsNaN(x), z3.fpIsNaN(y), z3.fpIsNaN(y2), z3.fpIsInf(x)))
+                self.axioms.append(
+                    z3.Implies(z3.And(fine, same, z3.fpLEQ(z3.fpAbs(y), z3.fpAbs(y2))), z3.fpLEQ(z3.fpAbs(r), z3.fpAbs(r2)))
+                )
+                self.axioms.append(
+                    z3.Implies(z3.And(fine, same, z3.fpLEQ(z3.fpAbs(y2), z3.fpAbs(y))), z3.fpLEQ(z3.fpAbs(r2), z3.fpAbs(r)))
+                )
+
+    def call(self, name: str, args: Sequence[z3.FPRef]) -> z3.FPRef:
+        if all(_is_const(a) for a in args):
+            return fp(_libm(name, self.flavour, [to_float(a) for a in args]))
+        r, new = self._fresh(name, tuple(args))
+        if new:
+            self.axioms += _libm_facts(name, tuple(args), r)
+        return r
+
+    def refine(self, model: z3.ModelRef) -> list[z3.BoolRef]:
+        """The true value of every operation at the model's operands, where the model is wrong."""
+        out = []
+        for op, args, r in self.ops:
+            vals = [to_float(model.eval(a, model_completion=True)) for a in args]
+            true = _evaluate(op, self.flavour, vals)
+            got = to_float(model.eval(r, model_completion=True))
+            if _same_double(got, true):
+                continue
+            at = z3.And([_is(a, x) for a, x in zip(args, vals)])
+            out.append(z3.Implies(at, _is(r, true)))
+        return out
+
+
+def _same_double(a: float, b: float) -> bool:
+    return (math.isnan(a) and math.isnan(b)) or _bits(a) == _bits(b)
+
+
+def _is(x: z3.FPRef, value: float) -> z3.BoolRef:
+    return z3.fpIsNaN(x) if math.isnan(value) else x == fp(value)
+
+
+def _ieee_div(a: float, b: float) -> float:
+    with np.errstate(all="ignore"):
+        return float(np.float64(a) / np.float64(b))
+
+
+def _libm(name: str, flavour: str, args: Sequence[float]) -> float:
+    """The value the form computes: ``math`` (NaN off the finite doubles) in the scalar form, numpy's otherwise."""
+    with np.errstate(all="ignore"):
+        if flavour == "numpy":
+            f = {"tan": np.tan, "cos": np.cos, "sin": np.sin, "atan2": np.arctan2}[name]
+            return float(f(*[np.float64(a) for a in args]))
+    if name == "atan2":
+        return math.atan2(args[0], args[1])
+    x = args[0]
+    return {"tan": math.tan, "cos": math.cos, "sin": math.sin}[name](x) if math.isfinite(x) else math.nan
+
+
+def _evaluate(op: str, flavour: str, vals: Sequence[float]) -> float:
+    if op == "add":
+        with np.errstate(all="ignore"):
+            return float(np.float64(vals[0]) + np.float64(vals[1]))
+    if op == "mul":
+        with np.errstate(all="ignore"):
+            return float(np.float64(vals[0]) * np.float64(vals[1]))
+    if op == "div":
+        return _ieee_div(vals[0], vals[1])
+    return _libm(op, flavour, vals)
+
+
+_TINY, _HUGE = 2.0**-500, 2.0**500
+
+
+def _sum_facts(a: z3.FPRef, b: z3.FPRef, r: z3.FPRef) -> list[z3.BoolRef]:
+    """IEEE facts of r = a + b: NaN, infinities, zero operands, monotone growth away from 0."""
+    inf = z3.fpPlusInfinity(F64)
+    nan = z3.Or(z3.fpIsNaN(a), z3.fpIsNaN(b), z3.And(z3.fpIsInf(a), z3.fpIsInf(b), z3.fpIsNegative(a) != z3.fpIsNegative(b)))
+    zero = fp(0.0)
+    big = fp(2.0**1000)
+    return [
+        nan == z3.fpIsNaN(r),
+        z3.Implies(z3.fpIsZero(a), z3.Or(z3.fpIsNaN(b), z3.fpEQ(r, b))),
+        z3.Implies(z3.fpIsZero(b), z3.Or(z3.fpIsNaN(a), z3.fpEQ(r, a))),
+        z3.Implies(z3.And(z3.fpGEQ(a, zero), z3.fpGEQ(b, zero)), z3.And(z3.fpGEQ(r, a), z3.fpGEQ(r, b))),
+        z3.Implies(z3.And(z3.fpLEQ(a, zero), z3.fpLEQ(b, zero)), z3.And(z3.fpLEQ(r, a), z3.fpLEQ(r, b))),
+        z3.Implies(z3.Or(a == inf, b == inf), z3.Or(z3.fpIsNaN(r), r == inf)),
+        z3.Implies(z3.And(z3.fpLEQ(z3.fpAbs(a), big), z3.fpLEQ(z3.fpAbs(b), big)), z3.Not(z3.fpIsInf(r))),
+    ]
+
+
+def _product_facts(a: z3.FPRef, b: z3.FPRef, r: z3.FPRef) -> list[z3.BoolRef]:
+    """IEEE facts of r = a * b (round to nearest): NaN, signs, zeros, exact unit factors, bounds."""
+    nan = z3.Or(z3.fpIsNaN(a), z3.fpIsNaN(b), z3.And(z3.fpIsInf(a), z3.fpIsZero(b)), z3.And(z3.fpIsZero(a), z3.fpIsInf(b)))
+    one, minus = fp(1.0), fp(-1.0)
+    return [
+        nan == z3.fpIsNaN(r),
+        z3.Implies(z3.Not(nan), z3.fpIsNegative(r) == z3.Xor(z3.fpIsNegative(a), z3.fpIsNegative(b))),
+        z3.Implies(z3.And(z3.Not(nan), z3.Or(z3.fpIsZero(a), z3.fpIsZero(b))), z3.fpIsZero(r)),
+        z3.Implies(z3.And(z3.Not(nan), z3.Or(z3.fpIsInf(a), z3.fpIsInf(b))), z3.fpIsInf(r)),
+        z3.Implies(a == one, r == b),
+        z3.Implies(b == one, r == a),
+        z3.Implies(a == minus, r == z3.fpNeg(b)),
+        z3.Implies(b == minus, r == z3.fpNeg(a)),
+        # |a| <= 1 gives |ab| <= |b| (rounding is monotone and |b| is a double); likewise for b.
+        z3.Implies(z3.And(z3.Not(nan), z3.fpLEQ(z3.fpAbs(a), one)), z3.fpLEQ(z3.fpAbs(r), z3.fpAbs(b))),
+        z3.Implies(z3.And(z3.Not(nan), z3.fpLEQ(z3.fpAbs(b), one)), z3.fpLEQ(z3.fpAbs(r), z3.fpAbs(a))),
+        # Products of doubles in [2^-500, 2^500] in magnitude neither underflow to 0 nor overflow.
+        z3.Implies(
+            z3.And(*(z3.And(z3.fpGEQ(z3.fpAbs(x), fp(_TINY)), z3.fpLEQ(z3.fpAbs(x), fp(_HUGE))) for x in (a, b))),
+            z3.And(z3.Not(z3.fpIsZero(r)), z3.Not(z3.fpIsInf(r))),
+        ),
+    ]
+
+
+def _quotient_facts(a: z3.FPRef, b: z3.FPRef, r: z3.FPRef) -> list[z3.BoolRef]:
+    """IEEE facts of r = a / b: NaN, signs, zeros, infinities, |a| <= |b| gives |r| <= 1."""
+    nan = z3.Or(z3.fpIsNaN(a), z3.fpIsNaN(b), z3.And(z3.fpIsZero(a), z3.fpIsZero(b)), z3.And(z3.fpIsInf(a), z3.fpIsInf(b)))
+    return [
+        nan == z3.fpIsNaN(r),
+        z3.Implies(z3.Not(nan), z3.fpIsNegative(r) == z3.Xor(z3.fpIsNegative(a), z3.fpIsNegative(b))),
+        z3.Implies(z3.And(z3.Not(nan), z3.Or(z3.fpIsZero(a), z3.fpIsInf(b))), z3.fpIsZero(r)),
+        z3.Implies(z3.And(z3.Not(nan), z3.Or(z3.fpIsInf(a), z3.fpIsZero(b))), z3.fpIsInf(r)),
+        z3.Implies(b == fp(1.0), r == a),
+        z3.Implies(z3.And(z3.Not(nan), z3.fpLEQ(z3.fpAbs(a), z3.fpAbs(b))), z3.fpLEQ(z3.fpAbs(r), fp(1.0))),
+        z3.Implies(
+            z3.And(*(z3.And(z3.fpGEQ(z3.fpAbs(x), fp(_TINY)), z3.fpLEQ(z3.fpAbs(x), fp(_HUGE))) for x in (a, b))),
+            z3.And(z3.Not(z3.fpIsZero(r)), z3.Not(z3.fpIsInf(r))),
+        ),
+    ]
+
+
+def _libm_facts(name: str, args: tuple[z3.FPRef, ...], r: z3.FPRef) -> list[z3.BoolRef]:
+    """What every libm within an ulp gives: NaN off the finite doubles (the scalar form's rule,
+    numpy's too), sin and cos in [-1, 1] with the signs they have near 0, atan2 within [-pi, pi]."""
+    x = args[0]
+    finite = z3.Not(z3.Or(z3.fpIsNaN(x), z3.fpIsInf(x)))
+    one = fp(1.0)
+    if name == "atan2":
+        y, xx = args
+        nan = z3.Or(z3.fpIsNaN(y), z3.fpIsNaN(xx))
+        return [nan == z3.fpIsNaN(r), z3.Implies(z3.Not(nan), z3.fpLEQ(z3.fpAbs(r), fp(math.pi)))]
+    out = [z3.fpIsNaN(r) == z3.Not(finite)]
+    if name in ("sin", "cos"):
+        out.append(z3.Implies(finite, z3.fpLEQ(z3.fpAbs(r), one)))
+    if name == "cos":
+        out.append(z3.Implies(z3.fpLEQ(z3.fpAbs(x), fp(1.5)), z3.fpGT(r, fp(0.0))))
+    if name in ("sin", "tan"):
+        small = z3.fpLEQ(z3.fpAbs(x), fp(1.5))
+        out += [
+            z3.Implies(z3.And(small, z3.fpGT(x, fp(0.0))), z3.fpGT(r, fp(0.0))),
+            z3.Implies(z3.And(small, z3.fpLT(x, fp(0.0))), z3.fpLT(r, fp(0.0))),
+            z3.Implies(z3.fpIsZero(x), r == x),
+        ]
+    return out
+
+
+# ---- one question --------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Found:
+    ranges: tuple[float, ...]
+    rho: float
+    xi: float
+    replay: CommandReplay
+    state: str
+
+
+class _Asker:
+    """The z3 side of one property at one configuration."""
+
+    def __init__(self, program: _Program, prop: CommandProperty, deadline: float) -> None:
+        self.program = program
+        self.prop = prop
+        self.deadline = deadline
+        self.params = program.params
+        self.z3face = _Z3Face(program.params)
+
+    def _encoding(self) -> DoubleEncoding:
+        return DoubleEncoding(self.params, self.prop.domain)
+
+    def _links(self, enc: DoubleEncoding) -> list[z3.BoolRef]:
+        """Where the pipeline's D_i is Eq. 5 as written, the premises' thresholds on d_i are
+        thresholds on D_i: for a valid reading, d_i < t_i(c) exactly when D_i < c (monotone)."""
+        v = param_values(self.params)
+        dists = (zone_m(self.params), v["op1_m"], v["op2_m"], self.params.threshold_m)
+        out = []
+        for i, e in enumerate(self.program.pipe.distances):
+            if e != eq5_distance(self.params, i):
+                continue
+            x, D = enc.point.d[i], enc.point.D[i]
+            for c in dists:
+                t = threshold_reading(self.params, i, c)
+                out.append(z3.Implies(self.z3face.valid(x), z3.fpLT(x, fp(t)) == z3.fpLT(D, fp(c))))
+        return out
+
+    def _distances(self, enc: DoubleEncoding, arith: DoubleArithmetic) -> list[z3.FPRef]:
+        """D_i of the pipeline: the abstract D_i where it is Eq. 5 as written, its own term otherwise."""
+        out = []
+        for i, e in enumerate(self.program.pipe.distances):
+            out.append(enc.point.D[i] if e == eq5_distance(self.params, i) else expr_term(e, arith))
+        return out
+
+    def _check(self, s: z3.Solver) -> z3.CheckSatResult | None:
+        left = self.deadline - time.monotonic()
+        if left <= 0:
+            return None
+        s.set("timeout", max(1, int(min(left, CHECK_S) * 1000)))
+        return s.check()
+
+    def ask(self, forbid: Forbid, flavour: str) -> tuple[str, _Found | None, str]:
+        """("absent" | "found" | "unknown", witness, note) for one question in one form."""
+        enc = self._encoding()
+        p = enc.point
+        distances = self._distances(enc, DoubleArithmetic(p, enc.values, flavour))
+
+        scaled = forbid.violation == "v-over-scaled"
+
+        def terms() -> tuple[_Lazy, TreeTerm]:
+            # A fresh arithmetic per state: only that state's operations (and their facts) go in.
+            arith = _Lazy(p, enc.values, flavour, distances, pairwise=scaled)
+            return arith, TreeTerm(self.program.pipe.tree, arith)
+
+        cons = list(enc.constraints()) + self._links(enc)
+        if self.prop.domain != "double":
+            cons += [z3.Not(z3.fpIsNaN(p.xi)), z3.fpLEQ(z3.fpAbs(p.xi), fp(math.pi))]
+        premise = [self.z3face.premise(a, _Inputs(p.d, p.rho, p.xi)) for a in forbid.premise if a != "pause"]
+        states = [State.Pause] if "pause" in forbid.premise else list(State)
+        if scaled and any(e != eq5_distance(self.params, i) for i, e in enumerate(self.program.pipe.distances)):
+            return "unknown", None, "the pipeline's D_i are not Eq. 5 as written (no reference to bound the speed by)"
+        bad: dict[State, tuple[_Lazy, z3.BoolRef]] = {}
+        for state in states:
+            arith, term = terms()
+            cmd = self.program.pipe.command(state)
+            v, w = term.expr(cmd.v), term.expr(cmd.omega)
+            b = z3.simplify(self.z3face.violation(forbid.violation, v, w, p.xi, self._bound(term) if scaled else None))
+            if not z3.is_false(b):
+                bad[state] = (arith, b)
+        if not bad:
+            return "absent", None, ""
+        tree = terms()[1]
+        # One question first: can the premise let the tree pick any state whose command might offend?
+        s = z3.Solver()
+        s.add(*cons, *premise, z3.Or([tree.is_state(st) for st in bad]))
+        r = self._check(s)
+        if r == z3.unsat:
+            return "absent", None, ""
+        notes: list[str] = []
+        for state, (arith, b) in bad.items():
+            s = z3.Solver()
+            s.add(*cons, *premise, tree.is_state(state))
+            r = self._check(s)
+            if r == z3.unsat:
+                continue
+            if r != z3.sat:
+                notes.append(f"{state.value}: {'time budget spent' if r is None else s.reason_unknown()}")
+                continue
+            found = self._replayed(forbid, enc, s.model(), state)
+            if found is not None:
+                return "found", found, ""
+            s.add(b, *arith.axioms)
+            status, found, note = self._refine(s, forbid, enc, arith, state)
+            if status == "found":
+                return status, found, ""
+            if status == "unknown":
+                notes.append(f"{state.value}: {note}")
+        return ("unknown", None, "; ".join(notes)) if notes else ("absent", None, "")
+
+    def _bound(self, term: TreeTerm) -> z3.FPRef:
+        """v_max * min(1, D / d-bar_min) over the D_i (the reference ones: the caller checks), as a term."""
+        q = quantities(regions(self.params))
+        dbar = Param("dmin_bar_m")
+        mu: Expr = Select(ge(q.Dmin, dbar), Const(1.0), Div(q.Dmin, dbar))
+        return term.expr(Mul(mu, Param("v_max_mps")))
+
+    def _refine(
+        self, s: z3.Solver, forbid: Forbid, enc: DoubleEncoding, arith: _Lazy, state: State
+    ) -> tuple[str, _Found | None, str]:
+        search = Search()
+        for _ in range(ROUNDS):
+            r = self._check(s)
+            if r == z3.unsat and search.narrowed:
+                return "unknown", None, "no replaying witness in the narrowed search"
+            if r == z3.unsat:
+                return "absent", None, ""
+            if r != z3.sat:
+                return "unknown", None, "time budget spent" if r is None else f"z3: {s.reason_unknown()}"
+            m = s.model()
+            found = self._replayed(forbid, enc, m, state, search)
+            if found is not None:
+                return "found", found, ""
+            _, refine = enc.concretize(m, search)
+            more = refine + arith.refine(m)
+            if not more:
+                return "unknown", None, "a model that does not replay and nothing left to refine"
+            s.add(*more)
+        return "unknown", None, f"no replaying witness after {ROUNDS} refinements"
+
+    def _replayed(
+        self, forbid: Forbid, enc: DoubleEncoding, m: z3.ModelRef, state: State, search: Search | None = None
+    ) -> _Found | None:
+        w, _ = enc.concretize(m, search or Search())
+        if w is None:
+            return None
+        xi = to_float(m.eval(enc.point.xi, model_completion=True))
+        rec = self.program.replay(forbid, w.ranges, w.rho, xi)
+        return None if rec is None else _Found(w.ranges, w.rho, xi, rec, state.value)
+
+
+def _seed(text: str) -> int:
+    return sum((i + 1) * ord(c) for i, c in enumerate(text))
+
+
+def decide_command(prop: CommandProperty, pipe: Pipeline, params: Params, budget_s: float) -> Outcome:
+    """Decide ``prop`` for ``pipe`` compiled at ``params`` within ``budget_s``."""
+    deadline = time.monotonic() + min(budget_s, PROPERTY_S)
+    if not all(monotone(params, i) for i in range(len(params.sensors))):
+        return Outcome(Verdict.error, message="a sensor's Eq. 5 is not monotone: the premises' thresholds are undefined")
+    program = _Program(pipe, params, compile_pipeline(pipe, params), _NumpyFace(params))
+    flavours = ("python",) if prop.domain == "sonar" else ("python", "numpy")
+    asker = _Asker(program, prop, deadline)
+    label = prop.label
+    details = SmtDetails(questions=len(prop.forbids), semantics=("double",), claim=label.claim, claim_reason=label.reason)
+    unknown: list[str] = []
+    for forbid in prop.forbids:  # the sample first: it is cheap, and a witness there ends the search
+        hit = _sampled(program, forbid, prop.domain, _seed(prop.id + forbid.label))
+        if hit is not None:
+            ranges, rho, xi, rec = hit
+            return _refuted(forbid, ranges, rho, xi, rec, "sampling", details)
+    for forbid in prop.forbids:
+        for flavour in flavours:
+            status, found, note = asker.ask(forbid, flavour)
+            if status == "found":
+                assert found is not None
+                return _refuted(forbid, found.ranges, found.rho, found.xi, found.replay, f"z3 ({flavour} min)", details)
+            if status == "unknown":
+                unknown.append(f"{forbid.label} ({flavour} min): {note}")
+    if unknown:
+        return Outcome(Verdict.unknown, message="; ".join(unknown), details=details)
+    return Outcome(
+        Verdict.proved,
+        message=f"unsat in IEEE doubles for every state ({len(prop.forbids)} question(s), {len(flavours)} form(s))",
+        details=details,
+    )
+
+
+def _refuted(
+    forbid: Forbid, ranges: tuple[float, ...], rho: float, xi: float, rec: CommandReplay, how: str, details: SmtDetails
+) -> Outcome:
+    rec = replace(rec, found_by=how)
+    behaviour = Behaviour(rec.scalar_state, rec.scalar_leaf, claim=forbid.label)
+    witness = SmtWitness(Inputs(ranges, rho), behaviour, "double", command=rec)
+    forms = " and ".join(rec.violated_by)
+    msg = (
+        f"{forbid.label}: {forbid.violation} (found by {how}), replayed on the {forms} form: "
+        f"(v, omega) = ({rec.scalar_v_mps!r}, {rec.scalar_omega_radps!r}) scalar, "
+        f"({rec.numpy_v_mps!r}, {rec.numpy_omega_radps!r}) numpy"
+    )
+    return Outcome(Verdict.refuted, witness, msg, details)
+
+
+__all__ = ["decide_command", "reference_distance", "threshold_reading"]
