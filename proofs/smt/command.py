@@ -51,10 +51,10 @@ from spec.rules import Const, Div, Expr, Mul, Param, Select, State, ge
 from spec.supervisor import quantities
 
 #: Longest single z3 check (seconds): a property's budget is shared by many small checks.
-CHECK_S = 4.0
+CHECK_S = 5.0
 #: Most time one property takes at one configuration (seconds), whatever the obligation's budget:
 #: ``prove --variant all`` runs 30 of them.
-PROPERTY_S = 10.0
+PROPERTY_S = 15.0
 #: Refinement rounds per (form, state) before the answer is ``unknown``.
 ROUNDS = 25
 #: Rows of the deterministic sample per question.
@@ -480,7 +480,9 @@ class _Lazy(DoubleArithmetic):
     def _monotone(self, r: z3.FPRef, a: z3.FPRef, b: z3.FPRef) -> None:
         # Rounding is monotone and symmetric: |a| = |a'| and |b| <= |b'| give |ab| <= |a'b'|.
         for op, args, r2 in self.ops:
-            if op != "mul" or r2 is r:
+            # Only against a product with a constant factor (a bound such as mu * v_max): all pairs
+            # would be quadratic in the products, and z3 slows down well before it needs them.
+            if op != "mul" or r2 is r or not (any(_is_const(x) for x in args) or _is_const(a) or _is_const(b)):
                 continue
             a2, b2 = args
             for x, y, x2, y2 in ((a, b, a2, b2), (b, a, a2, b2), (a, b, b2, a2), (b, a, b2, a2)):
