@@ -152,6 +152,7 @@ def _prove(argv: list[str], out: Path) -> tuple[int, dict[str, dict[str, object]
     return code, {o["id"]: o for o in data["obligations"]}
 
 
+@pytest.mark.slow
 def test_without_a_bug_prove_refutes_none_of_the_properties_the_bugs_break(tmp_path: Path) -> None:
     """On the shipped corrected pipeline, none of the properties the five bugs break is refuted."""
     ids = sorted({pid for _, pid in BUGS.values()})
