@@ -58,7 +58,7 @@ PROPERTY_S = 15.0
 #: Refinement rounds per (form, state) before the answer is ``unknown``.
 ROUNDS = 25
 #: Rows of the deterministic sample per question.
-SAMPLE_ROWS = 4096
+SAMPLE_ROWS = 8192
 
 _INF = math.inf
 
@@ -395,6 +395,10 @@ def _sample(program: _Program, domain: str, seed: int) -> tuple[_Array, _Array, 
         rho_pool += [math.nan, -1.0, -_INF]
         xi_pool += [math.nan, _INF, -_INF, 10.0, -10.0]
     rho = np.where(rng.random(rows) < 0.5, rng.choice(rho_pool, rows), rng.uniform(0.0, 5.0, rows))
+    # Free space toward a goal nearer than the lookahead: the tightest arcs, where |omega| is largest.
+    near_goal = slice(rows // 8, rows // 2)
+    d[near_goal] = rm
+    rho[near_goal] = np.exp(rng.uniform(math.log(params.goal_tol_m or 1e-3), math.log(params.lookahead_m), rows // 2 - rows // 8))
     xi = np.where(rng.random(rows) < 0.3, rng.choice(xi_pool, rows), rng.uniform(-math.pi, math.pi, rows))
     return d, rho, xi
 
