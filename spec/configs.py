@@ -43,6 +43,15 @@ CONFIGS: dict[str, Config] = {
 SELECTIONS = (*CONFIGS, "all")
 
 
+def configs() -> dict[str, Config]:
+    """Every configuration by name: the built-in ones, then each registered user controller
+    (spec.supervisor.register) at navproof's own parameters with its file's law and policy."""
+    from spec.supervisor import user_controllers
+
+    user = {c.name: Config(c.name, c.name, c.law, c.policy, CORRECTED, ours=True) for c in user_controllers()}
+    return {**CONFIGS, **user}
+
+
 @dataclass(frozen=True)
 class Selected:
     """A configuration as selected on the command line, with the role its obligations take."""

@@ -266,7 +266,10 @@ BY_ID: dict[str, Property] = {p.id: p for p in CATALOGUE}
 
 
 def properties_for(variant: str) -> list[Property]:
-    """The catalogue entries that apply to ``variant``, in catalogue order."""
+    """The catalogue entries that apply to ``variant``, in catalogue order; a user's controller
+    gets the entries that apply to every variant (none is written about its tree)."""
+    if variant not in VARIANTS:
+        return [p for p in CATALOGUE if set(p.variants) == set(VARIANTS)]
     return [p for p in CATALOGUE if variant in p.variants]
 
 

@@ -70,6 +70,37 @@ def builtin(variant: str) -> ControllerFile:
     return load_controller(TREES / f"{variant}.toml")
 
 
+#: User controllers by name (this process; a forked worker lane inherits them). Every consumer of
+#: a variant (the pipeline, the compiled caches, the z3 model, the simulator) looks trees up by
+#: name, so a registered controller runs wherever a built-in one does.
+_USER: dict[str, ControllerFile] = {}
+
+
+def register(controller: ControllerFile) -> str:
+    """Make a user controller available under its name; returns the name."""
+    if controller.name in VARIANTS:
+        raise InputError(f"{controller.origin}: name: {controller.name!r} is a built-in variant's name; choose another")
+    known = _USER.get(controller.name)
+    if known is not None and known != controller:
+        raise InputError(f"{controller.origin}: name: {controller.name!r} is already taken by {known.origin!r}")
+    _USER[controller.name] = controller
+    return controller.name
+
+
+def user_controllers() -> tuple[ControllerFile, ...]:
+    """The registered user controllers, in registration order."""
+    return tuple(_USER.values())
+
+
+def controller(variant: str) -> ControllerFile:
+    """The controller file of a built-in variant or of a registered user controller."""
+    if variant in _USER:
+        return _USER[variant]
+    if variant not in VARIANTS:
+        raise InputError(f"variant={variant!r}: expected one of {', '.join([*VARIANTS, *_USER])}")
+    return builtin(variant)
+
+
 def guard(tree: Tree, n_sensors: int) -> Tree:
     """The fail-safe wrapper: any invalid raw reading -> Pause, else ``tree``."""
     return Branch(Or(tuple(Invalid(i) for i in range(n_sensors))), Leaf(State.Pause), tree)
@@ -77,7 +108,7 @@ def guard(tree: Tree, n_sensors: int) -> Tree:
 
 def variant_tree(variant: str, params: Params) -> Tree:
     """The unguarded rule tree of ``variant`` for the sensor array of ``params``."""
-    return builtin(variant).tree(params)
+    return controller(variant).tree(params)
 
 
 def supervisor_tree(variant: str, params: Params) -> Tree:
@@ -85,4 +116,15 @@ def supervisor_tree(variant: str, params: Params) -> Tree:
     return guard(variant_tree(variant, params), len(params.sensors))
 
 
-__all__ = ["TREES", "VARIANTS", "Quantities", "builtin", "guard", "quantities", "supervisor_tree", "variant_tree"]
+__all__ = [
+    "TREES",
+    "VARIANTS",
+    "Quantities",
+    "builtin",
+    "controller",
+    "guard",
+    "register",
+    "quantities",
+    "supervisor_tree",
+    "variant_tree",
+]

@@ -1,6 +1,7 @@
 """The controller file format: a supervisor rule tree in a versioned TOML (or JSON) file.
 
-A file names its quantities (a region minimum over the sensors whose ray angle lies in a range,
+A file names its quantities (a region minimum over the sensors whose ray angle lies in a range
+[lo, hi] in degrees or sector widths, through the rear when lo > hi,
 one sensor by index or by its Eq. 10-11 role, or an expression), optionally names conditions,
 and writes the tree under ``rules`` in the node types of spec/rules.py. The tree is built for a
 sensor array when it is asked for (``ControllerFile.tree(params)``): regions are angle ranges, so
@@ -56,7 +57,9 @@ FORMAT = "navproof-tree"
 #: Version of the file format; a reader refuses any other (VersionError).
 VERSION = 1
 
-TOP_KEYS = ("format", "version", "name", "description", "quantities", "conditions", "rules")
+TOP_KEYS = ("format", "version", "name", "description", "law", "policy", "quantities", "conditions", "rules")
+#: The velocity law and direction policy a user's controller runs with unless its file names others.
+DEFAULT_LAW, DEFAULT_POLICY = "arc", "sector"
 #: Comparison keys and the operator each stands for.
 COMPARISONS = {"lt": "<", "le": "<=", "gt": ">", "ge": ">="}
 #: Expression keys taking a list of operands, with the operand count (None: two or more).
@@ -78,6 +81,8 @@ class ControllerFile:
     name: str
     origin: str
     description: str
+    law: str
+    policy: str
     source: str
 
     def tree(self, params: Params) -> Tree:
@@ -110,9 +115,16 @@ def controller_from_text(text: str, origin: str) -> ControllerFile:
 
 
 def _checked(data: Any, origin: str, source: str) -> ControllerFile:
+    from spec.pipeline import LAWS, STEERING  # spec.pipeline builds on this module: imported here
+
     b = _Builder(origin, data, None)
     b.build()  # structure, names and types: everything but the sensor array
-    return ControllerFile(name=b.name, origin=origin, description=b.description, source=source)
+    law, policy = data.get("law", DEFAULT_LAW), data.get("policy", DEFAULT_POLICY)
+    if law not in LAWS:
+        b.fail("law", f"{law!r}: expected one of {', '.join(LAWS)}")
+    if policy not in STEERING:
+        b.fail("policy", f"{policy!r}: expected one of {', '.join(STEERING)}")
+    return ControllerFile(name=b.name, origin=origin, description=b.description, law=law, policy=policy, source=source)
 
 
 def _parse(source: str) -> Any:
@@ -228,10 +240,13 @@ class _Builder:
         lo, hi = self.angle(value[0], f"{path}[0]"), self.angle(value[1], f"{path}[1]")
         if self.params is None or lo is None or hi is None:
             return Named(name, Min(()))
-        if lo > hi:
-            self.fail(path, f"lo={lo!r} rad is above hi={hi!r} rad")
         tol = self.params.sector_tol_rad
-        members = tuple(Dist(i) for i, s in enumerate(self.params.sensors.sonars) if lo - tol <= s.delta_rad <= hi + tol)
+
+        def inside(a: float) -> bool:
+            # lo > hi is a range through the rear: [150, -150] is every ray within 30 degrees of behind.
+            return lo - tol <= a <= hi + tol if lo <= hi else a >= lo - tol or a <= hi + tol
+
+        members = tuple(Dist(i) for i, s in enumerate(self.params.sensors.sonars) if inside(s.delta_rad))
         if not members:
             angles = [round(s.delta_rad, 4) for s in self.params.sensors.sonars]
             self.fail(path, f"no sensor of sensors={angles!r} has its ray in [{lo:.4f}, {hi:.4f}] rad (widened by {tol!r})")
@@ -418,6 +433,8 @@ def schema() -> dict[str, Any]:
             "version": {"const": VERSION},
             "name": {"type": "string", "minLength": 1},
             "description": {"type": "string"},
+            "law": {"type": "string", "description": f"velocity law (default {DEFAULT_LAW})"},
+            "policy": {"type": "string", "description": f"direction policy (default {DEFAULT_POLICY})"},
             "quantities": {"type": "object", "additionalProperties": {"$ref": "#/$defs/quantity"}},
             "conditions": {"type": "object", "additionalProperties": {"$ref": "#/$defs/cond"}},
             "rules": {"$ref": "#/$defs/tree"},

@@ -41,7 +41,7 @@ from nav_impl.sim.episode import OUTCOMES, Episode, run_episode
 from nav_impl.sim.kinematics import Pose
 from nav_impl.sim.sonar import SONAR_MODELS, SonarModel, sonar_model
 from nav_impl.sim.world import Circle, Obstacle, Polygon, Segment, World
-from spec.configs import CONFIGS
+from spec.configs import CONFIGS, configs
 from spec.errors import InputError, ParameterError, VersionError
 from spec.params import Params, params_from_dict
 from spec.pipeline import LAWS, STEERING
@@ -278,10 +278,11 @@ def scenario_from_dict(
         k = sorted(extra)[0]
         raise InputError(f"{k}={_short(d[k])}: unknown field (allowed: {', '.join(sorted(_TOP_KEYS))})")
     file_variant = d.get("variant", "corrected")
+    known = configs()  # the built-in configurations and any registered user controller
     for value in (file_variant, *([] if variant is None else [variant])):
-        if not isinstance(value, str) or value not in CONFIGS:
-            raise InputError(f"variant={_short(value)}: expected one of {', '.join(CONFIGS)}")
-    cfg = CONFIGS[variant or file_variant]
+        if not isinstance(value, str) or value not in known:
+            raise InputError(f"variant={_short(value)}: expected one of {', '.join(known)}")
+    cfg = known[variant or file_variant]
     law, pol = (cfg.law, cfg.policy) if variant else (d.get("law", cfg.law), d.get("policy", cfg.policy))
     for key, value, allowed in (("law", law, LAWS), ("policy", pol, STEERING)):
         if not isinstance(value, str) or value not in allowed:

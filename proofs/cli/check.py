@@ -66,6 +66,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         default="all",
         help="configurations (all: corrected as requirements, the paper's audited beside it)",
     )
+    p.add_argument(
+        "--controller",
+        metavar="FILE",
+        help="a controller file (spec/treefile.py format) to check instead of the built-in variants",
+    )
     p.add_argument("--out", default="reports", metavar="DIR", help="report folder")
     p.add_argument("--params", metavar="FILE", help="TOML parameter file over each configuration's parameters")
     p.add_argument("--accept", metavar="FILE", help=f"accepted findings (TOML; {DEFAULT_FILE} when it exists)")
@@ -170,7 +175,9 @@ def execute(
 
 def _command(args: argparse.Namespace) -> str:
     """The command line that reproduces this check, for the report."""
-    words = ["navproof", "check", *(["--fast"] if args.fast else []), "--variant", args.variant, "--out", args.out]
+    words = ["navproof", "check", *(["--fast"] if args.fast else [])]
+    words += ["--controller", args.controller] if args.controller else ["--variant", args.variant]
+    words += ["--out", args.out]
     for flag, value in (("--params", args.params), ("--accept", args.accept)):
         if value:
             words += [flag, value]
@@ -187,15 +194,18 @@ def run(args: argparse.Namespace) -> int:
     from proofs.render.progress import clock
     from proofs.render.table import closing_lines, judged_summary_line
     from proofs.results import KINDS
-    from proofs.run.selection import select_configs
+    from proofs.run.selection import select_configs, select_controller
 
     if not 1 <= args.jobs <= MAX_JOBS:
         raise InputError(f"jobs={args.jobs!r}: must be from 1 to {MAX_JOBS}")
     output_dir(args.out, "out")
-    sel = select_configs(args.variant, args.params)
+    if args.controller and args.variant != "all":
+        raise InputError(f"variant={args.variant!r}: --controller checks one controller file; drop --variant")
+    sel = select_controller(args.controller, args.params) if args.controller else select_configs(args.variant, args.params)
+    selection = sel[0].config.name if args.controller else args.variant
     acceptances, accept_path = acceptances_arg(args.accept)
     budget = budgets(args.fast, args.seed, args.jobs)
-    ev = execute(sel, budget, args.out, acceptances, accept_path, args.only, args.variant, _command(args), strict=args.strict)
+    ev = execute(sel, budget, args.out, acceptances, accept_path, args.only, selection, _command(args), strict=args.strict)
     results = ev.run.results
     j = ev.judgement
     print(judged_summary_line(results, j))

@@ -15,7 +15,7 @@ from nav_impl.sim.world import Circle, Polygon, Segment
 from proofs.obligation import Outcome
 from proofs.records import Obstacle, Series, SimDetails, SimWitness
 from proofs.results import Verdict
-from spec.configs import Config
+from spec.configs import CONFIGS, Config
 
 #: What Section 4 reports: "This experiment took 72 s" and the pose at the goal point.
 PAPER_TIME_S = 72.0
@@ -30,7 +30,8 @@ STATEMENT = (
 
 def paper_scenario(config: Config, sensor: str = "ray") -> Scenario:
     """The shipped paper world under ``config`` (its variant, law, policy and parameters)."""
-    sc = shipped_scenario("paper", variant=config.name, sensor=sensor)
+    # A user's controller is no scenario-file variant: its world is read as written, then run under config.
+    sc = shipped_scenario("paper", variant=config.name if config.name in CONFIGS else None, sensor=sensor)
     return Scenario(
         sc.world,
         sc.start,

@@ -13,3 +13,18 @@ def select_configs(variant: str, params_file: str | None) -> list[Selected]:
     if params_file is None:
         return sel
     return [Selected(s.config.with_params(load_params(params_file, s.config.params)), s.role) for s in sel]
+
+
+def select_controller(controller_file: str, params_file: str | None) -> list[Selected]:
+    """A user's controller file as the one configuration of a run, held to its requirements, at
+    ``params_file`` over navproof's own parameters (a sensor array the file's regions cannot use
+    fails here, before any work)."""
+    from spec.configs import REQUIREMENT, Config
+    from spec.params import CORRECTED
+    from spec.supervisor import register, variant_tree
+    from spec.treefile import load_controller
+
+    ctl = load_controller(controller_file)
+    params = CORRECTED if params_file is None else load_params(params_file, CORRECTED)
+    variant_tree(register(ctl), params)
+    return [Selected(Config(ctl.name, ctl.name, ctl.law, ctl.policy, params, ours=True), REQUIREMENT)]

@@ -74,3 +74,25 @@ def test_shared_sensors_sit_on_the_boundary() -> None:
     assert reg.edge_pair == (2, 5)
     for i in reg.edge_pair:
         assert abs(abs(PAPER.sensors[i].delta_rad) - math.pi / 6) < 1e-3
+
+
+def _ring(n: int) -> Params:
+    """A uniform ring of ``n`` sonars at 0.2 m, sensor k at angle pi - 2 pi k / n (mirror order)."""
+    from spec.sensors import SensorArray, Sonar
+
+    angles = [math.pi - k * (2 * math.pi / n) for k in range(n)]
+    return CORRECTED.replace(sensors=SensorArray(tuple(Sonar(0.2 * math.cos(a), 0.2 * math.sin(a), 0.2, a) for a in angles)))
+
+
+def test_uniform_ring_without_boundary_sensors_bounds_the_rectangle_by_the_centre_edge() -> None:
+    """A 16-sonar ring (no ray on a sector boundary): edges are the centre's outermost sensors, corners the next outward."""
+    reg = regions(_ring(16))
+    assert (reg.left, reg.centre, reg.right) == ((4, 5, 6), (7, 8, 9), (10, 11, 12))
+    assert (reg.edge_pair, reg.corner_pair) == ((7, 9), (6, 10))
+    assert reg.all == tuple(range(16))
+
+
+def test_rectangle_distances_of_a_ring_are_finite() -> None:
+    """Eq. 10-11 give finite, positive oP-bar for the 16-sonar ring (its edge rays leave the x-axis)."""
+    got = rectangle_distances(_ring(16))
+    assert 0.0 < got.op1_m < math.inf and 0.0 < got.op2_m < math.inf

@@ -1,0 +1,102 @@
+"""navproof's public Python API: bring a controller file and a robot, get typed evidence.
+
+    import navproof
+    ctl = navproof.load_controller("tree.toml")           # spec.treefile format, one-line errors
+    proofs = navproof.prove(ctl, "robot.toml")            # symbolic + SMT obligations -> RunResults
+    search = navproof.falsify(ctl, "robot.toml")          # falsification campaigns -> RunResults
+    episode = navproof.simulate(ctl, "robot.toml")        # one episode in the paper's world -> Episode
+    evidence = navproof.report(ctl, "robot.toml", "out")  # everything ``navproof check`` runs, report written
+
+Results are the frozen records of proofs/results.py (``RunResults``, ``Result``, ``Verdict``);
+everything not named in ``__all__`` is internal and may change.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import replace
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from proofs.results import Result, RunResults, Verdict
+from spec.configs import REQUIREMENT, Config, Selected
+from spec.params import CORRECTED, Params, load_params
+from spec.treefile import ControllerFile
+from spec.treefile import load_controller as _load_file
+
+if TYPE_CHECKING:
+    from nav_impl.sim.episode import Episode
+    from proofs.obligation import Obligation
+    from proofs.report.evidence import Evidence
+
+Robot = Params | str | Path | None
+
+
+def load_controller(path: str | Path) -> ControllerFile:
+    """Read and check a controller file and make it available by its name to every backend."""
+    from spec.supervisor import register
+
+    ctl = _load_file(path)
+    register(ctl)
+    return ctl
+
+
+def _selected(controller: ControllerFile, robot: Robot) -> list[Selected]:
+    from spec.supervisor import register, variant_tree
+
+    params = robot if isinstance(robot, Params) else CORRECTED if robot is None else load_params(robot, CORRECTED)
+    variant_tree(register(controller), params)  # a sensor array the file's regions cannot use fails here
+    return [Selected(Config(controller.name, controller.name, controller.law, controller.policy, params, ours=True), REQUIREMENT)]
+
+
+def _run(sel: list[Selected], obligations: Sequence[Obligation], timeout_s: float, jobs: int) -> RunResults:
+    from proofs.run.record import run_record
+    from proofs.run.runner import run
+
+    return run_record(run(obligations, lambda ob: timeout_s, jobs), sel)
+
+
+def prove(controller: ControllerFile, robot: Robot = None, *, timeout_s: float = 60.0, jobs: int = 1) -> RunResults:
+    """The symbolic (sympy) and SMT (z3) obligations of ``controller`` on ``robot`` (a Params, a
+    parameter file over navproof's own parameters, or None for those)."""
+    from proofs.run.catalogue import proof_obligations
+
+    sel = _selected(controller, robot)
+    return _run(sel, proof_obligations(sel), timeout_s, jobs)
+
+
+def falsify(
+    controller: ControllerFile,
+    robot: Robot = None,
+    *,
+    examples: int = 50,
+    seed: int = 0,
+    sensors: Sequence[str] = ("ray",),
+    timeout_s: float = 120.0,
+    jobs: int = 1,
+) -> RunResults:
+    """Falsification campaigns (collisions, deadlocks) and the paper's experiment; a campaign that
+    finds nothing is ``not_refuted``, never ``proved``."""
+    from proofs.run.catalogue import search_obligations
+
+    sel = _selected(controller, robot)
+    return _run(sel, search_obligations(sel, examples=examples, seed=seed, sensors=sensors, save_dir=None), timeout_s, jobs)
+
+
+def simulate(controller: ControllerFile, robot: Robot = None, *, sensor: str = "ray") -> Episode:
+    """One closed-loop episode of ``controller`` in the paper's reconstructed Section 4 world."""
+    from proofs.fuzz.paper import paper_scenario
+
+    return paper_scenario(_selected(controller, robot)[0].config, sensor).run()
+
+
+def report(controller: ControllerFile, robot: Robot = None, out_dir: str | Path = "reports", *, fast: bool = True) -> Evidence:
+    """Everything ``navproof check --controller`` runs, with the report written to ``out_dir``."""
+    from proofs.cli.check import budgets, execute
+
+    sel = _selected(controller, robot)
+    budget = replace(budgets(fast, 0, 1), jobs=1)
+    return execute(sel, budget, out_dir, selection_name=controller.name, command=f"navproof.report({controller.origin!r})")
+
+
+__all__ = ["ControllerFile", "Result", "RunResults", "Verdict", "falsify", "load_controller", "prove", "report", "simulate"]
