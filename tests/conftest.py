@@ -1,11 +1,14 @@
 """Hypothesis profiles: ``dev`` (quick), ``ci`` (deterministic, the default under CI) and
-``thorough``; pick one with HYPOTHESIS_PROFILE."""
+``thorough``; pick one with HYPOTHESIS_PROFILE. Loads pytester for the pytest plugin's tests."""
 
 from __future__ import annotations
 
 import os
 
 from hypothesis import HealthCheck, settings
+
+# tests/navproof/test_pytest_plugin.py runs the navproof pytest plugin on a sample project.
+pytest_plugins = ("pytester",)
 
 settings.register_profile("dev", max_examples=50, deadline=None)
 settings.register_profile(

@@ -48,7 +48,7 @@ from proofs.records import (
     SimWitness,
 )
 from proofs.results import Result, Verdict
-from spec.configs import CONFIGS
+from spec.configs import configs
 from spec.errors import InputError
 from spec.tomlfile import read_toml
 
@@ -276,7 +276,7 @@ def acceptances_from_dict(data: Mapping[str, Any], where: str = "accept") -> tup
         for key, value in row.items():
             if not isinstance(value, str) or not value.strip():
                 raise InputError(f"{name}.{key}={value!r}: expected a non-empty string")
-        _check_choice(name, row, "variant", tuple(CONFIGS))
+        _check_choice(name, row, "variant", tuple(configs()))  # built-ins and registered user controllers
         _check_choice(name, row, "sonar", SONAR_MODELS)
         _check_choice(name, row, "failure", FAILURES)
         failure = row["failure"]
