@@ -56,13 +56,16 @@ def _run(sel: list[Selected], obligations: Sequence[Obligation], timeout_s: floa
     return run_record(run(obligations, lambda ob: timeout_s, jobs), sel)
 
 
-def prove(controller: ControllerFile, robot: Robot = None, *, timeout_s: float = 60.0, jobs: int = 1) -> RunResults:
+def prove(
+    controller: ControllerFile, robot: Robot = None, *, only: Sequence[str] = (), timeout_s: float = 60.0, jobs: int = 1
+) -> RunResults:
     """The symbolic (sympy) and SMT (z3) obligations of ``controller`` on ``robot`` (a Params, a
-    parameter file over navproof's own parameters, or None for those)."""
+    parameter file over navproof's own parameters, or None for those); ``only``: id patterns."""
+    from proofs.obligation import select_obligations
     from proofs.run.catalogue import proof_obligations
 
     sel = _selected(controller, robot)
-    return _run(sel, proof_obligations(sel), timeout_s, jobs)
+    return _run(sel, select_obligations(proof_obligations(sel), only), timeout_s, jobs)
 
 
 def falsify(
@@ -72,15 +75,18 @@ def falsify(
     examples: int = 50,
     seed: int = 0,
     sensors: Sequence[str] = ("ray",),
+    only: Sequence[str] = (),
     timeout_s: float = 120.0,
     jobs: int = 1,
 ) -> RunResults:
     """Falsification campaigns (collisions, deadlocks) and the paper's experiment; a campaign that
     finds nothing is ``not_refuted``, never ``proved``."""
+    from proofs.obligation import select_obligations
     from proofs.run.catalogue import search_obligations
 
     sel = _selected(controller, robot)
-    return _run(sel, search_obligations(sel, examples=examples, seed=seed, sensors=sensors, save_dir=None), timeout_s, jobs)
+    obs = search_obligations(sel, examples=examples, seed=seed, sensors=sensors, save_dir=None)
+    return _run(sel, select_obligations(obs, only), timeout_s, jobs)
 
 
 def simulate(controller: ControllerFile, robot: Robot = None, *, sensor: str = "ray") -> Episode:
