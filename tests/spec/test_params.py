@@ -112,10 +112,10 @@ def test_sensor_layout_with_an_empty_sector_is_rejected_by_the_loader(tmp_path: 
         load_params(_write(tmp_path, rows))
 
 
-def test_sensor_layout_without_a_shared_edge_sensor_is_rejected_by_the_loader() -> None:
-    """A layout the region code rejects (no sensor on the left/centre boundary) fails in params_from_dict."""
-    rows = [{"x_m": 0.1, "y_m": 0.0, "height_m": 0.2, "delta_rad": a} for a in (1.2, 0.1, -0.1, -1.2)]
-    with pytest.raises(ParameterError, match="^sensors=.*share exactly one sensor"):
+def test_sensor_layout_without_a_rectangle_edge_is_rejected_by_the_loader() -> None:
+    """A layout the region code rejects (the centre has no sensor off the x-axis to bound Eq. 10) fails in params_from_dict."""
+    rows = [{"x_m": 0.1, "y_m": 0.0, "height_m": 0.2, "delta_rad": a} for a in (1.2, 0.0, -1.2)]
+    with pytest.raises(ParameterError, match="^sensors=.*the centre sector has no sensor on one side"):
         params_from_dict({"sensors": rows})
 
 
