@@ -423,6 +423,71 @@ class FuzzWitness:
         return " ".join(f"{k}={value_line(v)}" for k, v in parts)
 
 
+# --- the paper's constraints and the reproduction ----------------------------------------------
+
+
+class ConstraintStatus(enum.StrEnum):
+    """What a constraint of Section 4 (spec.paper) says of a world or a run."""
+
+    holds = "holds"
+    fails = "fails"
+    not_applicable = "not_applicable"
+
+
+@dataclass(frozen=True)
+class ConstraintCheck:
+    """One constraint of spec.paper checked: its status, the measured value and its bound (None
+    where the check is a yes/no question), and the paper lines it rests on."""
+
+    id: str
+    applies_to: str  # world or run
+    basis: str  # stated, derived or reading
+    status: ConstraintStatus
+    measured: float | None
+    bound: float | None
+    note: str
+    lines: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class ReadingRun:
+    """One configuration at one value of v_max over the generated worlds: the success rate with its
+    Wilson interval, the times and final poses of the runs that reached, and how the others stopped."""
+
+    reading: str
+    label: str
+    v_max_mps: float
+    paper_reading: bool  # a reading of the paper's lost v_max, or navproof's own value
+    worlds: int
+    reached: int
+    confidence: float
+    rate_low: float
+    rate_high: float
+    times_s: tuple[float, ...]  # of the runs that reached, in world order
+    final_pose_errors_m: tuple[float, ...]  # distance of each reaching run's end from (5.466, 3.496)
+    final_heading_errors_rad: tuple[float, ...]
+    stops: tuple[Tally, ...]  # stop classes of the runs that did not reach
+    world_stops: tuple[str, ...]  # the stop class of every world, in world order ("reached" for a success)
+
+
+@dataclass(frozen=True)
+class Reproduction:
+    """Section 4 as a distribution: the generator, how many worlds it drew and rejected, each v_max
+    reading's runs, and the shipped world's and the best-matching world's constraint checks."""
+
+    generator: str
+    seed: int
+    worlds: int
+    drawn: int  # candidate worlds drawn to find ``worlds`` that satisfy every world constraint
+    readings: tuple[ReadingRun, ...]
+    best_world: str  # the world whose run matches the paper best (plotted) ...
+    best_reading: str  # ... and the v_max reading it ran at
+    best_world_checks: tuple[ConstraintCheck, ...]
+    best_run_checks: tuple[ConstraintCheck, ...]
+    shipped_world: str
+    shipped_world_checks: tuple[ConstraintCheck, ...]
+
+
 # --- sim -----------------------------------------------------------------------------------------
 
 
@@ -472,6 +537,7 @@ class SimDetails:
     start: tuple[float, float, float]
     goal: tuple[float, float]
     digest: str
+    reproduction: Reproduction | None = None
 
 
 @dataclass(frozen=True)

@@ -1,10 +1,12 @@
 """Configurations: a supervisor variant with its velocity law, direction policy and parameters.
 
 An obligation belongs to a configuration. The paper's configurations (``printed``, ``prose``)
-run Eq. 16 at the paper's parameters with the ``paper`` direction policy (turns as pure
-rotations, the reading under which Eq. 16 keeps phi_d in [-pi/2, pi/2]); navproof's own
-(``corrected``) runs the arc law with the ``sector`` policy at parameters chosen so that its
-requirements hold.
+run Eq. 16 with the ``paper`` direction policy (turns as pure rotations, the reading under which
+Eq. 16 keeps phi_d in [-pi/2, pi/2]) at the paper's published values except v_max, which the
+paper's text lost: they run at navproof's own v_max = 0.3 m/s, not the paper's (the Section 4
+reproduction runs them at both readings of the lost value too, spec.paper.V_MAX_READINGS).
+navproof's own (``corrected``) runs the arc law with the ``sector`` policy at parameters chosen
+so that its requirements hold.
 """
 
 from __future__ import annotations

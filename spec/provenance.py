@@ -45,7 +45,8 @@ PARAM_SOURCES: dict[str, Source] = {
     "period_s": Source(PAPER_VALUE, "control loop time, Section 4.1"),
     "v_max_mps": Source(
         NAVPROOF,
-        "the OCR lost v_max; 0.3 m/s, a conservative indoor P3-DX speed whose one-period travel (0.03 m) stays inside D_s",
+        "the OCR lost v_max; 0.3 m/s, a conservative indoor P3-DX speed whose one-period travel (0.03 m) stays inside D_s; "
+        "the Section 4 reproduction also runs the two readings of the lost value, 0.523 m/s and 0.5 m/s (spec.paper)",
     ),
     "omega_max_radps": Source(READING, 'the OCR\'s "v_max = 0.523 rad/s" read as omega_max (30 deg/s)'),
     "goal_tol_m": Source(NAVPROOF, 'the paper\'s "rho ~ 0" has no number; 0.05 m covers its final pose, 0.034 m from the target'),

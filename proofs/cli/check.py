@@ -43,12 +43,13 @@ MAX_JOBS = 16
 def budgets(fast: bool, seed: int, jobs: int) -> Budget:
     """The CI budget (``fast``) or the thorough default, both sized for two cores."""
     from nav_impl.sim.sonar import SONAR_MODELS
+    from proofs.fuzz.paper import FAST_WORLDS, THOROUGH_WORLDS
     from proofs.report.evidence import Budget
 
     sensors = SONAR_MODELS
     if fast:
-        return Budget("fast", proof_timeout_s=60.0, search_timeout_s=120.0, examples=50, seed=seed, sensors=sensors, jobs=jobs)
-    return Budget("thorough", proof_timeout_s=120.0, search_timeout_s=300.0, examples=300, seed=seed, sensors=sensors, jobs=jobs)
+        return Budget("fast", 60.0, 120.0, examples=50, seed=seed, sensors=sensors, jobs=jobs, paper_worlds=FAST_WORLDS)
+    return Budget("thorough", 120.0, 300.0, examples=300, seed=seed, sensors=sensors, jobs=jobs, paper_worlds=THOROUGH_WORLDS)
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -94,7 +95,14 @@ def obligations(sel: Sequence[Selected], budget: Budget, save_dir: Path) -> list
 
     return [
         *proof_obligations(sel),
-        *search_obligations(sel, examples=budget.examples, seed=budget.seed, sensors=budget.sensors, save_dir=str(save_dir)),
+        *search_obligations(
+            sel,
+            examples=budget.examples,
+            seed=budget.seed,
+            sensors=budget.sensors,
+            save_dir=str(save_dir),
+            paper_worlds=budget.paper_worlds,
+        ),
     ]
 
 

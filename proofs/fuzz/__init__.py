@@ -2,7 +2,7 @@
 
 ``obligations`` gives one ``SIM-NO-COLLISION-<SENSOR>`` and one ``SIM-NO-DEADLOCK-<SENSOR>``
 campaign (kind ``fuzz``) per configuration and sonar model; ``paper_obligations`` gives the
-``SIM-PAPER-EXPERIMENT`` run (kind ``sim``) per configuration. A search that finds nothing is
+``SIM-PAPER-EXPERIMENT`` distribution (kind ``sim``) per configuration. A search that finds nothing is
 ``not_refuted`` with ``details["examples"]``, never ``proved``.
 """
 
@@ -13,7 +13,7 @@ from functools import partial
 
 from nav_impl.sim.sonar import SONAR_MODELS
 from proofs.fuzz.campaign import PROPERTIES, run_campaign
-from proofs.fuzz.paper import STATEMENT, run_paper_experiment
+from proofs.fuzz.paper import FAST_WORLDS, STATEMENT, run_paper_experiment
 from proofs.obligation import Obligation, Outcome
 from spec.configs import Config, Selected
 from spec.errors import InputError
@@ -74,15 +74,19 @@ def obligations(
     return out
 
 
-def _paper_check(_budget_s: float, config: Config, sensor: str) -> Outcome:
-    """The experiment (one episode, bounded by its own time limit, not by the budget)."""
-    return run_paper_experiment(config, sensor)
+def _paper_check(_budget_s: float, config: Config, sensor: str, worlds: int) -> Outcome:
+    """The experiment's distribution (bounded by its worlds and episode limits, not by the budget)."""
+    return run_paper_experiment(config, sensor, worlds=worlds)
 
 
-def paper_obligations(selected: Sequence[Selected], *, sensor: str = "ray") -> list[Obligation]:
-    """The Section 4 experiment in the reconstructed world, one run per configuration."""
+def paper_obligations(selected: Sequence[Selected], *, sensor: str = "ray", worlds: int | None = None) -> list[Obligation]:
+    """The Section 4 experiment over ``worlds`` generated worlds (None: FAST_WORLDS), one
+    distribution per configuration."""
     if sensor not in SONAR_MODELS:
         raise InputError(f"sensor={sensor!r}: expected one of {', '.join(SONAR_MODELS)}")
+    worlds = FAST_WORLDS if worlds is None else worlds
+    if isinstance(worlds, bool) or not isinstance(worlds, int) or worlds < 1:
+        raise InputError(f"worlds={worlds!r}: expected a positive integer")
     return [
         Obligation(
             id="SIM-PAPER-EXPERIMENT",
@@ -90,7 +94,7 @@ def paper_obligations(selected: Sequence[Selected], *, sensor: str = "ray") -> l
             statement=STATEMENT,
             role=sel.role,
             variant=sel.config.name,
-            check=partial(_paper_check, config=sel.config, sensor=sensor),
+            check=partial(_paper_check, config=sel.config, sensor=sensor, worlds=worlds),
             stage="sim",
         )
         for sel in selected

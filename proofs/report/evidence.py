@@ -24,6 +24,7 @@ class Budget:
     seed: int  # seed of every falsification campaign
     sensors: tuple[str, ...]  # sonar models the campaigns search with
     jobs: int  # parallel worker lanes
+    paper_worlds: int | None = None  # generated worlds per configuration of the paper's experiment (None: its fast default)
 
 
 @dataclass(frozen=True)

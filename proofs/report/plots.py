@@ -14,7 +14,7 @@ from typing import Any
 
 from nav_impl.sim.scenario import load_scenario
 from proofs.fuzz.figure import episode_figure
-from proofs.fuzz.paper import paper_scenario
+from proofs.fuzz.paper import best_scenario
 from proofs.records import FuzzWitness, SimDetails
 from proofs.render.svg import Axes, figure
 from proofs.report.badge import config_name
@@ -103,7 +103,7 @@ def experiment_figures(sims: Sequence[Result], configs: Mapping[str, Any]) -> li
             continue
         if not isinstance(r.details, SimDetails):
             continue
-        sc = paper_scenario(cfg, r.details.sensor)
+        sc = best_scenario(cfg, r.details)
         svg, why = _episode_figure(sc, r.details.digest, f"{config_name(r)}: {r.details.outcome} at t = {r.details.time_s:.1f} s")
         if svg is None:
             out.append(Note((f"{config_name(r)}, paper scenario: {why}.",), "warn"))

@@ -18,14 +18,21 @@ def proof_obligations(selected: Sequence[Selected]) -> list[Obligation]:
 
 
 def search_obligations(
-    selected: Sequence[Selected], *, examples: int, seed: int, sensors: Sequence[str], save_dir: str | None
+    selected: Sequence[Selected],
+    *,
+    examples: int,
+    seed: int,
+    sensors: Sequence[str],
+    save_dir: str | None,
+    paper_worlds: int | None = None,
 ) -> list[Obligation]:
     """Falsification campaigns (hypothesis) per sonar model, and the paper's experiment with the
-    first of ``sensors``: what ``navproof fuzz`` runs. Campaigns report their examples to the runner."""
+    first of ``sensors`` over ``paper_worlds`` worlds (None: its fast default): what ``navproof
+    fuzz`` runs. Campaigns report their examples to the runner."""
     from proofs.fuzz import obligations, paper_obligations
 
     campaigns = obligations(selected, examples=examples, seed=seed, sensors=sensors, save_dir=save_dir, progress=report_progress)
-    return [*campaigns, *paper_obligations(selected, sensor=sensors[0])]
+    return [*campaigns, *paper_obligations(selected, sensor=sensors[0], worlds=paper_worlds)]
 
 
 def catalogue_kinds() -> dict[str, str]:

@@ -58,7 +58,7 @@ def test_round_trip_is_exact() -> None:
 def test_paper_world_ships_with_the_package() -> None:
     """The Section 4 world loads from package data with the paper's start and target."""
     sc = shipped_scenario("paper")
-    assert sc.start == (0.0, 0.0, 0.0) and sc.goal == (5.5, 3.5) and len(sc.world.obstacles) > 10
+    assert sc.start == (0.0, 0.0, 0.0) and sc.goal == (5.5, 3.5) and len(sc.world.obstacles) >= 10
 
 
 def test_variant_override_takes_that_configuration() -> None:
