@@ -211,8 +211,9 @@ CONSTRAINTS: tuple[Constraint, ...] = (
         "RUN-MEAN-SPEED",
         "run",
         "derived",
-        "The run's mean speed (path length over time) is at least the straight-line distance A-E over 72 s.",
-        (_S(252, "This experiment took 72 s."), _S(223, "The target position was (5.5, 3.5).")),
+        "The run's mean speed (path length over time) is at least the paper robot's: the straight distance from A "
+        "to its final position over 72 s.",
+        (_S(252, "This experiment took 72 s."), _S(252, "the robot's pose was (5.466, 3.496, 3.066)")),
     ),
 )
 
@@ -224,6 +225,7 @@ def implied_mean_speed_mps(length_m: float) -> float:
     return length_m / TIME_S
 
 
-#: The straight distance A-E and the mean speed below which the paper's 72 s is impossible.
-STRAIGHT_M = math.hypot(TARGET[0] - START_POSE[0], TARGET[1] - START_POSE[1])
+#: The straight distance from A to the paper's final position, and the least mean speed the paper's
+#: robot had: it covered at least that distance in 72 s.
+STRAIGHT_M = math.hypot(FINAL_POSE[0] - START_POSE[0], FINAL_POSE[1] - START_POSE[1])
 STRAIGHT_MEAN_SPEED_MPS = implied_mean_speed_mps(STRAIGHT_M)

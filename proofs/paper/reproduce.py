@@ -56,7 +56,8 @@ def wilson(successes: int, n: int, z: float = _Z95) -> tuple[float, float]:
     den = 1 + z * z / n
     mid = (p + z * z / (2 * n)) / den
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
-    return max(0.0, mid - half), min(1.0, mid + half)
+    # The ends are exact where the formula would leave rounding residue (0 of n, n of n).
+    return (0.0 if successes == 0 else max(0.0, mid - half)), (1.0 if successes == n else min(1.0, mid + half))
 
 
 @dataclass(frozen=True)

@@ -11,8 +11,9 @@ heading 3.066 rad says. A drawn world that fails a constraint is discarded and c
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -121,4 +122,16 @@ def paper_worlds(count: int, seed: int, params: Params = PAPER) -> Iterator[Pape
             kept += 1
 
 
-__all__ = ["GENERATOR", "PaperWorld", "draw_world", "paper_worlds"]
+def save_worlds(worlds: Iterable[PaperWorld], directory: str | Path, navproof_version: str) -> list[Path]:
+    """Write each world as a scenario file ``<name>.json`` in ``directory`` (created if missing)."""
+    out = Path(directory)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for w in worlds:
+        path = out / f"{w.scenario.name}.json"
+        path.write_text(w.scenario.dumps(navproof_version), encoding="utf-8")
+        paths.append(path)
+    return paths
+
+
+__all__ = ["GENERATOR", "PaperWorld", "draw_world", "paper_worlds", "save_worlds"]
