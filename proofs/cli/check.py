@@ -45,6 +45,7 @@ SEEDS = 10
 def budgets(fast: bool, seed: int, jobs: int) -> Budget:
     """The CI budget (``fast``) or the thorough default, both sized for two cores."""
     from nav_impl.sim.sonar import SONAR_MODELS
+    from proofs.fuzz.paper import FAST_WORLDS, THOROUGH_WORLDS
     from proofs.report.evidence import Budget
 
     sensors = SONAR_MODELS
@@ -63,6 +64,7 @@ def budgets(fast: bool, seed: int, jobs: int) -> Budget:
             sensors=sensors,
             jobs=jobs,
             episodes=60,
+            paper_worlds=FAST_WORLDS,
         )
     return Budget(
         "thorough",
@@ -74,6 +76,7 @@ def budgets(fast: bool, seed: int, jobs: int) -> Budget:
         sensors=sensors,
         jobs=jobs,
         episodes=1000,
+        paper_worlds=THOROUGH_WORLDS,
     )
 
 
@@ -126,7 +129,13 @@ def obligations(sel: Sequence[Selected], budget: Budget, save_dir: Path) -> list
     return [
         *proof_obligations(sel),
         *search_obligations(
-            sel, examples=budget.examples, seed=budget.seed, seeds=budget.seeds, sensors=budget.sensors, save_dir=str(save_dir)
+            sel,
+            examples=budget.examples,
+            seed=budget.seed,
+            seeds=budget.seeds,
+            sensors=budget.sensors,
+            save_dir=str(save_dir),
+            paper_worlds=budget.paper_worlds,
         ),
         *montecarlo_obligations(sel, episodes=budget.episodes, seed=budget.seed, sensors=budget.sensors, save_dir=str(save_dir)),
     ]

@@ -26,6 +26,7 @@ class Budget:
     sensors: tuple[str, ...]  # sonar models the campaigns search with
     jobs: int  # parallel worker lanes
     episodes: int = 0  # episodes per Monte-Carlo campaign (0: none run)
+    paper_worlds: int | None = None  # generated worlds per configuration of the paper's experiment (None: its fast default)
 
 
 @dataclass(frozen=True)

@@ -25,16 +25,17 @@ def search_obligations(
     sensors: Sequence[str],
     save_dir: str | None,
     seeds: int = 1,
+    paper_worlds: int | None = None,
 ) -> list[Obligation]:
     """Falsification campaigns (hypothesis) per sonar model, each at ``seeds`` seeds from ``seed``,
-    and the paper's experiment with the first of ``sensors``: what ``navproof fuzz`` runs.
-    Campaigns report their examples to the runner."""
+    and the paper's experiment with the first of ``sensors`` over ``paper_worlds`` worlds (None: its
+    fast default): what ``navproof fuzz`` runs. Campaigns report their examples to the runner."""
     from proofs.fuzz import obligations, paper_obligations
 
     campaigns = obligations(
         selected, examples=examples, seed=seed, seeds=seeds, sensors=sensors, save_dir=save_dir, progress=report_progress
     )
-    return [*campaigns, *paper_obligations(selected, sensor=sensors[0])]
+    return [*campaigns, *paper_obligations(selected, sensor=sensors[0], worlds=paper_worlds)]
 
 
 def montecarlo_obligations(
