@@ -14,8 +14,10 @@ from proofs.results import KINDS, Result, Verdict
 KIND_MEANING = {
     "symbolic": "sympy derivations of the paper's equations from the geometry and kinematics, compared "
     "with the printed forms; proved means the identity holds for every value of its symbols "
-    "(within the stated assumptions). The implementation checks (IMPL-*) compare nav_impl with the "
-    "equations on sampled points: not_refuted (sampled) means no disagreement there, not a proof.",
+    "(within the stated assumptions). The implementation checks (IMPL-*) prove the compiled pipeline's "
+    "own expressions equal to the equations where the code is a pipeline stage, and compare nav_impl "
+    "with them on sampled points: proved needs both; not_refuted (sampled) means no disagreement on the "
+    "sample and no proof, as the message says why.",
     "smt": "z3 over every input of the rule tree (raw sonar readings and goal distance); proved means no "
     "input violates the property, refuted comes with a realisable sonar vector that replays "
     "through the executable controller.",

@@ -1,11 +1,14 @@
-"""IMPL-*: nav_impl's numeric functions agree with the sympy forms of ``spec.equations``.
+"""IMPL-*: the implementation equals the sympy forms of ``spec.equations``: proved, and sampled.
 
-Each check lambdifies the sympy form and evaluates both on at least 1,000 points, among them
-every branch boundary (and the floats either side of it); the first point where they differ by
-more than rounding is the witness of a refutation. Agreement on every point is a sample, not a
-proof: it is reported ``not_refuted``, with the number of points and the sampled domain in the
-details. Agreement is with the equation as navproof reads it (``eq14_navproof``,
-``eq16_sets_union``), which the implementation documents.
+Where the implementation is a stage of the compiled pipeline (Eq. 5, 9, 13-16, the arc law), its
+own rule-language expression is lowered to sympy and proved equal to the equation over the
+stage's domain (``proofs.symbolic.stages``). Beside every proof, and alone where the code is
+numpy outside the rule language (Eq. 3, 6-8, 10-12), the sympy form is lambdified and both are
+evaluated on at least 1,000 points, every branch boundary among them (and the floats either side
+of it): the float-level check, whose first disagreement beyond rounding refutes. ``proved`` needs
+the proof to close and the sample to agree; a sample alone is ``not_refuted``, with its point
+count, its domain and why no proof was made. Agreement is with the equation as navproof reads it
+(``eq14_navproof``, ``eq16_sets_union``), which the implementation documents.
 """
 
 from __future__ import annotations
@@ -13,7 +16,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import partial
 from typing import Any
 
@@ -26,7 +29,8 @@ from nav_impl.controller import compiled_pipeline
 from proofs.obligation import Obligation, Outcome
 from proofs.records import Point, Sampling, Span, SymbolicDetails
 from proofs.results import Verdict
-from proofs.symbolic.decide import Deadline, Step, budgeted, conclude, exact
+from proofs.symbolic import stages
+from proofs.symbolic.decide import Deadline, Step, budgeted, combine, conclude, exact
 from proofs.symbolic.errata import code, erratum
 from proofs.symbolic.partition import sector_sets
 from spec import derived as SD
@@ -37,6 +41,10 @@ from spec.regions import regions
 from spec.rules import State
 
 MIN_POINTS = 1000
+
+#: Why an obligation stays a sample: its implementation has no rule-language expression to lower.
+_OUTSIDE = "{what} is numpy code outside the rule language, so there is no expression of it to prove"
+_DERIVED = "{what} is float code of spec.derived outside the rule language, so there is no expression of it to prove"
 RTOL, ATOL = 1e-9, 1e-12
 Arrays = Mapping[str, np.ndarray]
 
@@ -121,10 +129,20 @@ def merged(samplings: Sequence[Sampling]) -> Sampling | None:
     return Sampling(min(s.points for s in samplings), tuple(spans.values()))
 
 
-def agree(items: Sequence[Sample | Step], message: str = "") -> Outcome:
-    """The outcome of comparisons (and plain steps): their conjunction, with the sampling."""
-    steps = [i.step if isinstance(i, Sample) else i for i in items]
-    return conclude(steps, sampling=merged([i.sampling for i in items if isinstance(i, Sample)]), message=message)
+def agree(items: Sequence[Sample | Step], proofs: Sequence[Step] = (), why: str = "") -> Outcome:
+    """The outcome of a symbolic proof and sampled comparisons beside it: refuted when either
+    refutes, proved only when every proof step closes and no sample disagrees, not_refuted (with
+    ``why``, or the proof steps left open) when only the sample holds."""
+    samples = [i.step if isinstance(i, Sample) else i for i in items]
+    sampling = merged([i.sampling for i in items if isinstance(i, Sample)])
+    out = conclude([*proofs, *samples], sampling=sampling)
+    if out.verdict is Verdict.refuted or combine(v for _, v, _ in samples) is not Verdict.not_refuted:
+        return out
+    points = f"no disagreement on {sampling.points} or more sampled points" if sampling else "no disagreement"
+    if proofs and all(v is Verdict.proved for _, v, _ in proofs):
+        return replace(out, verdict=Verdict.proved, message=f"proved symbolically ({len(proofs)} step(s)); {points}")
+    reason = why or "not proved: " + "; ".join(name for name, v, _ in proofs if v is not Verdict.proved)
+    return replace(out, verdict=Verdict.not_refuted, message=f"{reason}; {points}: a sample, not a proof")
 
 
 def _rng(seed: int) -> np.random.Generator:
@@ -168,14 +186,15 @@ def check_eq3(dl: Deadline, params: Params, impl: Callable[..., tuple[np.ndarray
     spec = _lambdify((E.d, E.x_s, E.y_s, E.delta), E.eq3(E.d, E.x_s, E.y_s, E.delta))
     dl.check()
     return agree(
-        [
+        why=_OUTSIDE.format(what="sonar_points_body"),
+        items=[
             compare(
                 "sonar_points_body",
                 {"d": d.ravel(), "sensor": np.tile(np.arange(len(x)), len(d))},
                 tuple(np.ravel(a) for a in impl(d, params)),
                 tuple(np.ravel(np.broadcast_to(a, d.shape)) for a in spec(d, x, y, delta)),
             )
-        ]
+        ],
     )
 
 
@@ -215,7 +234,8 @@ def check_eq5(dl: Deadline, params: Params, program: Program = _program) -> Outc
         [
             compare("generated D_i, numpy evaluator", pts, np.ravel(batched), want),
             compare("generated D_i, scalar function", pts, np.ravel(scalar), want),
-        ]
+        ],
+        stages.eq5(c.pipeline, params, dl),
     )
 
 
@@ -247,7 +267,8 @@ def check_eq6(dl: Deadline, params: Params, impl: Callable[..., tuple] = G.senso
         [
             compare("sensor_poses_world (position)", pts, got[:2], want[:2]),
             compare("sensor_poses_world (angle)", pts, got[2], want[2], angle=True),
-        ]
+        ],
+        why=_OUTSIDE.format(what="sensor_poses_world"),
     )
 
 
@@ -266,7 +287,10 @@ def check_eq7(
     back = inverse(pose, *got)
     pts = {"X": pose[:, 0], "Y": pose[:, 1], "theta": pose[:, 2], "x_p": b[:, 0], "y_p": b[:, 1]}
     dl.check()
-    return agree([compare("body_to_world", pts, got, want), compare("world_to_body undoes it", pts, back, (b[:, 0], b[:, 1]))])
+    return agree(
+        [compare("body_to_world", pts, got, want), compare("world_to_body undoes it", pts, back, (b[:, 0], b[:, 1]))],
+        why=_OUTSIDE.format(what="body_to_world and world_to_body"),
+    )
 
 
 @budgeted
@@ -288,11 +312,12 @@ def check_eq8(dl: Deadline, params: Params, impl: Callable[..., tuple] = G.goal_
             compare("goal_polar rho", pts, got[0], want[0]),
             compare("goal_polar gamma, xi", pts, got[1:], want[1:], angle=True),
             (
-                "gamma and xi lie in (-pi, pi]",
-                Verdict.proved if in_range else Verdict.refuted,
+                f"gamma and xi lie in (-pi, pi] at {len(pose)} sampled points",
+                Verdict.not_refuted if in_range else Verdict.refuted,
                 None if in_range else {"points": float(len(pose))},
             ),
-        ]
+        ],
+        why=_OUTSIDE.format(what="goal_polar"),
     )
 
 
@@ -323,7 +348,8 @@ def check_eq9(dl: Deadline, params: Params, program: Program = _program) -> Outc
         + [
             compare(f"generated {name}, scalar function", {f"d{i}": d[:, i] for i in range(n)}, scalar[:, j], spec[key](*raw_D.T))
             for j, (name, key) in enumerate(keys)
-        ]
+        ],
+        stages.eq9(c.pipeline, params, dl),
     )
 
 
@@ -371,7 +397,10 @@ def check_eq10(dl: Deadline, params: Params, impl: Callable[[Params], Any] = SD.
     """IMPL-EQ-10: rectangle_distances' d-bar_1, d-bar_2 against Eq. 10 over 1,000+ (R, D_s)."""
     pts, got, want = _rect_rows(params, impl)
     dl.check()
-    return agree([compare("rectangle_distances d-bar", pts, (got[:, 0], got[:, 1]), (want[:, 0], want[:, 1]))])
+    return agree(
+        [compare("rectangle_distances d-bar", pts, (got[:, 0], got[:, 1]), (want[:, 0], want[:, 1]))],
+        why=_DERIVED.format(what="rectangle_distances"),
+    )
 
 
 @budgeted
@@ -379,7 +408,10 @@ def check_eq11(dl: Deadline, params: Params, impl: Callable[[Params], Any] = SD.
     """IMPL-EQ-11: rectangle_distances' oP-bar_1, oP-bar_2 against Eq. 11 over 1,000+ (R, D_s)."""
     pts, got, want = _rect_rows(params, impl)
     dl.check()
-    return agree([compare("rectangle_distances oP-bar", pts, (got[:, 2], got[:, 3]), (want[:, 2], want[:, 3]))])
+    return agree(
+        [compare("rectangle_distances oP-bar", pts, (got[:, 2], got[:, 3]), (want[:, 2], want[:, 3]))],
+        why=_DERIVED.format(what="rectangle_distances"),
+    )
 
 
 @budgeted
@@ -392,7 +424,7 @@ def check_eq12(dl: Deadline, params: Params, impl: Callable[[Params], float] = S
     spec = _lambdify((E.omega_max, E.v_max), E.eq12(E.omega_max, E.v_max))
     v, w = np.array(pairs).T
     dl.check()
-    return agree([compare("phi0", {"v_max": v, "omega_max": w}, got, spec(w, v))])
+    return agree([compare("phi0", {"v_max": v, "omega_max": w}, got, spec(w, v))], why=_DERIVED.format(what="phi0"))
 
 
 def _plane(seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -423,9 +455,13 @@ def check_eq13(dl: Deadline, params: Params, program: Program = _program) -> Out
     and at the origin); the radius itself is no separate value of the generated code."""
     x, y = _plane(11)
     curvature = _lambdify((E.x_k, E.y_k), E.arc_curvature(E.x_k, E.y_k))
-    got = _stage(program(params, "arc"), _forward(x, y)).values["kappa[Forward]"]
+    c = program(params, "arc")
+    got = _stage(c, _forward(x, y)).values["kappa[Forward]"]
     dl.check()
-    return agree([compare("generated kappa, numpy evaluator", {"x_k": x, "y_k": y}, got, curvature(x, y))])
+    return agree(
+        [compare("generated kappa, numpy evaluator", {"x_k": x, "y_k": y}, got, curvature(x, y))],
+        stages.eq13(c.pipeline, params, dl),
+    )
 
 
 @budgeted
@@ -433,9 +469,12 @@ def check_eq14(dl: Deadline, params: Params, program: Program = _program) -> Out
     """IMPL-EQ-14: the generated phi_d against Eq. 14 as navproof reads it on the x-axis."""
     x, y = _plane(12)
     spec = _lambdify((E.x_k, E.y_k), E.eq14_navproof(E.x_k, E.y_k))
-    got = _stage(program(params, "eq16"), _forward(x, y)).values["phi_d[Forward]"]
+    c = program(params, "eq16")
+    got = _stage(c, _forward(x, y)).values["phi_d[Forward]"]
     dl.check()
-    return agree([compare("generated phi_d, numpy evaluator", {"x_k": x, "y_k": y}, got, spec(x, y))])
+    return agree(
+        [compare("generated phi_d, numpy evaluator", {"x_k": x, "y_k": y}, got, spec(x, y))], stages.eq14(c.pipeline, params, dl)
+    )
 
 
 def _distances(params: Params, seed: int) -> np.ndarray:
@@ -448,9 +487,13 @@ def check_eq15(dl: Deadline, params: Params, program: Program = _program) -> Out
     """IMPL-EQ-15: the generated mu at D_min against Eq. 15, at d-bar_min and the floats around it."""
     d = _distances(params, 13)
     spec = _lambdify((E.d_obs, E.dmin_bar), E.eq15(E.d_obs, E.dmin_bar))
-    got = _stage(program(params, "eq16"), _forward(np.ones(len(d)), np.zeros(len(d)), d)).values["mu[Forward]"]
+    c = program(params, "eq16")
+    got = _stage(c, _forward(np.ones(len(d)), np.zeros(len(d)), d)).values["mu[Forward]"]
     dl.check()
-    return agree([compare("generated mu, numpy evaluator", {"d_obs": d}, got, spec(d, params.dmin_bar_m))])
+    return agree(
+        [compare("generated mu, numpy evaluator", {"d_obs": d}, got, spec(d, params.dmin_bar_m))],
+        stages.eq15(c.pipeline, params, dl),
+    )
 
 
 def _headings(params: Params, seed: int) -> np.ndarray:
@@ -541,7 +584,8 @@ def check_eq16(dl: Deadline, params: Params, program: Program = _program) -> Out
             # The composition Eq. 14 -> 15 -> 16, evaluated stage by stage on the sympy side.
             compare("generated law, numpy evaluator", {"x_k": x, "y_k": y, "d_obs": d}, composed, law(x, y, d)),
             *_composed(params, program, "eq16", 18, law),
-        ]
+        ],
+        stages.eq16(c.pipeline, params, dl),
     )
 
 
@@ -564,13 +608,15 @@ def check_arc(dl: Deadline, params: Params, program: Program = _program) -> Outc
     def law(x: np.ndarray, y: np.ndarray, d: np.ndarray) -> tuple:
         return spec(x, y, d, params.v_max_mps, params.omega_max_radps, params.dmin_bar_m)
 
-    got = _stage(program(params, "arc"), _forward(x, y, d)).commands[State.Forward]
+    c = program(params, "arc")
+    got = _stage(c, _forward(x, y, d)).commands[State.Forward]
     dl.check()
     return agree(
         [
             compare("generated arc law, numpy evaluator", {"x_k": x, "y_k": y, "d_obs": d}, got, law(x, y, d)),
             *_composed(params, program, "arc", 20, law),
-        ]
+        ],
+        stages.arc(c.pipeline, params, dl),
     )
 
 
@@ -619,8 +665,12 @@ def _at_all(
         )
     sampling = merged(samplings)
     message = ""
-    if sampling is not None and all(v is Verdict.not_refuted for _, v, _ in steps):
-        message = f"no disagreement at {len(steps)} parameter set(s), {sampling.line()}: a sample, not a proof"
+    sampled = f"no disagreement on sampled points, {sampling.line()}" if sampling is not None else ""
+    if all(v is Verdict.proved for _, v, _ in steps):
+        message = f"proved symbolically at {len(steps)} parameter set(s); {sampled}"
+    elif sampling is not None and all(v in (Verdict.proved, Verdict.not_refuted) for _, v, _ in steps):
+        why = next(name for name, v, _ in steps if v is Verdict.not_refuted).split(": ", 1)[-1].split("; no disagreement")[0]
+        message = f"{why}; {sampled} at {len(steps)} parameter set(s): a sample, not a proof"
     return conclude(steps, erratum=found, sampling=sampling, message=message)
 
 
@@ -637,9 +687,10 @@ def requirements(params_by_config: Mapping[str, Params]) -> list[Obligation]:
         Obligation(
             i,
             "symbolic",
-            f"{what} agrees with the sympy form of "
-            f"{'the arc law' if i == 'IMPL-ARC' else 'Eq. ' + i.split('-')[-1]} on at least "
-            f"{MIN_POINTS} points including every branch boundary.",
+            f"{what} equals the sympy form of "
+            f"{'the arc law' if i == 'IMPL-ARC' else 'Eq. ' + i.split('-')[-1]} over its domain (proved "
+            f"symbolically where the implementation is a rule-language expression) and agrees with it on at "
+            f"least {MIN_POINTS} sampled points including every branch boundary.",
             "requirement",
             None,
             partial(

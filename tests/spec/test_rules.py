@@ -13,6 +13,7 @@ import pytest
 import nav_impl.compile
 import proofs.mutation
 import proofs.smt.term
+import proofs.symbolic.lower
 from spec.derived import eq5_constants
 from spec.params import PAPER
 from spec.pipeline import eq5_distance
@@ -48,12 +49,13 @@ BACKEND_MODULES = {
     "numpy": "nav_impl/compile.py",
     "z3": "proofs/smt/term.py",
     "mutation": "proofs/mutation/__init__.py",
+    "sympy": "proofs/symbolic/lower.py",
 }
 
 
 def test_every_backend_is_registered() -> None:
-    """The registry holds exactly the backends of the scalar, numpy, z3, mutation and printing forms."""
-    assert nav_impl.compile and proofs.mutation and proofs.smt.term  # imported for their registrations
+    """The registry holds exactly the backends of the scalar, numpy, z3, sympy, mutation and printing forms."""
+    assert nav_impl.compile and proofs.mutation and proofs.smt.term and proofs.symbolic.lower  # for their registrations
     assert set(BACKENDS) == set(BACKEND_MODULES)
 
 

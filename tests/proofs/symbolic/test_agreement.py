@@ -1,5 +1,5 @@
-"""IMPL-*: the code that runs (nav_impl, the compiled pipeline) agrees with the sympy equations on
-1,000+ points; wrong implementations (mutated pipelines) do not."""
+"""IMPL-*: the code that runs (nav_impl, the compiled pipeline) is proved equal to the sympy equations
+where it is a pipeline stage and agrees with them on 1,000+ points; wrong implementations do not."""
 
 from __future__ import annotations
 
@@ -12,20 +12,46 @@ from nav_impl import geometry as G
 from proofs.obligation import Outcome
 from proofs.records import SymbolicDetails
 from proofs.results import Verdict
-from proofs.symbolic import agreement
+from proofs.symbolic import agreement, stages
+from proofs.symbolic.decide import Deadline
 from spec.params import CORRECTED, PAPER
-from spec.rules import Cmp, Cond, Const, Dist, Expr, Min, Mul, Named, Param, Rebuild, Sqrt
+from spec.rules import Atan2, Cmp, Cond, Const, Dist, Expr, Min, Mul, Named, Param, Rebuild, Sqrt
 from tests.proofs.symbolic.pipeline_mutants import mutant
 
 CASES = list(agreement.CHECKS)
 
 
+#: The stages of the compiled pipeline, whose own expressions are proved equal to their equations.
+PROVED = ("IMPL-EQ-5", "IMPL-EQ-9", "IMPL-EQ-13", "IMPL-EQ-14", "IMPL-EQ-15", "IMPL-ARC")
+
+
 @pytest.mark.parametrize("params", [PAPER, CORRECTED], ids=["paper", "corrected"])
 @pytest.mark.parametrize("id_", CASES)
 def test_implementation_agrees_with_the_equation(id_: str, params: object) -> None:
-    """The nav_impl function agrees with its sympy form at every sampled point: not refuted, never proved."""
+    """A pipeline stage is proved (proof closed, sample agreeing); any other check is a sample, not_refuted."""
     with np.errstate(all="ignore"):
-        assert agreement.CHECKS[id_][1](60.0, params=params).verdict is Verdict.not_refuted
+        verdict = agreement.CHECKS[id_][1](60.0, params=params).verdict
+    assert verdict is (Verdict.proved if id_ in PROVED else Verdict.not_refuted)
+
+
+def test_eq16_stays_a_sample_with_its_reason(outcome: Callable[..., Outcome]) -> None:
+    """IMPL-EQ-16 is not_refuted, and says that its v departs from Eq. 16 in doubles near +-pi/2."""
+    out = outcome("IMPL-EQ-16")
+    assert out.verdict is Verdict.not_refuted and "1e-15" in out.message and "a sample, not a proof" in out.message
+
+
+def test_a_closed_proof_with_a_disagreeing_sample_is_refuted() -> None:
+    """A proof that closes does not outvote a sample that disagrees: the float lowering is refuted."""
+    x = np.arange(float(agreement.MIN_POINTS))
+    out = agreement.agree([agreement.compare("wrong", {"x": x}, x, x + 1.0)], [("identity", Verdict.proved, None)])
+    assert out.verdict is Verdict.refuted
+
+
+def test_an_open_proof_leaves_the_sample_not_refuted() -> None:
+    """An agreeing sample beside a proof that did not close is not_refuted, naming the open step, never proved."""
+    x = np.arange(float(agreement.MIN_POINTS))
+    out = agreement.agree([agreement.compare("same", {"x": x}, x, x)], [("identity of x", Verdict.unknown, None)])
+    assert out.verdict is Verdict.not_refuted and "identity of x" in out.message
 
 
 @pytest.mark.parametrize("id_", CASES)
@@ -122,4 +148,45 @@ def test_open_first_branch_is_refuted() -> None:
 def test_speed_factor_with_a_doubled_threshold_is_refuted() -> None:
     """mu computed against 2 d-bar_min is refuted."""
     out = agreement.check_eq15(60.0, params=PAPER, program=mutant(_DoubledThreshold()))
+    assert out.verdict is Verdict.refuted
+
+
+class _SwappedAtan2(Rebuild):
+    """Eq. 14's atan2 with its arguments swapped."""
+
+    def atan2(self, node: Atan2, y: Expr, x: Expr) -> Expr:
+        return Atan2(x, y)
+
+
+#: One wrong formula per proved identity: (stage proof, law, the mutation).
+WRONG = {
+    "IMPL-EQ-5": (stages.eq5, "eq16", _ScaledSqrt()),
+    "IMPL-EQ-9": (stages.eq9, "eq16", _DroppedSensor()),
+    "IMPL-EQ-13": (stages.eq13, "arc", _Straightened()),
+    "IMPL-EQ-14": (stages.eq14, "eq16", _SwappedAtan2()),
+    "IMPL-EQ-15": (stages.eq15, "eq16", _DoubledThreshold()),
+    "IMPL-ARC": (stages.arc, "arc", _Straightened()),
+}
+
+
+@pytest.mark.parametrize("id_", sorted(WRONG))
+def test_a_wrong_formula_is_not_proved(id_: str) -> None:
+    """The symbolic proof of each proved identity does not close on a pipeline with a wrong formula."""
+    prove, law, change = WRONG[id_]
+    steps = prove(mutant(change)(PAPER, law).pipeline, PAPER, Deadline(60.0))
+    assert any(v is not Verdict.proved for _, v, _ in steps)
+
+
+@pytest.mark.parametrize("id_", sorted(WRONG))
+def test_the_right_formula_is_proved(id_: str) -> None:
+    """Every step of each proved identity's symbolic proof closes on the pipeline the controller runs."""
+    prove, law, _ = WRONG[id_]
+    steps = prove(mutant(Rebuild())(PAPER, law).pipeline, PAPER, Deadline(60.0))
+    assert steps and all(v is Verdict.proved for _, v, _ in steps)
+
+
+def test_swapped_atan2_is_refuted() -> None:
+    """The generated phi_d with atan2's arguments swapped is refuted by IMPL-EQ-14."""
+    with np.errstate(all="ignore"):
+        out = agreement.check_eq14(60.0, params=PAPER, program=mutant(_SwappedAtan2()))
     assert out.verdict is Verdict.refuted
