@@ -284,20 +284,49 @@ class Behaviour:
 
 
 @dataclass(frozen=True)
+class Margin:
+    """How far a witness sits from the nearest threshold of the tree: the smallest |a - b| over
+    every comparison a op b the tree makes (at the input, and at its mirror image for a mirror
+    question), in metres, under exact rational geometry and in the controller's doubles.
+
+    ``floor_m`` is the margin the solver was asked to keep (0: none), ``first_exact_m`` the exact
+    margin of the first witness it gave before that search. A knife-edge witness (exact margin
+    below 1 mm) is reported only when no question of the property gave one with more margin;
+    ``note`` says whether that is proved (unsat with a 1 mm margin) or only not found in the budget.
+    """
+
+    exact_m: float
+    double_m: float
+    nearest: str
+    floor_m: float = 0.0
+    first_exact_m: float = 0.0
+    knife_edge: bool = False
+    note: str = ""
+
+    def line(self) -> str:
+        """The margin in one line."""
+        edge = "KNIFE-EDGE " if self.knife_edge else ""
+        return f"{edge}margin_m={value_line(self.exact_m, 3)} (double {value_line(self.double_m, 3)}) at {self.nearest}"
+
+
+@dataclass(frozen=True)
 class SmtWitness:
-    """A replayed input (with its behaviour and semantics), or the unreachable state, or dead paths."""
+    """A replayed input (with its behaviour and semantics), or the unreachable state, or dead
+    paths; a refuted input's margin to the nearest threshold."""
 
     inputs: Inputs | None = None
     behaviour: Behaviour | None = None
     semantics: str = ""
     unreachable_state: str = ""
     dead_paths: tuple[str, ...] = ()
+    margin: Margin | None = None
 
     def line(self) -> str:
-        """The witness in one line."""
+        """The witness in one line (its margin first, so a narrow table still shows it)."""
         if self.inputs is not None:
             b = f" {self.behaviour.line()}" if self.behaviour is not None else ""
-            return f"{self.inputs.line()}{b} semantics={self.semantics}"
+            m = f"{self.margin.line()}; " if self.margin is not None else ""
+            return f"{m}{self.inputs.line()}{b} semantics={self.semantics}"
         if self.unreachable_state:
             return f"unreachable={self.unreachable_state}"
         return f"dead=[{','.join(self.dead_paths)}]"

@@ -50,6 +50,8 @@ class Question:
     formula: Callable[[Encoding], z3.BoolRef]
     shows: Callable[[Witness], bool]
     describe: Callable[[Witness], Behaviour]  # what the witness does, for the report
+    tree: Tree | None = None  # the tree whose thresholds a witness's margin is measured to
+    mirrored: bool = False  # the question evaluates the tree at the mirror image too
 
 
 def _states(tree: Tree, w: Witness) -> Behaviour:
@@ -66,7 +68,7 @@ def never(tree: Tree, claim: Never) -> Question:
     def shows(w: Witness) -> bool:
         return holds(claim.when, w) and replay(tree, w).both(lambda s: s in claim.states)
 
-    return Question(claim.label, formula, shows, lambda w: replace(_states(tree, w), claim=claim.label))
+    return Question(claim.label, formula, shows, lambda w: replace(_states(tree, w), claim=claim.label), tree)
 
 
 def reaches(tree: Tree, state: State) -> Question:
@@ -75,7 +77,7 @@ def reaches(tree: Tree, state: State) -> Question:
     def formula(enc: Encoding) -> z3.BoolRef:
         return z3.And([t.is_state(state) for t in enc.terms(tree)])
 
-    return Question(state.value, formula, lambda w: replay(tree, w).both(lambda s: s is state), lambda w: _states(tree, w))
+    return Question(state.value, formula, lambda w: replay(tree, w).both(lambda s: s is state), lambda w: _states(tree, w), tree)
 
 
 def takes(tree: Tree, path: str) -> Question:
@@ -181,7 +183,7 @@ def mirror_breaks(tree: Tree) -> Question:
     def describe(w: Witness) -> Behaviour:
         return replace(_states(tree, w), mirrored_state=replay(tree, w.mirrored()).scalar_state.value)
 
-    return Question("mirror", formula, shows, describe)
+    return Question("mirror", formula, shows, describe, tree, mirrored=True)
 
 
 def _lifted(qu: Question, pid: str) -> Question:
@@ -190,7 +192,7 @@ def _lifted(qu: Question, pid: str) -> Question:
     def describe(w: Witness) -> Behaviour:
         return replace(qu.describe(w), property=pid)
 
-    return Question(f"{pid}/{qu.label}", qu.formula, qu.shows, describe)
+    return replace(qu, label=f"{pid}/{qu.label}", describe=describe)
 
 
 def questions(prop: Property, tree: Tree, q: Quantities, n_sensors: int) -> list[Question]:

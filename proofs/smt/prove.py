@@ -8,15 +8,18 @@ that replays is ``refuted`` with its witness; a model that cannot be made to rep
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Sequence
 
 from proofs.obligation import Outcome
-from proofs.records import SmtDetails, SmtWitness
+from proofs.records import Margin, SmtDetails, SmtWitness
 from proofs.results import Verdict
+from proofs.smt import margin
 from proofs.smt.claims import Encoding, Question, questions, reaches
 from proofs.smt.coverage import coverage
 from proofs.smt.doubles import DoubleEncoding
+from proofs.smt.margin import measure
 from proofs.smt.reals import RealEncoding, free_params
 from proofs.smt.replay import Witness
 from proofs.smt.solve import ABSENT, FOUND, UNKNOWN, UNREALISABLE, Answer, ask
@@ -39,13 +42,57 @@ def encodings(prop: Property, params: Params) -> list[Encoding]:
     return out
 
 
-def smt_witness(question: Question, a: Answer) -> SmtWitness:
-    """The reported witness: the inputs, what the controller does on them, and the semantics."""
+def smt_witness(question: Question, a: Answer, margin: Margin | None = None) -> SmtWitness:
+    """The reported witness: the inputs, what the controller does on them, the semantics, and
+    (for a refutation) its margin to the nearest threshold."""
     assert a.witness is not None
-    return SmtWitness(a.witness.inputs(), question.describe(a.witness), a.semantics)
+    return SmtWitness(a.witness.inputs(), question.describe(a.witness), a.semantics, margin=margin)
 
 
-Fallback = Callable[[Question, Answer], Answer]
+#: Where a model did not replay: another way to ask the question (margin to keep, deadline).
+Fallback = Callable[[Question, Answer, float, float], Answer]
+
+
+def _realisable(w: Witness) -> bool:
+    """Whether every reading is a sonar range (finite, non-negative), where exact geometry applies."""
+    return all(math.isfinite(d) and d >= 0.0 for d in w.ranges) and math.isfinite(w.rho) and w.rho >= 0.0
+
+
+def _widest(
+    qu: Question, a: Answer, encs: Sequence[Encoding], deadline: float, fallback: Fallback | None = None
+) -> tuple[Answer, Margin | None]:
+    """The replaying witness of ``qu`` with the widest margin the solver gives within the margin
+    budget: rungs of ``margin.LADDER`` above the first witness's margin, widest first."""
+    assert a.witness is not None
+    if qu.tree is None or not _realisable(a.witness):
+        return a, None
+    first = measure(qu.tree, a.witness, qu.mirrored)
+    stop = min(deadline, time.monotonic() + margin.BUDGET_S)
+    best, best_m, floor, absent = a, first, 0.0, True
+    for rung in margin.rungs(first[0]):
+        now = time.monotonic()
+        if now >= stop:
+            absent = False
+            break
+        until = min(stop, now + margin.RUNG_S)
+        b = ask(qu, encs, until, margin_m=rung)
+        if b.status == UNREALISABLE and fallback is not None:
+            b = fallback(qu, b, rung, until)
+        if b.status == FOUND and b.witness is not None and _realisable(b.witness):
+            got = measure(qu.tree, b.witness, qu.mirrored)
+            if got[0] > best_m[0]:
+                best, best_m, floor = b, got, rung
+            break
+        absent = absent and b.status == ABSENT
+    knife = best_m[0] < margin.KNIFE_EDGE_M
+    note = ""
+    if knife:
+        note = (
+            f"no witness keeps {margin.KNIFE_EDGE_M * 1000:g} mm: unsat"
+            if absent
+            else "no wider witness found in the margin budget"
+        )
+    return best, Margin(best_m[0], best_m[1], best_m[2], floor, first[0], knife, note)
 
 
 def _universal(
@@ -59,14 +106,19 @@ def _universal(
     qs = questions(prop, tree, quantities(regions(params)), len(params.sensors))
     encs = list(encs) if encs is not None else encodings(prop, params)
     unknown: list[str] = []
+    found: list[tuple[Question, Answer, Margin | None]] = []
     for qu in qs:
         a = ask(qu, encs, deadline)
         if a.status == UNREALISABLE and fallback is not None:
-            a = fallback(qu, a)
+            a = fallback(qu, a, 0.0, deadline)
         if a.status == FOUND:
-            msg = f"{qu.label}: violated in {_SEMANTICS_TEXT[a.semantics]}, replayed on the scalar and numpy controller"
-            details = SmtDetails(questions=len(qs), semantics=tuple(e.semantics for e in encs))
-            return Outcome(Verdict.refuted, smt_witness(qu, a), msg + (f" ({a.note})" if a.note else ""), details)
+            wide, m = _widest(qu, a, encs, deadline, fallback)
+            found.append((qu, wide, m))
+            if m is None or not m.knife_edge:
+                break
+            continue  # a knife-edge witness is reported only when no other question gives more margin
+        if found:
+            continue
         if a.status == UNKNOWN:
             unknown.append(f"{qu.label}: {a.note}")
         elif a.status != ABSENT:
@@ -80,6 +132,12 @@ def _universal(
                 ),
             )
     details = SmtDetails(questions=len(qs), semantics=tuple(e.semantics for e in encs))
+    if found:
+        qu, a, m = max(found, key=lambda f: -1.0 if f[2] is None else f[2].exact_m)
+        msg = f"{qu.label}: violated in {_SEMANTICS_TEXT[a.semantics]}, replayed on the scalar and numpy controller"
+        if m is not None and m.knife_edge:
+            msg += f"; knife-edge witness (margin {m.exact_m:.3g} m: {m.note})"
+        return Outcome(Verdict.refuted, smt_witness(qu, a, m), msg + (f" ({a.note})" if a.note else ""), details)
     if unknown:
         return Outcome(Verdict.unknown, message="; ".join(unknown), details=details)
     sem = " and ".join(_SEMANTICS_TEXT[e.semantics] for e in encs)
@@ -109,18 +167,18 @@ def _reach(prop: Property, tree: Tree, params: Params, deadline: float) -> Outco
 
 
 def _parametric(prop: Property, tree: Tree, params: Params, deadline: float) -> Outcome:
-    def fallback(qu: Question, a: Answer) -> Answer:
+    def fallback(qu: Question, a: Answer, margin_m: float, until: float) -> Answer:
         # The relaxed model does not replay: its oP values are not Eq. 11's, or rounding its
         # parameters to doubles moved a threshold. Ask in double semantics at those parameters
         # (bit-exact, so its models replay), then with Eq. 11 exact (nonlinear, slower).
         if a.unreplayed is not None:
             at = a.unreplayed.params
-            b = ask(qu, [DoubleEncoding(at)], deadline)
+            b = ask(qu, [DoubleEncoding(at)], until, margin_m)
             if b.status == FOUND:
                 assert b.witness is not None
                 w = Witness(b.witness.ranges, b.witness.rho, at, a.unreplayed.free_params)
                 return Answer(FOUND, w, "double", "parameters chosen in real arithmetic")
-        return ask(qu, [RealEncoding(params, free_params(params, PARAMETRIC_BOX, exact=True))], deadline)
+        return ask(qu, [RealEncoding(params, free_params(params, PARAMETRIC_BOX, exact=True))], until, margin_m)
 
     return _universal(prop, tree, params, deadline, [RealEncoding(params, free_params(params, PARAMETRIC_BOX))], fallback)
 

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import z3
 
 from proofs.smt.claims import Encoding, Question, Search
+from proofs.smt.margin import keeps
 from proofs.smt.replay import Witness
 
 #: Refinement rounds in one semantics before giving up on a question (answer ``unknown``).
@@ -35,11 +36,13 @@ class Answer:
     unreplayed: Witness | None = None  # the last model that did not replay, for a fallback
 
 
-def _ask_one(question: Question, enc: Encoding, deadline: float) -> Answer:
+def _ask_one(question: Question, enc: Encoding, deadline: float, margin_m: float = 0.0) -> Answer:
     formula = question.formula(enc)  # before the constraints: it may create the mirror point
     s = z3.Solver()
     s.add(*enc.constraints())
     s.add(formula)
+    if margin_m > 0:
+        s.add(keeps(enc, question, margin_m))
     last: Witness | None = None
     search = Search()
     for _ in range(MAX_ROUNDS):
@@ -69,11 +72,12 @@ def _ask_one(question: Question, enc: Encoding, deadline: float) -> Answer:
     return Answer(UNKNOWN, semantics=enc.semantics, note=f"no replaying witness after {MAX_ROUNDS} refinements")
 
 
-def ask(question: Question, encodings: Sequence[Encoding], deadline: float) -> Answer:
-    """Ask ``question`` in each encoding in turn; the first replaying witness wins."""
+def ask(question: Question, encodings: Sequence[Encoding], deadline: float, margin_m: float = 0.0) -> Answer:
+    """Ask ``question`` in each encoding in turn (with every comparison of its tree at least
+    ``margin_m`` from equality, when positive); the first replaying witness wins."""
     answers: list[Answer] = []
     for enc in encodings:
-        a = _ask_one(question, enc, deadline)
+        a = _ask_one(question, enc, deadline, margin_m)
         if a.status == FOUND:
             earlier = [b for b in answers if b.status == UNREALISABLE]
             note = "; ".join(f"{b.note}, witness found in {enc.semantics} semantics" for b in earlier)
