@@ -59,16 +59,20 @@ def _realisable(w: Witness) -> bool:
 
 
 def _widest(
-    qu: Question, a: Answer, encs: Sequence[Encoding], deadline: float, fallback: Fallback | None = None
+    qu: Question, a: Answer, encs: Sequence[Encoding], stop: float, fallback: Fallback | None = None
 ) -> tuple[Answer, Margin | None]:
-    """The replaying witness of ``qu`` with the widest margin the solver gives within the margin
-    budget: rungs of ``margin.LADDER`` above the first witness's margin, widest first."""
+    """The replaying witness of ``qu`` with the widest margin the solver gives before ``stop``:
+    rungs of ``margin.LADDER`` above the first witness's margin, widest first. A witness with
+    chosen parameters is widened at those parameters (exact, linear and fast; the parameters'
+    free encoding would need Eq. 11's nonlinear fallback for every rung)."""
     assert a.witness is not None
     if qu.tree is None or not _realisable(a.witness):
         return a, None
+    chosen = a.witness.free_params
+    if chosen:
+        encs, fallback = [RealEncoding(a.witness.params)], None
     first = measure(qu.tree, a.witness, qu.mirrored)
-    stop = min(deadline, time.monotonic() + margin.BUDGET_S)
-    best, best_m, floor, absent = a, first, 0.0, True
+    best, best_m, floor, absent = a, first, 0.0, not chosen
     for rung in margin.rungs(first[0]):
         now = time.monotonic()
         if now >= stop:
@@ -79,7 +83,9 @@ def _widest(
         if b.status == UNREALISABLE and fallback is not None:
             b = fallback(qu, b, rung, until)
         if b.status == FOUND and b.witness is not None and _realisable(b.witness):
-            got = measure(qu.tree, b.witness, qu.mirrored)
+            w = Witness(b.witness.ranges, b.witness.rho, b.witness.params, chosen or b.witness.free_params)
+            b = Answer(FOUND, w, b.semantics, b.note)
+            got = measure(qu.tree, w, qu.mirrored)
             if got[0] > best_m[0]:
                 best, best_m, floor = b, got, rung
             break
@@ -107,12 +113,15 @@ def _universal(
     encs = list(encs) if encs is not None else encodings(prop, params)
     unknown: list[str] = []
     found: list[tuple[Question, Answer, Margin | None]] = []
+    stop = deadline  # the margin search's budget is one for the whole property, from its first witness
     for qu in qs:
         a = ask(qu, encs, deadline)
         if a.status == UNREALISABLE and fallback is not None:
             a = fallback(qu, a, 0.0, deadline)
         if a.status == FOUND:
-            wide, m = _widest(qu, a, encs, deadline, fallback)
+            if not found:
+                stop = min(deadline, time.monotonic() + margin.BUDGET_S)
+            wide, m = _widest(qu, a, encs, stop, fallback)
             found.append((qu, wide, m))
             if m is None or not m.knife_edge:
                 break
