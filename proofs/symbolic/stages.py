@@ -101,6 +101,8 @@ def eq5(pipe: Pipeline, params: Params, dl: Deadline) -> list[Step]:
         readings += mine
         impl = lowering(params, mine).expr(pipe.distances[i]).subs(reading_symbol(i), E.d)
         steps.append(_identity(f"D_{i}", impl, sp.Min(E.eq5(E.d, x, y, delta), rth), sp.true, dl))
+        if steps[-1][1] is not Verdict.proved:
+            break  # one open sensor leaves the obligation open; the sample decides the rest
     return [readings_step(readings), *steps]
 
 

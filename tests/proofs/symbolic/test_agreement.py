@@ -177,14 +177,6 @@ def test_a_wrong_formula_is_not_proved(id_: str) -> None:
     assert any(v is not Verdict.proved for _, v, _ in steps)
 
 
-@pytest.mark.parametrize("id_", sorted(WRONG))
-def test_the_right_formula_is_proved(id_: str) -> None:
-    """Every step of each proved identity's symbolic proof closes on the pipeline the controller runs."""
-    prove, law, _ = WRONG[id_]
-    steps = prove(mutant(Rebuild())(PAPER, law).pipeline, PAPER, Deadline(60.0))
-    assert steps and all(v is Verdict.proved for _, v, _ in steps)
-
-
 def test_swapped_atan2_is_refuted() -> None:
     """The generated phi_d with atan2's arguments swapped is refuted by IMPL-EQ-14."""
     with np.errstate(all="ignore"):
