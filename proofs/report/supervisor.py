@@ -109,7 +109,8 @@ def _matrix(results: Sequence[Result], judgement: Judgement) -> list[Block]:
                 ("property", "variant", "verdict", "witness / message"),
                 tuple(((Code(r.id),), (config_name(r),), (verdict_badge(r, judgement),), (Code(note(r)),)) for r in shown),
                 caption="Witnesses: raw sonar readings (Table 1 order) and other inputs, each replayed "
-                "through the executable controller",
+                "through the executable controller, with a refutation's margin to the nearest threshold of the "
+                "tree, exact and in doubles (KNIFE-EDGE: below 1 mm, reported only when no wider witness refutes)",
             )
         )
     return blocks
