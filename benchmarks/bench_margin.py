@@ -60,6 +60,7 @@ def main() -> None:
     print(f"{'property':26} {'variant':8} {'off s':>6} {'on s':>6} {'on/off':>6}  margin off -> margin on")
     extra = 0.0
     for pid, variant in cells:
+        _cell(pid, variant, 0.0)  # warm-up: compiled controllers and constants are cached per process
         t0, m0 = _cell(pid, variant, 0.0)
         t1, m1 = _cell(pid, variant, margin.BUDGET_S)
         extra += t1 - t0
