@@ -225,8 +225,20 @@ def _command(state: State, steer: Steering, law: str, params: Params, d_obs: Exp
         return Command(state, Const(0.0), Const(0.0))
     xk, yk = Named(f"x_k[{state.value}]", point[0]), Named(f"y_k[{state.value}]", point[1])
     v, w = (_law_eq16 if law == "eq16" else _law_arc)(xk, yk, d_obs, state.value)
-    ok = _finite(d_obs)
-    return Command(state, Select(ok, v, Const(0.0)), Select(ok, w, Const(0.0)))
+    # A non-finite nearest distance or goal bearing (broken sonars or localisation) stops the robot
+    # in every state (CMD-INVALID-GOAL-STOP): steering from a NaN bearing would pick a direction.
+    ok = And((_finite(d_obs), _finite(Bearing())))
+    v_lim, w_lim = _limited(v, Param("v_max_mps")), _limited(w, Param("omega_max_radps"))
+    return Command(state, Select(ok, v_lim, Const(0.0)), Select(ok, w_lim, Const(0.0)))
+
+
+def _limited(x: Expr, bound: Expr) -> Expr:
+    """The output limiter every real drive has: x within [-bound, bound] as it is, beyond it the
+    bound with x's sign, a non-finite x a stop. Each law keeps |v| <= v_max and |omega| <= omega_max
+    in exact arithmetic; this keeps the rounded command there too (omega = v kappa can exceed
+    omega_max by an ulp) and turns an overflow or NaN into 0 (CMD-BOUNDED, CMD-FINITE)."""
+    beyond = Select(_finite(x), Select(gt(x, Const(0.0)), bound, Neg(bound)), Const(0.0))
+    return Select(Cmp("<=", Abs(x), bound), x, beyond)
 
 
 def pipeline(variant: str, params: Params, law: str = "eq16", policy: str = "sector") -> Pipeline:

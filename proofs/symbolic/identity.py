@@ -15,6 +15,7 @@ from __future__ import annotations
 import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import sympy as sp
 import z3
@@ -52,8 +53,19 @@ def cases(e: sp.Basic) -> list[Case]:
     for combo in itertools.product(*(cases(a) for a in e.args)):
         cond = sp.And(*(c for _, c in combo))
         if cond is not sp.false:
-            out.append((e.func(*(v for v, _ in combo)), cond))
+            out.append((_apply(e.func, tuple(v for v, _ in combo)), cond))
     return out
+
+
+def _apply(func: Any, args: tuple[sp.Basic, ...]) -> sp.Basic:
+    """``func(*args)``, where a comparison with a NaN operand is what IEEE 754 makes it (the code's
+    semantics): false, and true for ``!=``. sympy refuses to build one."""
+    try:
+        return func(*args)
+    except TypeError:
+        if isinstance(func, type) and issubclass(func, sp.core.relational.Relational) and any(a is sp.nan for a in args):
+            return sp.true if func is sp.Ne else sp.false
+        raise
 
 
 def flat_condition(c: sp.Basic) -> sp.Basic:

@@ -22,7 +22,7 @@ from spec.params import Params
 from spec.pipeline import Command, Pipeline, pipeline
 from spec.properties import BY_ID as SUP_BY_ID
 from spec.properties import MOTION
-from spec.rules import Branch, Const, Leaf, Mul, Neg, State
+from spec.rules import Abs, Bearing, Branch, Cmp, Const, Leaf, Mul, Neg, Select, State
 from spec.substitution import substituted
 from spec.supervisor import supervisor_tree
 from tests.proofs.smt.mutants import BUGS, Mutant, gamma_for_xi, inf_valid, mu_wrong_region, over_read_d0
@@ -63,8 +63,9 @@ def _forward_reversed(p: Pipeline, params: Params) -> Pipeline:
     return _command(p, State.Forward, v=Neg(p.command(State.Forward).v))
 
 
-def _as_shipped(p: Pipeline, params: Params) -> Pipeline:
-    return p  # the shipped pipeline already violates it (a finding, see CMD-INVALID-GOAL-STOP's test)
+def _reverses_without_bearing(p: Pipeline, params: Params) -> Pipeline:
+    fwd = p.command(State.Forward)  # the defect the shipped corrected had: full reverse on a NaN xi
+    return _command(p, State.Forward, v=Select(Cmp("<", Abs(Bearing()), Const(math.inf)), fwd.v, Const(-0.3)))
 
 
 #: A deliberately broken pipeline per command-level property.
@@ -72,7 +73,7 @@ BROKEN: dict[str, Mutant] = {
     "CMD-NO-FORWARD-IN-ZONE": over_read_d0,
     "CMD-INVALID-STOP": inf_valid,
     "CMD-PAUSE-STOP": _pause_moves,
-    "CMD-INVALID-GOAL-STOP": _as_shipped,
+    "CMD-INVALID-GOAL-STOP": _reverses_without_bearing,
     "CMD-BOUNDED": _forward_doubled,
     "CMD-FINITE": _forward_infinite,
     "CMD-SPEED-SCALES": mu_wrong_region,
@@ -97,12 +98,10 @@ def test_a_broken_pipeline_refutes_the_property_with_a_replayed_witness(pid: str
     assert out.witness.command.violated_by
 
 
-def test_a_nan_goal_bearing_makes_the_shipped_corrected_controller_move() -> None:
-    """Finding: corrected drives on (backward, at full speed) when xi is NaN, so CMD-INVALID-GOAL-STOP is refuted."""
+def test_a_nan_goal_bearing_stops_the_shipped_corrected_controller() -> None:
+    """The shipped corrected stops on a non-finite goal bearing (it reversed at full speed before the guard): proved."""
     out = decide_command(BY_ID["CMD-INVALID-GOAL-STOP"], _shipped(), CORRECTED.params, BUDGET_S)
-    assert out.verdict is Verdict.refuted
-    assert isinstance(out.witness, SmtWitness) and out.witness.command is not None
-    assert math.isnan(out.witness.command.xi_rad) or math.isinf(out.witness.command.xi_rad)
+    assert out.verdict is Verdict.proved, out.message
 
 
 @pytest.mark.parametrize("pid", ["CMD-NO-FORWARD-IN-ZONE", "CMD-INVALID-STOP", "CMD-PAUSE-STOP"])

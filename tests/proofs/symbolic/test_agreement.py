@@ -21,8 +21,10 @@ from tests.proofs.symbolic.pipeline_mutants import mutant
 CASES = list(agreement.CHECKS)
 
 
-#: The stages of the compiled pipeline, whose own expressions are proved equal to their equations.
-PROVED = ("IMPL-EQ-5", "IMPL-EQ-9", "IMPL-EQ-13", "IMPL-EQ-14", "IMPL-EQ-15", "IMPL-ARC")
+#: The stages of the compiled pipeline, whose own expressions are proved equal to their equations
+#: (the laws' (v, omega), Eq. 16 and the arc law, pass the output limiter, whose cases sympy and z3
+#: leave open: those stay samples).
+PROVED = ("IMPL-EQ-5", "IMPL-EQ-9", "IMPL-EQ-13", "IMPL-EQ-14", "IMPL-EQ-15")
 
 
 @pytest.mark.parametrize("params", [PAPER, CORRECTED], ids=["paper", "corrected"])
@@ -34,10 +36,11 @@ def test_implementation_agrees_with_the_equation(id_: str, params: object) -> No
     assert verdict is (Verdict.proved if id_ in PROVED else Verdict.not_refuted)
 
 
-def test_eq16_stays_a_sample_with_its_reason(outcome: Callable[..., Outcome]) -> None:
-    """IMPL-EQ-16 is not_refuted, and says that its v departs from Eq. 16 in doubles near +-pi/2."""
-    out = outcome("IMPL-EQ-16")
-    assert out.verdict is Verdict.not_refuted and "1e-15" in out.message and "a sample, not a proof" in out.message
+@pytest.mark.parametrize("id_", ["IMPL-EQ-16", "IMPL-ARC"])
+def test_a_law_stays_a_sample_naming_its_open_case(id_: str, outcome: Callable[..., Outcome]) -> None:
+    """A velocity law whose proof does not close is not_refuted, naming the open case, and says it is a sample."""
+    out = outcome(id_)
+    assert out.verdict is Verdict.not_refuted and "open case" in out.message and "a sample, not a proof" in out.message
 
 
 def test_a_closed_proof_with_a_disagreeing_sample_is_refuted() -> None:
