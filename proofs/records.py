@@ -598,6 +598,77 @@ class OverallVerdict:
         return f"{self.verdict.value}: " + " and ".join(why)
 
 
+# --- mutation ------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Decided:
+    """What one compiled pipeline decides on one input: state, v and omega."""
+
+    state: str
+    v_mps: float
+    omega_radps: float
+
+    def line(self) -> str:
+        """The decision in one line."""
+        return f"{self.state} v={value_line(self.v_mps)} omega={value_line(self.omega_radps)}"
+
+
+@dataclass(frozen=True)
+class MutationWitness:
+    """An input on which the mutant and the original decide differently, replayed through both
+    compiled pipelines (the distinguishing witness of a survivor: the property it shows missing)."""
+
+    ranges_m: tuple[float, ...]
+    rho_m: float
+    xi_rad: float
+    original: Decided
+    mutant: Decided
+
+    def line(self) -> str:
+        """The witness in one line."""
+        return (
+            f"ranges_m={value_line(self.ranges_m)} rho_m={value_line(self.rho_m)} xi_rad={value_line(self.xi_rad)}: "
+            f"original {self.original.line()}, mutant {self.mutant.line()}"
+        )
+
+
+@dataclass(frozen=True)
+class OracleVerdict:
+    """One oracle (an obligation of prove or check) on the mutant beside its verdict on the original."""
+
+    id: str
+    variant: str | None
+    kind: str
+    original: Verdict
+    mutant: Verdict
+    evidence: str = ""  # the mutant's witness or message, in one line
+
+
+@dataclass(frozen=True)
+class MutationDetails:
+    """Where the slip is, how its equivalence was decided, and what each oracle said.
+
+    ``equivalence`` is ``equivalent`` (z3 proved the same (state, v, omega) on every realisable
+    input), ``different`` (a replayed distinguishing witness) or ``unknown``. ``kills`` are the
+    oracles that refuted the mutant where the original was not refuted; ``stale`` those whose
+    refutation of the original went away (an acceptance gone stale: reported, never a kill);
+    ``undecided`` those that timed out or failed on the mutant; ``oracles`` how many ran.
+    """
+
+    layer: str
+    part: str
+    operator: str
+    path: str
+    description: str
+    equivalence: str
+    equivalence_note: str = ""
+    kills: tuple[OracleVerdict, ...] = ()
+    stale: tuple[OracleVerdict, ...] = ()
+    undecided: tuple[OracleVerdict, ...] = ()
+    oracles: int = 0
+
+
 @dataclass(frozen=True)
 class Judged:
     """What results.json records beside the obligations: the overall verdict, each acceptance
@@ -608,9 +679,21 @@ class Judged:
     findings: tuple[FindingRecord, ...]
 
 
-Details = SymbolicDetails | SmtDetails | FuzzDetails | SimDetails
-Witness = Point | SmtWitness | FuzzWitness | SimWitness
+Details = SymbolicDetails | SmtDetails | FuzzDetails | SimDetails | MutationDetails
+Witness = Point | SmtWitness | FuzzWitness | SimWitness | MutationWitness
 
 #: The details and witness class of each kind of obligation.
-DETAILS: dict[str, type] = {"symbolic": SymbolicDetails, "smt": SmtDetails, "fuzz": FuzzDetails, "sim": SimDetails}
-WITNESSES: dict[str, type] = {"symbolic": Point, "smt": SmtWitness, "fuzz": FuzzWitness, "sim": SimWitness}
+DETAILS: dict[str, type] = {
+    "symbolic": SymbolicDetails,
+    "smt": SmtDetails,
+    "fuzz": FuzzDetails,
+    "sim": SimDetails,
+    "mutation": MutationDetails,
+}
+WITNESSES: dict[str, type] = {
+    "symbolic": Point,
+    "smt": SmtWitness,
+    "fuzz": FuzzWitness,
+    "sim": SimWitness,
+    "mutation": MutationWitness,
+}

@@ -27,9 +27,21 @@ class Verdict(enum.StrEnum):
     not_refuted = "not_refuted"
     unknown = "unknown"
     error = "error"
+    # Mutation analysis (``navproof mutate``): what the evidence made of one mutant.
+    killed = "killed"
+    survived = "survived"
+    equivalent = "equivalent"
 
 
+#: The kinds of obligation a check runs.
 KINDS = ("symbolic", "smt", "fuzz", "sim")
+#: A mutant's result: how the obligations above judged one mutated controller.
+MUTATION = "mutation"
+#: Every kind a result may have.
+RESULT_KINDS = (*KINDS, MUTATION)
+#: The verdicts of a mutant, and those only a mutant has.
+MUTATION_VERDICTS = (Verdict.killed, Verdict.survived, Verdict.equivalent, Verdict.unknown, Verdict.error)
+_MUTANT_ONLY = (Verdict.killed, Verdict.survived, Verdict.equivalent)
 ROLES = ("requirement", "audit")
 
 
@@ -52,7 +64,7 @@ class Result:
         # Imported here: proofs.records types its steps with this module's Verdict.
         from proofs.records import DETAILS, WITNESSES
 
-        assert self.kind in KINDS, self.kind
+        assert self.kind in RESULT_KINDS, self.kind
         assert self.role in ROLES, self.role
         assert isinstance(self.verdict, Verdict), self.verdict
         assert self.details is None or isinstance(self.details, DETAILS[self.kind]), (self.id, type(self.details))
@@ -61,11 +73,14 @@ class Result:
         assert not (self.kind in ("fuzz", "sim") and self.verdict is Verdict.proved), self.id
         assert not (self.kind == "smt" and self.verdict is Verdict.not_refuted), self.id
         assert not (self.verdict is Verdict.refuted and self.witness is None), self.id
+        # A mutant is killed, survives or is equivalent; an obligation never is.
+        assert (self.verdict in MUTATION_VERDICTS) if self.kind == MUTATION else (self.verdict not in _MUTANT_ONLY), self.id
 
     @property
     def passes(self) -> bool:
-        """Whether this result lets a run succeed: proved, or (a search or a sample) not refuted."""
-        return self.verdict in (Verdict.proved, Verdict.not_refuted)
+        """Whether this result lets a run succeed: proved, or (a search or a sample) not refuted; for
+        a mutant, killed or equivalent (a survivor is a bug the evidence misses)."""
+        return self.verdict in (Verdict.proved, Verdict.not_refuted, Verdict.killed, Verdict.equivalent)
 
     @property
     def fails_run(self) -> bool:

@@ -23,7 +23,7 @@ from importlib import resources
 from typing import Any
 
 from proofs.records import DETAILS, WITNESSES, Coordinate, Judged, Point, Value
-from proofs.results import KINDS, ROLES, Result, RunResults, Verdict, _jsonable
+from proofs.results import MUTATION, MUTATION_VERDICTS, RESULT_KINDS, ROLES, Result, RunResults, Verdict, _jsonable
 from spec.errors import InputError
 
 #: Version of the results document; bump it on any change a reader of the old one would misread.
@@ -175,8 +175,8 @@ def result_from_json(obj: Any, where: str = "obligation") -> Result:
         if key not in obj:
             raise InputError(f"{where}.{key}=None: missing field")
     kind = obj["kind"]
-    if kind not in KINDS:
-        raise InputError(f"{where}.kind={kind!r}: expected one of {', '.join(KINDS)}")
+    if kind not in RESULT_KINDS:
+        raise InputError(f"{where}.kind={kind!r}: expected one of {', '.join(RESULT_KINDS)}")
     where = f"obligation {obj['id']!r}"
     try:
         return Result(
@@ -238,7 +238,7 @@ def results_schema() -> dict[str, Any]:
     """The JSON Schema of results.json, derived from the record classes."""
     defs: dict[str, Any] = {"number": {"anyOf": [{"type": "number"}, {"enum": list(_NONFINITE)}]}}
     per_kind = []
-    for kind in KINDS:
+    for kind in RESULT_KINDS:
         per_kind.append(
             {
                 "if": {"properties": {"kind": {"const": kind}}},
@@ -257,6 +257,12 @@ def results_schema() -> dict[str, Any]:
             "if": {"properties": {"kind": {"enum": ["fuzz", "sim"]}}},
             "then": {"properties": {"verdict": {"not": {"const": "proved"}}}},
         },
+        # A mutant is killed, survives or is equivalent (or undecided); an obligation never is.
+        {
+            "if": {"properties": {"kind": {"const": MUTATION}}},
+            "then": {"properties": {"verdict": {"enum": [v.value for v in MUTATION_VERDICTS]}}},
+            "else": {"properties": {"verdict": {"not": {"enum": ["killed", "survived", "equivalent"]}}}},
+        },
     ]
     fields = ("id", "kind", "variant", "role", "verdict", "seconds", "statement", "message", "witness", "details")
     defs["Obligation"] = {
@@ -264,7 +270,7 @@ def results_schema() -> dict[str, Any]:
         "description": "The result of one obligation for one configuration (variant null: a claim about the paper).",
         "properties": {
             "id": {"type": "string"},
-            "kind": {"enum": list(KINDS)},
+            "kind": {"enum": list(RESULT_KINDS)},
             "variant": {"type": ["string", "null"]},
             "role": {"enum": list(ROLES)},
             "verdict": {"enum": [v.value for v in Verdict]},

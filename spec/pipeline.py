@@ -234,7 +234,7 @@ def pipeline(variant: str, params: Params, law: str = "eq16", policy: str = "sec
     while a substitution for ``variant`` is in force (``spec.substitution``), its replacement."""
     original = written_pipeline(variant, params, law, policy)
     sub = replacement(variant)
-    return original if sub is None else sub(original, params)
+    return original if sub is None else sub(original, params, law, policy)
 
 
 def written_pipeline(variant: str, params: Params, law: str = "eq16", policy: str = "sector") -> Pipeline:

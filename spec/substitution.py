@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 class Replacement(Protocol):
     """A substitute pipeline, built from the original one at the parameters, law and policy asked for."""
 
-    def __call__(self, original: Pipeline, params: Params) -> Pipeline: ...
+    def __call__(self, original: Pipeline, params: Params, law: str, policy: str) -> Pipeline: ...
 
 
 #: variant -> its replacement while a substitution is in force (this process only).
@@ -51,7 +51,7 @@ def _changed() -> None:
 def fixed(pipeline: Pipeline) -> Replacement:
     """The replacement that answers ``pipeline`` whatever the original (built at one parameter set)."""
 
-    def build(original: Pipeline, params: Params) -> Pipeline:
+    def build(original: Pipeline, params: Params, law: str, policy: str) -> Pipeline:
         return pipeline
 
     return build

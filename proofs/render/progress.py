@@ -31,6 +31,9 @@ _STYLES = {
     Verdict.refuted: "red",
     Verdict.unknown: "yellow",
     Verdict.error: "magenta",
+    Verdict.killed: "green",
+    Verdict.survived: "red",
+    Verdict.equivalent: "cyan",
 }
 
 

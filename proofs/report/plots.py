@@ -29,6 +29,9 @@ VERDICT_COLOURS = {
     Verdict.refuted: "#cf222e",
     Verdict.unknown: "#9a6700",
     Verdict.error: "#8250df",
+    Verdict.killed: "#1a7f37",
+    Verdict.survived: "#cf222e",
+    Verdict.equivalent: "#0969da",
 }
 
 

@@ -19,7 +19,7 @@ CFG = CONFIGS["corrected"]
 FREE = [4.0] * 8
 
 
-def _always_back(original: Pipeline, params: object) -> Pipeline:
+def _always_back(original: Pipeline, params: object, law: str, policy: str) -> Pipeline:
     return replace(original, tree=Leaf(State.Backward))
 
 

@@ -55,7 +55,7 @@ def test_every_property_has_a_breaking_slip() -> None:
 @pytest.mark.parametrize("pid", [p.id for p in CATALOGUE if p.kind not in ("reach", "coverage")])
 def test_safety_mutant_refuted_with_replaying_witness(pid: str) -> None:
     """The slip that breaks a universal property is refuted, and its witness shows the violation on both forms."""
-    m = find(TREE, *BREAKS[pid])
+    m = find(TREE, CORRECTED, *BREAKS[pid])
     out = decide(BY_ID[pid], m.tree, CORRECTED, BUDGET_S)
     assert out.verdict is Verdict.refuted and isinstance(out.witness, SmtWitness), out.message
     assert shows_violation(pid, m.tree, CORRECTED, out.witness)
@@ -64,7 +64,7 @@ def test_safety_mutant_refuted_with_replaying_witness(pid: str) -> None:
 @pytest.mark.parametrize("pid", [p.id for p in CATALOGUE if p.kind == "reach"])
 def test_reach_mutant_refuted_and_never_seen(pid: str) -> None:
     """Removing every leaf of a state makes SUP-REACH of it refuted, and no sampled input reaches it."""
-    m = find(TREE, *BREAKS[pid])
+    m = find(TREE, CORRECTED, *BREAKS[pid])
     state = BY_ID[pid].state
     assert state is not None
     out = decide(BY_ID[pid], m.tree, CORRECTED, BUDGET_S)
@@ -74,7 +74,7 @@ def test_reach_mutant_refuted_and_never_seen(pid: str) -> None:
 
 def test_coverage_mutant_lists_its_dead_leaf() -> None:
     """A contradictory comparison leaves a dead leaf, which coverage lists and no sampled input takes."""
-    m = find(TREE, *BREAKS["SUP-BRANCH-COVERAGE"])
+    m = find(TREE, CORRECTED, *BREAKS["SUP-BRANCH-COVERAGE"])
     out = decide(BY_ID["SUP-BRANCH-COVERAGE"], m.tree, CORRECTED, BUDGET_S)
     assert out.verdict is Verdict.refuted and isinstance(out.details, SmtDetails) and out.details.dead_paths == ("EEETET",)
     c = compile_tree(m.tree, CORRECTED)
@@ -84,7 +84,7 @@ def test_coverage_mutant_lists_its_dead_leaf() -> None:
 
 def test_mutants_differ_from_the_tree() -> None:
     """Every mutant is a different tree from the one it was made from, and every operator is used."""
-    ms = list(mutants(TREE))
+    ms = list(mutants(TREE, CORRECTED))
     assert all(m.tree != TREE for m in ms)
     assert {m.operator for m in ms} == set(OPERATORS)
 
@@ -92,7 +92,7 @@ def test_mutants_differ_from_the_tree() -> None:
 def test_parametric_mutant_is_safe_at_the_configuration() -> None:
     """The slip that breaks SUP-PARAMETRIC (pause within R of the goal) still proves SUP-PAUSE-GOAL at the
     configuration's own parameters: only quantifying over the parameters exposes it."""
-    m = find(TREE, *BREAKS["SUP-PARAMETRIC"])
+    m = find(TREE, CORRECTED, *BREAKS["SUP-PARAMETRIC"])
     assert decide(BY_ID["SUP-PAUSE-GOAL"], m.tree, CORRECTED, BUDGET_S).verdict is Verdict.proved
     w = decide(BY_ID["SUP-PARAMETRIC"], m.tree, CORRECTED, BUDGET_S).witness
     assert isinstance(w, SmtWitness) and w.behaviour is not None and w.inputs is not None

@@ -1,0 +1,144 @@
+"""``navproof mutate``: how many one-slip bugs of a controller the evidence (``prove`` plus ``check``'s
+falsification budget) catches, per layer, with every survivor's distinguishing witness.
+
+Score = killed / (mutants not proved equivalent); a mutant whose equivalence is unknown stays in
+the denominator. Exit 0 when every non-equivalent mutant is killed, 1 otherwise, 2 usage errors.
+"""
+
+from __future__ import annotations
+
+import argparse
+import fnmatch
+import os
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from proofs.cli import outputs
+from spec.configs import CONFIGS
+from spec.errors import InputError
+
+if TYPE_CHECKING:
+    from proofs.results import Result
+
+LAYER_CHOICES = ("tree", "pipeline", "all")
+
+#: Seconds z3 gets to decide one mutant's equivalence, per budget.
+EQUIVALENCE_S = {"fast": 10.0, "thorough": 60.0}
+
+
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add the subcommand."""
+    p = sub.add_parser(
+        "mutate",
+        help="score the evidence on one-slip mutants of the controller",
+        description="Make one-slip mutants of a configuration's pipeline, prove which are equivalent, and "
+        "count how many the obligations of prove and check's falsification budget kill.",
+    )
+    p.add_argument("--variant", choices=tuple(CONFIGS), default="corrected", help="configuration to mutate")
+    p.add_argument("--layer", choices=LAYER_CHOICES, default="tree", help="where the slips are made")
+    p.add_argument(
+        "--budget",
+        choices=("fast", "thorough"),
+        default="fast",
+        help="fast: check --fast's budget, stop at the first kill; thorough: check's budget, every oracle",
+    )
+    p.add_argument("--only", nargs="+", default=[], metavar="PATTERN", help="only mutant ids matching a pattern")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, metavar="N", help="parallel worker lanes (1 to 16)")
+    outputs.add_arguments(p)
+    p.set_defaults(func=run)
+
+
+def score_lines(results: Sequence[Result]) -> list[str]:
+    """Per layer: killed / non-equivalent, then survivors, unknowns and equivalents, one line each."""
+    from proofs.records import MutationDetails
+    from proofs.results import Verdict
+
+    lines = []
+    layers = dict.fromkeys(r.details.layer for r in results if isinstance(r.details, MutationDetails))
+    for layer in layers:
+        rs = [r for r in results if isinstance(r.details, MutationDetails) and r.details.layer == layer]
+        n = {v: sum(r.verdict is v for r in rs) for v in Verdict}
+        scored = len(rs) - n[Verdict.equivalent]
+        pct = f"{100.0 * n[Verdict.killed] / scored:.1f}%" if scored else "n/a"
+        unknown_eq = sum(r.details.equivalence == "unknown" for r in rs if isinstance(r.details, MutationDetails))
+        lines.append(
+            f"{layer}: score {n[Verdict.killed]}/{scored} = {pct} ({len(rs)} mutants: {n[Verdict.killed]} killed, "
+            f"{n[Verdict.survived]} survived, {n[Verdict.equivalent]} equivalent, {n[Verdict.unknown] + n[Verdict.error]} "
+            f"undecided; equivalence unknown for {unknown_eq}, kept in the score)"
+        )
+    for title, verdicts in (("survived", (Verdict.survived,)), ("undecided", (Verdict.unknown, Verdict.error))):
+        for r in results:
+            if r.verdict in verdicts:
+                lines.append(f"  {title} {r.id} {r.statement}")
+                lines.append(f"      {r.message}" + (f"; witness: {r.witness_line()}" if r.witness is not None else ""))
+    for r in results:
+        if r.verdict is Verdict.equivalent:
+            lines.append(f"  equivalent {r.id} {r.statement} ({r.message})")
+    return lines
+
+
+def _cache_dir() -> Path:
+    """Where the original's verdicts are kept between runs (keyed by a digest of the source)."""
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "navproof"
+
+
+def run(args: argparse.Namespace) -> int:
+    """Execute ``mutate``."""
+    from nav_impl.sim.sonar import SONAR_MODELS
+    from proofs.cli.check import budgets
+    from proofs.mutation.kill import baseline, budget, mutant_obligation
+    from proofs.mutation.mutant import LAYERS, pipeline_mutants
+    from proofs.obligation import Obligation
+    from proofs.render.progress import Progress
+    from proofs.run.catalogue import proof_obligations, search_obligations
+    from proofs.run.record import run_record
+    from proofs.run.runner import run as run_obligations
+    from spec.configs import select
+    from spec.pipeline import pipeline
+
+    if not 1 <= args.jobs <= 16:
+        raise InputError(f"jobs={args.jobs!r}: must be from 1 to 16")
+    outputs.validate(args)
+    sel = select(args.variant)
+    cfg = sel[0].config
+    budget_ = budgets(args.budget == "fast", 0, args.jobs)
+    oracles = [
+        *proof_obligations(sel),
+        *search_obligations(sel, examples=budget_.examples, seed=budget_.seed, sensors=SONAR_MODELS, save_dir=None),
+    ]
+
+    def budget_of(ob: Obligation) -> float:
+        return budget_.proof_timeout_s if ob.kind in ("symbolic", "smt") else budget_.search_timeout_s
+
+    layers = LAYERS if args.layer == "all" else (args.layer,)
+    original = pipeline(cfg.variant, cfg.params, cfg.law, cfg.policy)
+    mutants = [
+        m
+        for m in pipeline_mutants(cfg.variant, original, cfg.params, cfg.law, cfg.policy, layers)
+        if not args.only or any(fnmatch.fnmatchcase(m.id, pat) for pat in args.only)
+    ]
+    if not mutants:
+        raise InputError(f"only={args.only!r}: no mutant matches")
+    with Progress(sys.stderr, len(oracles)) as progress:
+        progress.message(f"navproof mutate: the original's {len(oracles)} obligations on {args.jobs} lane(s)")
+        base = baseline(oracles, cfg.variant, budget_of, args.jobs, progress, cache=_cache_dir())
+    asked = base.oracles(oracles)
+    eq_s = EQUIVALENCE_S[args.budget]
+    obs = [mutant_obligation(m, original, base, asked, budget_of, eq_s, args.budget == "thorough", sel[0].role) for m in mutants]
+    limit = budget(eq_s, asked, budget_of)
+    with Progress(sys.stderr, len(obs)) as progress:
+        progress.message(
+            f"navproof mutate: {len(obs)} mutants ({', '.join(layers)}) against {len(asked)} oracles that read the pipeline "
+            f"(of {len(oracles)}) on {args.jobs} lane(s)"
+        )
+        results = run_obligations(obs, lambda _: limit, args.jobs, progress)
+    for line in score_lines(results):
+        print(line)
+    record = run_record(results, sel)
+    outputs.write(record, args)
+    return record.exit_code
+
+
+__all__ = ["register", "run", "score_lines"]

@@ -1,0 +1,55 @@
+"""Killing by oracles: a bad mutant is killed by the obligation it breaks, one no oracle sees survives."""
+
+from __future__ import annotations
+
+import pytest
+
+from proofs.mutation.kill import Baseline, baseline, judge
+from proofs.mutation.mutant import PipelineMutant, pipeline_mutants
+from proofs.obligation import Obligation
+from proofs.records import MutationDetails, MutationWitness
+from proofs.results import Verdict
+from proofs.run.catalogue import proof_obligations
+from spec.configs import CONFIGS, select
+from spec.pipeline import pipeline
+
+CFG = CONFIGS["corrected"]
+ORIGINAL = pipeline(CFG.variant, CFG.params, CFG.law, CFG.policy)
+MUTANTS = pipeline_mutants(CFG.variant, ORIGINAL, CFG.params, CFG.law, CFG.policy)
+ORACLES = [ob for ob in proof_obligations(select("corrected")) if ob.id in ("SUP-FORWARD-CLEAR", "EQ-3")]
+BUDGET_S = 60.0
+
+
+def _mutant(part: str, path: str, description: str) -> PipelineMutant:
+    return next(m for m in MUTANTS if (m.part, m.path) == (part, path) and description in m.description)
+
+
+@pytest.fixture(scope="module")
+def base() -> Baseline:
+    """The original's verdicts on the two oracles."""
+    return baseline(ORACLES, CFG.variant, lambda _: BUDGET_S, jobs=1)
+
+
+def _judge(m: PipelineMutant, base: Baseline, oracles: list[Obligation]) -> tuple[Verdict, MutationDetails, object]:
+    out = judge(m, ORIGINAL, base, oracles, lambda _: BUDGET_S, 60.0, True, BUDGET_S)
+    assert isinstance(out.details, MutationDetails)
+    return out.verdict, out.details, out.witness
+
+
+def test_baseline_notes_which_oracles_read_the_pipeline(base: Baseline) -> None:
+    """An SMT property of the tree reads the pipeline; the paper's Eq. 3 does not, so no mutant reruns it."""
+    assert [ob.id for ob in base.oracles(ORACLES)] == ["SUP-FORWARD-CLEAR"]
+
+
+def test_forward_into_a_blocked_rectangle_is_killed(base: Baseline) -> None:
+    """Moving forward where the tree backs up is killed by SUP-FORWARD-CLEAR, with its witness as evidence."""
+    verdict, details, _ = _judge(_mutant("tree", "EEEEEE", "Backward -> Forward"), base, base.oracles(ORACLES))
+    assert verdict is Verdict.killed and [k.id for k in details.kills] == ["SUP-FORWARD-CLEAR"]
+    assert details.kills[0].original is Verdict.proved and "ranges_m=" in details.kills[0].evidence
+
+
+def test_law_slip_survives_a_tree_property_with_a_witness(base: Baseline) -> None:
+    """A 5% faster v_max is invisible to a property of the tree: it survives with a distinguishing witness."""
+    verdict, details, witness = _judge(_mutant("command", "", "v[state]: v_max_mps +5%"), base, base.oracles(ORACLES))
+    assert verdict is Verdict.survived and not details.kills and details.oracles == 1
+    assert isinstance(witness, MutationWitness) and witness.original.v_mps != witness.mutant.v_mps
