@@ -12,6 +12,7 @@ from proofs.report.evidence import Evidence
 from proofs.report.experiment import experiment_section
 from proofs.report.falsification import falsification_section
 from proofs.report.ledger import config_params, ledger_section
+from proofs.report.mutation import mutation_section
 from proofs.report.plots import counts_chart, experiment_figures, trajectory_figure
 from proofs.report.provenance import provenance_section
 from proofs.report.summary import summary_section
@@ -35,6 +36,7 @@ def build_document(ev: Evidence, scenarios: Path | None = None) -> Document:
         f"{verdict} · navproof {ev.run.navproof_version} · {ev.budget.name} budget · configurations {names} · "
         f"{len(ev.run.results)} obligations · {ev.started_utc}"
     )
+    mutation = mutation_section(ev.run.results)  # present only when the results hold mutants
     return Document(
         title="navproof safety report",
         subtitle=subtitle,
@@ -45,6 +47,7 @@ def build_document(ev: Evidence, scenarios: Path | None = None) -> Document:
             supervisor_section(ev),
             falsification_section(ev, lambda r: trajectory_figure(r, scenarios)),
             experiment_section(ev, lambda sims: experiment_figures(sims, configs)),
+            *((mutation,) if mutation is not None else ()),
             provenance_section(ev),
         ),
     )
