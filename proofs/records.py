@@ -887,6 +887,12 @@ class OverallVerdict:
     failing: int
     stale: int
     risks: tuple[RiskTally, ...]
+    # Requirements whose campaign verdict depends on the seed: "ID (variant) refuted at k/n seeds".
+    seed_dependent: tuple[str, ...] = ()
+
+    def seed_line(self) -> str:
+        """``; seed-dependent: ...`` when some requirement's campaign verdict depends on the seed."""
+        return f"; seed-dependent: {', '.join(self.seed_dependent)}" if self.seed_dependent else ""
 
     def risk_line(self) -> str:
         """``2 collision (ray, specular), 4 deadlock (cone, ray, specular)``."""
@@ -899,17 +905,17 @@ class OverallVerdict:
             return f"{self.verdict.value}: this run selected no requirement, so nothing was held to one"
         evidence = f"{self.proved} proved, {self.not_refuted} only not_refuted (searched or sampled, not proved)"
         if self.verdict is Overall.passed:
-            return f"{self.verdict.value}: none of {n} requirements is refuted; {evidence}"
+            return f"{self.verdict.value}: none of {n} requirements is refuted; {evidence}{self.seed_line()}"
         if self.verdict is Overall.accepted_risks:
             return (
                 f"{self.verdict.value}: {self.accepted} of {n} requirements are refuted and accepted "
-                f"[{self.risk_line()}]; {evidence}" + ("; --strict: fails" if self.strict else "")
+                f"[{self.risk_line()}]; {evidence}{self.seed_line()}" + ("; --strict: fails" if self.strict else "")
             )
         why = [f"{self.failing} of {n} requirements fail"] if self.failing else []
         why += [f"{self.stale} acceptance(s) are stale"] if self.stale else []
         if self.strict and self.accepted and not why:
             why.append(f"{self.accepted} accepted risk(s) under --strict [{self.risk_line()}]")
-        return f"{self.verdict.value}: " + " and ".join(why)
+        return f"{self.verdict.value}: " + " and ".join(why) + self.seed_line()
 
 
 # --- mutation ------------------------------------------------------------------------------------

@@ -49,33 +49,33 @@ def budgets(fast: bool, seed: int, jobs: int) -> Budget:
     from proofs.report.evidence import Budget
 
     sensors = SONAR_MODELS
-    # Each campaign runs at SEEDS seeds so that its verdict says whether it depends on the seed. With
-    # the reference simulator (about 0.3 s an example on two shared cores) that caps the fast budget
-    # at 20 examples a seed, 200 a campaign; each Monte-Carlo campaign runs `episodes` episodes.
+    # Each campaign runs at SEEDS seeds so that its verdict says whether it depends on the seed, on
+    # the compiled closed loop (nav_impl.fast): 100 examples a seed, 1,000 a campaign, in the CI
+    # budget and 1,000 a seed in the thorough one; each Monte-Carlo campaign runs `episodes` episodes.
     if fast:
         return Budget(
             "fast",
             proof_timeout_s=60.0,
             # Measured: 26-200 s a campaign on two shared cores; a cone episode alone can take 45 s.
             search_timeout_s=600.0,
-            examples=20,
+            examples=100,
             seed=seed,
             seeds=SEEDS,
             sensors=sensors,
             jobs=jobs,
-            episodes=60,
+            episodes=1000,
             paper_worlds=FAST_WORLDS,
         )
     return Budget(
         "thorough",
         proof_timeout_s=120.0,
         search_timeout_s=1800.0,
-        examples=300,
+        examples=1000,
         seed=seed,
         seeds=SEEDS,
         sensors=sensors,
         jobs=jobs,
-        episodes=1000,
+        episodes=20000,
         paper_worlds=THOROUGH_WORLDS,
     )
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from functools import partial
 
-from nav_impl.sim.episode import run_episode
+from nav_impl.fast import run_episode
 from nav_impl.sim.sonar import SONAR_MODELS
 from proofs.fuzz.campaign import PROPERTIES, EpisodeRunner, run_campaign
 from proofs.fuzz.paper import FAST_WORLDS, STATEMENT, run_paper_experiment

@@ -23,10 +23,11 @@ from hypothesis import HealthCheck, Phase, Verbosity, given, reject, settings, t
 from hypothesis import seed as hypothesis_seed
 
 from nav_impl.controller import Controller
+from nav_impl.fast import run_episode
 from nav_impl.sim.collision import Footprint
 from nav_impl.sim.contact import contact_sector
 from nav_impl.sim.deadlock import Limits
-from nav_impl.sim.episode import Episode, run_episode
+from nav_impl.sim.episode import Episode
 from nav_impl.sim.kinematics import wrap
 from nav_impl.sim.reachability import reachable
 from nav_impl.sim.scenario import Scenario, loads_scenario

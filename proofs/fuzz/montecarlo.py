@@ -29,7 +29,8 @@ from hypothesis.errors import StopTest
 from hypothesis.internal.conjecture.data import ConjectureData
 
 from nav_impl.controller import Controller
-from nav_impl.sim.episode import OUTCOMES, run_episode
+from nav_impl.fast import run_episode
+from nav_impl.sim.episode import OUTCOMES
 from nav_impl.sim.sonar import sonar_model
 from proofs import __version__
 from proofs.fuzz.backends import Backend, local_backend

@@ -16,7 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from nav_impl.sim.episode import Episode, run_episode
+from nav_impl.fast import run_episode
+from nav_impl.sim.episode import Episode
 from nav_impl.sim.scenario import Scenario, shipped_scenario
 from nav_impl.sim.sonar import echo_points, sonar_model
 from nav_impl.sim.world import Circle, Polygon, Segment

@@ -15,8 +15,9 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from nav_impl.controller import Controller
+from nav_impl.fast import run_episode
 from nav_impl.sim.deadlock import Limits
-from nav_impl.sim.episode import Episode, run_episode
+from nav_impl.sim.episode import Episode
 from nav_impl.sim.kinematics import Pose, wrap
 from nav_impl.sim.sonar import SonarModel, sonar_model
 from nav_impl.sim.world import World

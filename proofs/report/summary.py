@@ -117,6 +117,13 @@ def _overall(ev: Evidence) -> Note:
         if o.strict and o.accepted and not why:
             why.append(f"{o.accepted} accepted risk(s) fail under --strict ({o.risk_line()})")
         head = (Badge(o.verdict.value, tone), " " + " and ".join(why), *config)
+    if o.seed_dependent:
+        head = (
+            *head,
+            " ",
+            Strong("Seed-dependent:"),
+            f" {', '.join(o.seed_dependent)}; the verdict shown is over every seed searched.",
+        )
     tail: Text = (
         (
             f" The paper's configurations ({', '.join(audited)}) are audited beside them: their findings "

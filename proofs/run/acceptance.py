@@ -238,6 +238,11 @@ def _overall(
         failing=len(failing),
         stale=len(stale),
         risks=risks,
+        seed_dependent=tuple(
+            f"{r.id} ({r.variant}) refuted at {r.details.stability.refuted}/{len(r.details.stability.runs)} seeds"
+            for r in reqs
+            if isinstance(r.details, FuzzDetails) and r.details.stability is not None and not r.details.stability.stable
+        ),
     )
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from proofs.records import Overall, Signature
+from proofs.records import Overall, SeedRun, SeedStability, Signature
 from proofs.results import Verdict
 from proofs.run.acceptance import Acceptance, acceptances_from_dict, check_catalogue, judge, load_acceptances, signature
 from spec.errors import InputError
@@ -233,3 +233,12 @@ def test_unreadable_or_invalid_toml_is_input_error(tmp_path: Path) -> None:
     for path in (tmp_path / "missing.toml", bad):
         with pytest.raises(InputError):
             load_acceptances(path)
+
+
+def test_top_line_names_a_seed_dependent_requirement() -> None:
+    """A requirement refuted at only some seeds is named, with its rate, in the overall verdict's line."""
+    runs = (SeedRun(0, Verdict.refuted, 3), SeedRun(1, Verdict.not_refuted, 40))
+    details = replace(fuzz_details(), stability=SeedStability.of(40, runs))
+    r = result("SIM-NO-COLLISION", Verdict.refuted, kind="fuzz", witness=WITNESS["fuzz"], details=details)
+    line = judge([r], (COLLISION,)).overall.line()  # type: ignore[list-item]
+    assert "seed-dependent: SIM-NO-COLLISION (corrected) refuted at 1/2 seeds" in line
