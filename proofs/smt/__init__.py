@@ -11,7 +11,7 @@ property (``spec.commands``) becomes one obligation about the configuration's wh
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from functools import partial
 
@@ -49,50 +49,32 @@ def _equivalence(form: str, config: Config, budget_s: float) -> Outcome:
     return validate(form, cp, pipeline(c.variant, c.params, c.law, c.policy), c.params, budget_s)
 
 
+def _smt(id_: str, statement: str, sel: Selected, check: Callable[[float], Outcome]) -> Obligation:
+    return Obligation(id=id_, kind="smt", statement=statement, role=sel.role, variant=sel.config.name, check=check, stage="smt")
+
+
 def obligations(selected: Sequence[Selected]) -> list[Obligation]:
     """One obligation per applicable catalogue property (supervisor, then command-level) and
     selected configuration, and the translation validation of each generated form
     (IMPL-CONTROLLER-EQUIV-*)."""
-    equiv = [
-        Obligation(
-            id=f"IMPL-CONTROLLER-EQUIV-{form.upper()}",
-            kind="smt",
-            statement=f"the generated {form} controller computes the z3 model's (state, v, omega) bit for bit "
-            "(NaN equal to NaN) and never raises, for every double reading, rho and xi",
-            role=sel.role,
-            variant=sel.config.name,
-            check=partial(_equivalence, form, sel.config),
-            stage="smt",
-        )
-        for sel in selected
-        for form in ("scalar", "numpy")
-    ]
+    equiv = (
+        "the generated {form} controller computes the z3 model's (state, v, omega) bit for bit "
+        "(NaN equal to NaN) and never raises, for every double reading, rho and xi"
+    )
     return (
         [
-            Obligation(
-                id=p.id,
-                kind="smt",
-                statement=p.statement,
-                role=sel.role,
-                variant=sel.config.name,
-                check=partial(_check, p, sel.config),
-                stage="smt",
-            )
+            _smt(p.id, p.statement, sel, partial(_check, p, sel.config))
             for sel in selected
             for p in properties_for(sel.config.variant)
         ]
         + [
-            Obligation(
-                id=p.id,
-                kind="smt",
-                statement=p.statement,
-                role=sel.role,
-                variant=sel.config.name,
-                check=partial(_check_command, p, sel.config),
-                stage="smt",
-            )
+            _smt(p.id, p.statement, sel, partial(_check_command, p, sel.config))
             for sel in selected
             for p in command_properties_for(sel.config.variant)
         ]
-        + equiv
+        + [
+            _smt(f"IMPL-CONTROLLER-EQUIV-{form.upper()}", equiv.format(form=form), sel, partial(_equivalence, form, sel.config))
+            for sel in selected
+            for form in ("scalar", "numpy")
+        ]
     )
