@@ -34,7 +34,7 @@ def sample(pytester: pytest.Pytester, monkeypatch: pytest.MonkeyPatch) -> pytest
     """The plugin run on a sample project holding a controller and an acceptance file."""
     monkeypatch.setenv("PYTHONPATH", str(ROOT))  # this worktree's navproof, not an installed one
     pytester.makefile(".toml", still=STILL, accept=ACCEPT)
-    only = ["SUP-TOTAL", "SUP-PAUSE-ZONE", "SUP-REACH-FORWARD", "IMPL-EQ-5", "SIM-PAPER-EXPERIMENT"]
+    only = ["SUP-TOTAL", "SUP-PAUSE-ZONE", "SUP-REACH-FORWARD", "IMPL-EQ-3", "SIM-PAPER-EXPERIMENT"]
     args = ["-p", "navproof.pytest_plugin", "--navproof", "still.toml", "--navproof-accept", "accept.toml"]
     return pytester.runpytest_subprocess(*args, "--navproof-only", *only, "-rs", "-v")
 
@@ -47,7 +47,7 @@ def test_verdicts_map_to_outcomes(sample: pytest.RunResult) -> None:
         [
             "*SUP-TOTAL?still? PROVED*",
             "*SUP-PAUSE-ZONE?still? PROVED*",
-            "*IMPL-EQ-5?-? NOT REFUTED*",
+            "*IMPL-EQ-3?-? NOT REFUTED*",
             "*SUP-REACH-FORWARD?still? FAILED*",
             "*SKIPPED*accepted risk: a parked robot by design*",
         ]

@@ -258,9 +258,9 @@ def argv_cases(draw: st.DrawFn, tmp: Path) -> list[str]:
     elif command == "help":
         argv = draw(st.sampled_from([["--help"], ["--version"], [], ["decide", "--help"], ["check", "-h"], ["replay"]]))
     else:
-        argv = draw(
-            st.lists(st.one_of(garbage_text, st.sampled_from(["--json", "-x", "--", "check", "decide", "-1"])), max_size=4)
-        )
+        tokens = st.one_of(garbage_text, st.sampled_from(["--json", "-x", "--", "check", "decide", "-1"]))
+        # A bare `check` is a whole valid thorough run, no cheap case.
+        argv = draw(st.lists(tokens, max_size=4).filter(lambda a: [t for t in a if t != "--"] != ["check"]))
     return argv
 
 

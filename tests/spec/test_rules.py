@@ -115,9 +115,9 @@ class Throwaway:
 
 
 def _patched_copy(tmp_path: Path, fold_case: bool) -> Path:
-    """spec, nav_impl and proofs copied to ``tmp_path`` with a Throwaway expression node added to
+    """spec, nav_impl, proofs and navproof copied to ``tmp_path`` with a Throwaway expression node added to
     the union (and, with ``fold_case``, a fold case and an abstract algebra method for it)."""
-    for pkg in ("spec", "nav_impl", "proofs"):
+    for pkg in ("spec", "nav_impl", "proofs", "navproof"):
         shutil.copytree(ROOT / pkg, tmp_path / pkg, ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy(ROOT / "pyproject.toml", tmp_path / "pyproject.toml")
     rules = tmp_path / "spec" / "rules.py"

@@ -164,7 +164,7 @@ def test_without_a_bug_prove_refutes_none_of_the_properties_the_bugs_break(tmp_p
 def test_a_controller_bug_below_the_tree_makes_prove_fail_with_a_replayed_witness(bug: str, tmp_path: Path) -> None:
     """Each of issue 10's five bugs, put into the pipeline IR, makes prove exit 1 with a replayed witness naming the property."""
     mutant, pid = BUGS[bug]
-    with substituted("corrected", mutant):
+    with substituted("corrected", lambda original, params, law, policy: mutant(original, params)):
         code, results = _prove(["--only", pid], tmp_path / "results.json")
     assert code == 1
     r = results[pid]
