@@ -34,9 +34,14 @@ def _check(prop: Property, config: Config, budget_s: float) -> Outcome:
     return replace(out, details=replace(details, claim=prop.label.claim, claim_reason=prop.label.reason))
 
 
-def _check_command(prop: CommandProperty, config: Config, budget_s: float) -> Outcome:
+#: Seconds a command-level property may take for an audited configuration (a requirement's may
+#: take ``proofs.smt.command.PROPERTY_S``): the paper's laws mostly end unknown, and fast.
+AUDIT_S = 15.0
+
+
+def _check_command(prop: CommandProperty, config: Config, role: str, budget_s: float) -> Outcome:
     pipe = pipeline(config.variant, config.params, config.law, config.policy)
-    return decide_command(prop, pipe, config.params, budget_s)
+    return decide_command(prop, pipe, config.params, budget_s if role == "requirement" else min(budget_s, AUDIT_S))
 
 
 def _equivalence(form: str, config: Config, budget_s: float) -> Outcome:
@@ -68,7 +73,7 @@ def obligations(selected: Sequence[Selected]) -> list[Obligation]:
             for p in properties_for(sel.config.variant)
         ]
         + [
-            _smt(p.id, p.statement, sel, partial(_check_command, p, sel.config))
+            _smt(p.id, p.statement, sel, partial(_check_command, p, sel.config, sel.role))
             for sel in selected
             for p in command_properties_for(sel.config.variant)
         ]

@@ -54,7 +54,7 @@ from spec.supervisor import quantities
 CHECK_S = 5.0
 #: Most time one property takes at one configuration (seconds), whatever the obligation's budget:
 #: ``prove --variant all`` runs 30 of them.
-PROPERTY_S = 15.0
+PROPERTY_S = 45.0
 #: Refinement rounds per (form, state) before the answer is ``unknown``.
 ROUNDS = 25
 #: Rows of the deterministic sample per question.
