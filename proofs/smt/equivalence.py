@@ -293,7 +293,7 @@ def validate(form: str, cp: CompiledPipeline, pipe: Pipeline, params: Params, bu
         c = code.output(output)
         m = z3.BoolVal(False) if output == "raises" else getattr(model, output)
         t = time.monotonic()
-        if z3.eq(c, m):
+        if z3.eq(c, m) and _unsat(c == m):
             queries.append(EquivQuery(output, "", "identical", round(time.monotonic() - t, 3)))
             continue
         if leaves is None:
@@ -302,7 +302,7 @@ def validate(form: str, cp: CompiledPipeline, pipe: Pipeline, params: Params, bu
         for path, subs in leaves:
             t = time.monotonic()
             cs, ms = (z3.simplify(z3.substitute(x, *subs)) if subs else z3.simplify(x) for x in (c, m))
-            if z3.eq(cs, ms):
+            if z3.eq(cs, ms) and _unsat(cs == ms):
                 queries.append(EquivQuery(output, path, "identical", round(time.monotonic() - t, 3)))
             else:
                 open_.setdefault(output, []).append(path)
@@ -328,6 +328,14 @@ def validate(form: str, cp: CompiledPipeline, pipe: Pipeline, params: Params, bu
     n = len(queries)
     msg = f"{form} code equals the z3 model in (state, v, omega) and never raises, for every double input ({n} question(s))"
     return Outcome(Verdict.proved, message=msg, details=details())
+
+
+def _unsat(claim: z3.BoolRef) -> bool:
+    """The solver answers unsat for the negated claim: what a ``proved`` rests on, even where the
+    two sides are the same term (then z3 answers at once)."""
+    s = z3.Solver()
+    s.add(z3.Not(claim))
+    return s.check() == z3.unsat
 
 
 def _same_double(x: z3.FPRef, value: float) -> z3.BoolRef:
