@@ -14,6 +14,7 @@ import pytest
 
 from proofs.obligation import Obligation, Outcome
 from proofs.results import Result, Verdict
+from proofs.run import runner
 from proofs.run.runner import run
 
 
@@ -83,17 +84,23 @@ def _interrupted(signum: int, frame: FrameType | None) -> None:
     raise KeyboardInterrupt
 
 
+def _ctrl_c_in_first_wait(*args: object, **kwargs: object) -> list[object]:
+    # Ctrl-C reaches the main process in its first wait, while every lane is still starting.
+    # Raised here rather than by a timer: a timer's signal can land in a finaliser or an at-fork
+    # hook, where Python swallows the exception, and the run would never be interrupted.
+    raise KeyboardInterrupt
+
+
 def test_stop_while_lanes_start_prints_no_traceback(monkeypatch: pytest.MonkeyPatch, capfd: pytest.CaptureFixture[str]) -> None:
     """Lanes stopped while still starting neither run the caller's handlers nor print a traceback."""
     # Every lane is still inside multiprocessing's start-up when the run is interrupted.
     monkeypatch.setattr(multiprocessing.util, "_close_stdin", lambda: time.sleep(1.0))
-    previous = {s: signal.signal(s, _interrupted) for s in (signal.SIGTERM, signal.SIGALRM)}
+    monkeypatch.setattr(runner, "wait", _ctrl_c_in_first_wait)
+    previous = {s: signal.signal(s, _interrupted) for s in (signal.SIGTERM, signal.SIGINT)}
     try:
-        signal.setitimer(signal.ITIMER_REAL, 0.2)
         with pytest.raises(KeyboardInterrupt):
             run([_ob(i, _slow_first(i)) for i in range(4)], lambda ob: 10.0, jobs=2)
     finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
         for s, handler in previous.items():
             signal.signal(s, handler)
     assert "Traceback" not in capfd.readouterr().err
