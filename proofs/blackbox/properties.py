@@ -1,0 +1,170 @@
+"""Property-based tests of a black box against the command-level catalogue (``spec.commands``).
+
+For each property, hypothesis draws readings, a goal and a pose from the property's domain
+(``sonar``: readings in [0, range_max] with every rule threshold and its neighbouring doubles,
+finite goal and pose; ``double``: any double, NaN and infinities included, mixed with those) and
+calls the function. An input that meets a question's premise and gets the forbidden command, or
+on which the function raises or returns no pair of numbers, is shrunk, replayed on the function
+and reported ``refuted``; no such input is ``not_refuted`` with the example count, never ``proved``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+from hypothesis import HealthCheck, Phase, Verbosity, given, settings
+from hypothesis import seed as hypothesis_seed
+from hypothesis import strategies as st
+
+from proofs.blackbox.evidence import BlackBoxResult, Witness
+from proofs.blackbox.function import BlackBox, Call, ControllerFault, as_call
+from proofs.blackbox.judge import judge
+from proofs.fuzz.seeding import campaign_seed, pinned_constants
+from proofs.fuzz.strategies import poses, sonar_vectors
+from proofs.results import Verdict
+from spec.commands import CommandProperty, Forbid
+from spec.params import Params
+
+
+def _any_double() -> st.SearchStrategy[float]:
+    return st.one_of(st.sampled_from((math.nan, math.inf, -math.inf, 0.0, -0.0)), st.floats())
+
+
+def calls(params: Params, domain: str) -> st.SearchStrategy[Call]:
+    """Inputs of the function in ``domain`` (``nonfinite`` is treated as ``double``)."""
+    finite = sonar_vectors(params)
+    coord = st.floats(-10.0, 10.0, allow_nan=False)
+    pose = poses()
+    # Goals near the robot too: the goal tolerance and the tightest arcs live there.
+    near = st.tuples(st.floats(-1.0, 1.0, allow_nan=False), st.floats(-1.0, 1.0, allow_nan=False))
+    goal_offset = st.one_of(st.tuples(coord, coord), near)
+    if domain != "sonar":
+        n = len(params.sensors)
+        finite = st.one_of(finite, sonar_vectors(params, allow_invalid=True), st.lists(_any_double(), min_size=n, max_size=n))
+        pose = st.one_of(pose, st.tuples(_any_double(), _any_double(), _any_double()))
+        goal_offset = st.one_of(goal_offset, st.tuples(_any_double(), _any_double()))
+
+    @st.composite
+    def draw(draw_: st.DrawFn) -> Call:
+        p = draw_(pose)
+        off = draw_(goal_offset)
+        return as_call(draw_(finite), (p[0] + off[0], p[1] + off[1]), p)
+
+    return draw()
+
+
+@dataclass
+class _Found:
+    """What one search saw (mutable while hypothesis runs it)."""
+
+    examples: int = 0
+    premise: int = 0
+    failing: list[tuple[Forbid | None, Call, tuple[float, float] | None, str]] = field(default_factory=list)
+
+
+class _Refuted(Exception):
+    """Marks an example as a counterexample inside the hypothesis test."""
+
+
+def _fails(box: BlackBox, prop: CommandProperty, call: Call) -> tuple[Forbid | None, tuple[float, float] | None, str] | None:
+    """The question ``call`` refutes, the command and the problem; None when it refutes none."""
+    try:
+        cmd = box.command(call)
+    except ControllerFault as fault:
+        return None, None, fault.problem
+    for forbid in prop.forbids:
+        j = judge(box.params, forbid, call, cmd)
+        if j.violated:
+            return (
+                forbid,
+                cmd,
+                f"{forbid.label}: premise {' and '.join(forbid.premise) or '(any input)'} holds, command {forbid.violation}",
+            )
+    return None
+
+
+def _met(box: BlackBox, prop: CommandProperty, call: Call, cmd: tuple[float, float]) -> bool:
+    return any(judge(box.params, f, call, cmd).premise for f in prop.forbids)
+
+
+def check_property(box: BlackBox, prop: CommandProperty, *, examples: int = 500, seed: int = 0) -> BlackBoxResult:
+    """Hypothesis over ``prop``'s domain against the black box: ``refuted`` with a replayed
+    witness, or ``not_refuted`` with the example count."""
+    t0 = time.monotonic()
+    found = _Found()
+
+    @settings(
+        max_examples=examples,
+        database=None,
+        deadline=None,
+        derandomize=False,
+        print_blob=False,
+        report_multiple_bugs=False,
+        verbosity=Verbosity.quiet,
+        suppress_health_check=list(HealthCheck),
+        phases=[Phase.generate, Phase.shrink],
+    )
+    @hypothesis_seed(campaign_seed(seed, prop.id, box.name))
+    @given(call=calls(box.params, prop.domain))
+    def search(call: Call) -> None:
+        bad = _fails(box, prop, call)
+        if not found.failing:
+            found.examples += 1
+        if bad is not None:
+            forbid, cmd, problem = bad
+            found.failing.append((forbid, call, cmd, problem))
+            raise _Refuted
+        if not found.failing:
+            found.premise += _met(box, prop, call, box.command(call))
+
+    with pinned_constants():
+        try:
+            search()
+        except _Refuted:
+            pass
+    seconds = time.monotonic() - t0
+    if not found.failing:
+        return BlackBoxResult(
+            prop.id,
+            prop.statement,
+            Verdict.not_refuted,
+            "hypothesis",
+            found.examples,
+            f"no counterexample in {found.examples} examples ({found.premise} met a premise); a test, not a proof",
+            seconds,
+        )
+    _, call, _, _ = found.failing[-1]  # hypothesis runs its shrunk example last
+    return refuted_result(box, prop, call, "hypothesis", found.examples, seconds)
+
+
+def refuted_result(
+    box: BlackBox, prop: CommandProperty, call: Call, method: str, examples: int, seconds: float
+) -> BlackBoxResult:
+    """The result of a counterexample ``call``, replayed on the function first (error if it does not replay)."""
+    again = _fails(box, prop, call)
+    if again is None:
+        return BlackBoxResult(
+            prop.id, prop.statement, Verdict.error, method, examples, f"counterexample {call.line()} does not replay", seconds
+        )
+    forbid, cmd, problem = again
+    rho = xi = None
+    if forbid is not None and cmd is not None:
+        j = judge(box.params, forbid, call, cmd)
+        rho, xi = j.rho_m, j.xi_rad
+    witness = Witness(problem, call.readings, call.goal, call.pose, cmd or (), rho, xi, replayed=True)
+    where = "the function raised or returned no pair" if forbid is None else f"question {forbid.label!r}"
+    return BlackBoxResult(
+        prop.id,
+        prop.statement,
+        Verdict.refuted,
+        method,
+        examples,
+        f"{where}: refuted after {examples} examples; the witness replays on the function",
+        seconds,
+        witness,
+    )
+
+
+__all__ = ["calls", "refuted_result", "check_property"]
