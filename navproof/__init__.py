@@ -6,6 +6,7 @@
     search = navproof.falsify(ctl, "robot.toml")          # falsification campaigns -> RunResults
     episode = navproof.simulate(ctl, "robot.toml")        # one episode in the paper's world -> Episode
     evidence = navproof.report(ctl, "robot.toml", "out")  # everything ``navproof check`` runs, report written
+    found = navproof.check_function(decide, params)         # a black-box Python decide(readings, goal, pose)
 
 Results are the frozen records of proofs/results.py (``RunResults``, ``Result``, ``Verdict``);
 everything not named in ``__all__`` is internal and may change.
@@ -18,6 +19,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from proofs.blackbox.evidence import BlackBoxReport, BlackBoxResult
 from proofs.results import Result, RunResults, Verdict
 from spec.configs import REQUIREMENT, Config, Selected
 from spec.params import CORRECTED, Params, load_params
@@ -105,4 +107,36 @@ def report(controller: ControllerFile, robot: Robot = None, out_dir: str | Path 
     return execute(sel, budget, out_dir, selection_name=controller.name, command=f"navproof.report({controller.origin!r})")
 
 
-__all__ = ["ControllerFile", "Result", "RunResults", "Verdict", "falsify", "load_controller", "prove", "report", "simulate"]
+def check_function(
+    function: object,
+    robot: Robot = None,
+    *,
+    examples: int = 500,
+    episodes: int = 20,
+    seed: int = 0,
+    symbolic: bool = True,
+) -> BlackBoxReport:
+    """A black-box Python ``decide(readings, goal, pose) -> (v, omega)`` on ``robot``: the
+    command-level properties proved by z3 where the function is plain arithmetic and property-tested
+    (``examples`` each) otherwise, and ``episodes`` reference-simulator episodes per closed-loop
+    campaign; the report keeps proof and testing apart. ``BlackBoxError`` when the interface is wrong."""
+    from proofs.blackbox.check import check_function as check
+
+    params = robot if isinstance(robot, Params) else CORRECTED if robot is None else load_params(robot, CORRECTED)
+    return check(function, params, examples=examples, episodes=episodes, seed=seed, symbolic=symbolic)
+
+
+__all__ = [
+    "BlackBoxReport",
+    "BlackBoxResult",
+    "ControllerFile",
+    "Result",
+    "RunResults",
+    "Verdict",
+    "check_function",
+    "falsify",
+    "load_controller",
+    "prove",
+    "report",
+    "simulate",
+]

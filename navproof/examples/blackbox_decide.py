@@ -32,7 +32,7 @@ K0, K1, K2, K3, K4, K5, K6, K7 = K
 C0, C1, C2, C3, C4, C5, C6, C7 = C
 
 
-def decide(readings, goal, pose):  # type: ignore[no-untyped-def]
+def decide(readings: tuple[float, ...], goal: tuple[float, float], pose: tuple[float, float, float]) -> tuple[float, float]:
     """(v, omega) from 8 raw sonar readings (m, sonar 0 leftmost), the goal (x, y) and the pose (x, y, theta)."""
     d0, d1, d2, d3, d4, d5, d6, d7 = readings
     gx, gy = goal

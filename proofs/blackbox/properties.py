@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from hypothesis import HealthCheck, Phase, Verbosity, given, settings
@@ -22,35 +23,80 @@ from proofs.blackbox.evidence import BlackBoxResult, Witness
 from proofs.blackbox.function import BlackBox, Call, ControllerFault, as_call
 from proofs.blackbox.judge import judge
 from proofs.fuzz.seeding import campaign_seed, pinned_constants
-from proofs.fuzz.strategies import poses, sonar_vectors
+from proofs.fuzz.strategies import poses, reading_for_distance, sonar_vectors
 from proofs.results import Verdict
 from spec.commands import CommandProperty, Forbid
+from spec.derived import param_values, zone_m
 from spec.params import Params
+from spec.regions import regions
 
 
 def _any_double() -> st.SearchStrategy[float]:
     return st.one_of(st.sampled_from((math.nan, math.inf, -math.inf, 0.0, -0.0)), st.floats())
 
 
+def one_near(params: Params, sensors: Sequence[int], low_m: float, high_m: float) -> st.SearchStrategy[list[float]]:
+    """Readings with one of ``sensors`` echoing in [low_m, high_m) and every other echo beyond oP1:
+    the premises of CMD-NO-FORWARD-IN-ZONE (one echo in the zone) and CMD-TURN-TOWARD-OPEN (one side
+    sensor between the zone and oP1), which uniform readings seldom meet."""
+    rm, n = params.range_max_m, len(params.sensors)
+    op1 = param_values(params)["op1_m"]
+
+    def reading(i: int, distance_m: float) -> float:
+        return min(reading_for_distance(params, i, distance_m) or 0.0, rm)
+
+    far = st.floats(max(reading(i, op1) for i in range(n)), rm, allow_nan=False)
+
+    @st.composite
+    def draw(draw_: st.DrawFn) -> list[float]:
+        d = [draw_(far) for _ in range(n)]
+        i = draw_(st.sampled_from(sorted(sensors)))
+        d[i] = draw_(st.floats(reading(i, low_m), reading(i, high_m), allow_nan=False, exclude_max=True))
+        return d
+
+    return draw()
+
+
+def free_space(params: Params) -> st.SearchStrategy[list[float]]:
+    """Readings whose every echo is at or beyond R_th: the premise of CMD-GOAL-HEADING."""
+    rm, n = params.range_max_m, len(params.sensors)
+    start = max(min(reading_for_distance(params, i, params.threshold_m) or rm, rm) for i in range(n))
+    return st.lists(st.floats(start, rm, allow_nan=False), min_size=n, max_size=n)
+
+
 def calls(params: Params, domain: str) -> st.SearchStrategy[Call]:
     """Inputs of the function in ``domain`` (``nonfinite`` is treated as ``double``)."""
-    finite = sonar_vectors(params)
+    reg = regions(params)
+    sides = sorted({*reg.left, *reg.right} - set(reg.centre))
+    finite = st.one_of(
+        sonar_vectors(params),
+        one_near(params, range(len(params.sensors)), 0.0, zone_m(params)),
+        one_near(params, sides, zone_m(params), param_values(params)["op1_m"]),
+        free_space(params),
+    )
     coord = st.floats(-10.0, 10.0, allow_nan=False)
-    pose = poses()
     # Goals near the robot too: the goal tolerance and the tightest arcs live there.
     near = st.tuples(st.floats(-1.0, 1.0, allow_nan=False), st.floats(-1.0, 1.0, allow_nan=False))
-    goal_offset = st.one_of(st.tuples(coord, coord), near)
-    if domain != "sonar":
-        n = len(params.sensors)
-        finite = st.one_of(finite, sonar_vectors(params, allow_invalid=True), st.lists(_any_double(), min_size=n, max_size=n))
-        pose = st.one_of(pose, st.tuples(_any_double(), _any_double(), _any_double()))
-        goal_offset = st.one_of(goal_offset, st.tuples(_any_double(), _any_double()))
+    sonar = _calls(finite, poses(), st.one_of(st.tuples(coord, coord), near))
+    if domain == "sonar":
+        return sonar
+    # Half the draws stay in the sonar domain, so that the premises about finite inputs keep being met.
+    n, wild = len(params.sensors), _any_double()
+    readings = st.one_of(finite, sonar_vectors(params, allow_invalid=True), st.lists(wild, min_size=n, max_size=n))
+    anything = _calls(readings, st.one_of(poses(), st.tuples(wild, wild, wild)), st.tuples(wild, wild))
+    return st.one_of(sonar, anything)
 
+
+def _calls(
+    readings: st.SearchStrategy[list[float]],
+    pose: st.SearchStrategy[tuple[float, float, float]],
+    goal_offset: st.SearchStrategy[tuple[float, float]],
+) -> st.SearchStrategy[Call]:
     @st.composite
     def draw(draw_: st.DrawFn) -> Call:
         p = draw_(pose)
         off = draw_(goal_offset)
-        return as_call(draw_(finite), (p[0] + off[0], p[1] + off[1]), p)
+        return as_call(draw_(readings), (p[0] + off[0], p[1] + off[1]), p)
 
     return draw()
 

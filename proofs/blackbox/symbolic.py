@@ -52,8 +52,10 @@ COMMAND_VIOLATIONS = frozenset(
     {"moves-forward", "moves", "v-over-max", "omega-over-max", "v-not-finite", "omega-not-finite", "reverses"}
     | {"rotates-left", "rotates-right"}
 )
-#: Longest z3 check per question (seconds).
-CHECK_S = 20.0
+#: Most z3 time per property (seconds).
+CHECK_S = 30.0
+#: Models refined per question before the answer is left to testing.
+ROUNDS = 8
 
 _MATH_CONSTANTS = {"pi": math.pi, "e": math.e, "tau": math.tau, "inf": math.inf}
 _Facts = Callable[[Sequence[z3.FPRef], z3.FPRef], list[z3.BoolRef]]
@@ -113,6 +115,7 @@ class _Symbolic(Interpreter):
         super().__init__(globals_)
         self.facts: list[z3.BoolRef] = []
         self.abstracted: set[str] = set()
+        self.ops: list[tuple[str, tuple[z3.FPRef, ...], z3.FPRef]] = []
         self._count = 0
 
     def _fresh(self, op: str, facts: _Facts, args: Sequence[z3.FPRef]) -> z3.FPRef:
@@ -120,6 +123,7 @@ class _Symbolic(Interpreter):
         r = z3.FP(f"bb_{op}_{self._count}", F64)
         self.facts += facts(args, r)
         self.abstracted.add(op)
+        self.ops.append((op, tuple(args), r))
         return r
 
     def _block(self, body: Sequence[ast.stmt], env: dict[str, Value], pc: z3.BoolRef) -> Value | None:
@@ -279,6 +283,12 @@ class Symbolic:
     raises: z3.BoolRef
     facts: tuple[z3.BoolRef, ...]
     abstracted: tuple[str, ...]
+    ops: tuple[tuple[str, tuple[z3.FPRef, ...], z3.FPRef], ...]  # each free operation, in order
+
+    @property
+    def inputs(self) -> tuple[z3.FPRef, ...]:
+        """Every input double: readings, goal, pose."""
+        return (*self.d, *self.goal, *self.pose)
 
 
 def _definition(box: BlackBox) -> ast.FunctionDef:
@@ -329,7 +339,7 @@ def symbolic_run(box: BlackBox) -> Symbolic:
         raise UnsupportedCode(f"function={box.name!r}: returns {type(out).__name__}, not a pair, on some path")
     v, w = (_float(fndef, x) for x in out)
     raises = z3.Or(it.raises) if it.raises else z3.BoolVal(False)
-    return Symbolic(d, goal, pose, v, w, raises, tuple(it.facts), tuple(sorted(it.abstracted)))
+    return Symbolic(d, goal, pose, v, w, raises, tuple(it.facts), tuple(sorted(it.abstracted)), tuple(it.ops))
 
 
 def _domain(sym: Symbolic, params: Params, domain: str) -> list[z3.BoolRef]:
@@ -348,29 +358,71 @@ def _concrete(sym: Symbolic, model: z3.ModelRef) -> Call:
     return as_call([val(x) for x in sym.d], [val(x) for x in sym.goal], [val(x) for x in sym.pose])
 
 
+_PY_OPS: dict[str, Callable[..., float]] = {
+    "+": lambda a, b: a + b,
+    "*": lambda a, b: a * b,
+    "/": lambda a, b: a / b,
+    "%": lambda a, b: a % b,
+    "sqrt": math.sqrt,
+    "hypot": math.hypot,
+    "atan2": math.atan2,
+    "sin": math.sin,
+    "cos": math.cos,
+    "tan": math.tan,
+}
+
+
+def _same(x: z3.FPRef, value: float) -> z3.BoolRef:
+    return z3.fpIsNaN(x) if math.isnan(value) else x == fp(value)
+
+
+def true_values(sym: Symbolic, model: z3.ModelRef) -> list[z3.BoolRef]:
+    """Refinements from a model that did not replay: each free operation's true value at the
+    operands the model's inputs give it (computed in Python, in program order), as facts."""
+    known = [(x, fp(to_float(model.eval(x, model_completion=True)))) for x in sym.inputs]
+    out = []
+    for op, args, r in sym.ops:
+        operands = [z3.simplify(z3.substitute(a, *known)) for a in args]
+        if not all(z3.is_fp_value(a) for a in operands):
+            continue
+        xs = [to_float(a) for a in operands]
+        try:
+            value = float(_PY_OPS[op](*xs))
+        except (ArithmeticError, ValueError):
+            continue  # the raise is in the claim already
+        known.append((r, fp(value)))
+        out.append(z3.Implies(z3.And([_same(a, x) for a, x in zip(args, xs)]), _same(r, value)))
+    return out
+
+
 def prove_property(box: BlackBox, prop: CommandProperty, sym: Symbolic, *, check_s: float = CHECK_S) -> BlackBoxResult | str:
     """``proved`` or a replayed ``refuted`` from z3, or why z3 did not settle it (a string: test it)."""
     t0 = time.monotonic()
     face = _Z3Face(box.params)
     point = _Inputs(sym.d, None, None)
+    deadline = t0 + check_s
     for forbid in prop.forbids:
         s = z3.Solver()
-        s.set("timeout", int(check_s * 1000))
         s.add(*_domain(sym, box.params, prop.domain), *sym.facts)
         s.add(*(face.premise(atom, point) for atom in forbid.premise))
         s.add(z3.Or(sym.raises, face.violation(forbid.violation, sym.v, sym.omega, fp(0.0), None)))
-        answer = s.check()
-        if answer == z3.unknown:
-            return f"z3 gave no answer within {check_s:g} s on question {forbid.label!r} ({s.reason_unknown()})"
-        if answer == z3.sat:
-            call = _concrete(sym, s.model())
-            result = refuted_result(box, prop, call, "z3", 0, time.monotonic() - t0)
+        for _ in range(ROUNDS):
+            s.set("timeout", max(1, int((deadline - time.monotonic()) * 1000)))
+            answer = s.check()
+            if answer == z3.unknown:
+                return f"z3 gave no answer within {check_s:g} s on question {forbid.label!r} ({s.reason_unknown()})"
+            if answer == z3.unsat:
+                break
+            model = s.model()
+            result = refuted_result(box, prop, _concrete(sym, model), "z3", 0, time.monotonic() - t0)
             if result.verdict is Verdict.refuted:
                 return result
+            s.add(*true_values(sym, model))  # the model was spurious: pin what it got wrong, ask again
+        else:
             free = ", ".join(sym.abstracted)
             return (
-                f"z3's model of question {forbid.label!r} does not replay on the function: the operations left free "
-                f"({free}) hide the answer"
+                f"z3's models of question {forbid.label!r} did not replay on the function in {ROUNDS} refinements: "
+                f"the operations left free ({free}) hide the answer"
             )
     free = f"; left free (the proof holds whatever they give): {', '.join(sym.abstracted)}" if sym.abstracted else ""
     return BlackBoxResult(

@@ -49,13 +49,13 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     """The top-level parser with every subcommand registered."""
-    from proofs.cli import campaign, check, decide, fuzz, mutate, prove, replay, simulate
+    from proofs.cli import blackbox, campaign, check, decide, fuzz, mutate, prove, replay, simulate
 
     parser = _Parser(prog="navproof", description="Verification toolkit for the region-partition sonar controller.")
     parser.add_argument("--version", action="version", version=f"navproof {__version__}")
     parser.set_defaults(func=None)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for module in (decide, prove, check, fuzz, campaign, mutate, replay, simulate):
+    for module in (decide, prove, check, fuzz, campaign, mutate, replay, simulate, blackbox):
         module.register(sub)
     return parser
 
