@@ -57,7 +57,7 @@ CHECK_S = 30.0
 #: Models refined per question before the answer is left to testing.
 ROUNDS = 8
 
-_MATH_CONSTANTS = {"pi": math.pi, "e": math.e, "tau": math.tau, "inf": math.inf}
+_MATH_CONSTANTS = {"pi": math.pi, "e": math.e, "tau": math.tau, "inf": math.inf, "nan": math.nan}
 _Facts = Callable[[Sequence[z3.FPRef], z3.FPRef], list[z3.BoolRef]]
 
 
