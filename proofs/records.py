@@ -971,7 +971,8 @@ class MutationDetails:
 
     ``equivalence`` is ``equivalent`` (z3 proved the same (state, v, omega) on every realisable
     input), ``different`` (a replayed distinguishing witness) or ``unknown``. ``kills`` are the
-    oracles that refuted the mutant where the original was not refuted; ``stale`` those whose
+    honest oracles that refuted the mutant where the original was not refuted; ``restated`` the
+    refutations by oracles that only restate the rules (never a kill); ``stale`` those whose
     refutation of the original went away (an acceptance gone stale: reported, never a kill);
     ``undecided`` those that timed out or failed on the mutant; ``oracles`` how many ran.
     """
@@ -984,6 +985,7 @@ class MutationDetails:
     equivalence: str
     equivalence_note: str = ""
     kills: tuple[OracleVerdict, ...] = ()
+    restated: tuple[OracleVerdict, ...] = ()
     stale: tuple[OracleVerdict, ...] = ()
     undecided: tuple[OracleVerdict, ...] = ()
     oracles: int = 0

@@ -10,8 +10,11 @@ not cannot see any mutant, so it is not rerun. An original refutation that goes 
 mutant (an accepted finding that would go stale) is reported but never counts as a kill; nor
 does an oracle that times out or fails on the mutant.
 
-No oracle is excluded: until the catalogue labels its near-tautologies (properties that restate
-the tree), every kill names the obligation that made it, so a reader can discount those.
+Only honest oracles kill. A property labelled ``restates`` in its catalogue (``spec.properties``,
+``spec.commands``: a near-tautology a tree with the rule satisfies) and the translation validation
+(an equality of the generated code with the model of the same source) would count a copy of the
+rules as evidence: a refutation by one of them is recorded as ``restated`` and never counts, and
+the fast budget does not stop there but asks them last, after every honest oracle.
 """
 
 from __future__ import annotations
@@ -34,12 +37,27 @@ from proofs.render.atomic import write_text_atomic
 from proofs.results import MUTATION, Result, RunResults, Verdict
 from proofs.run.runner import BudgetOf, Display, run
 from proofs.schema import load_results
+from spec.commands import BY_ID as COMMAND_PROPERTIES
 from spec.params import Params
 from spec.pipeline import Pipeline
+from spec.properties import BY_ID as SUPERVISOR_PROPERTIES
 from spec.substitution import substituted
 
 #: The order oracles are asked in: proofs first, then the closed-loop searches.
 _ORDER = {"smt": 0, "symbolic": 1, "fuzz": 2, "sim": 3}
+
+
+#: Oracles that state equality with the pipeline under test (a mutant applied to the model is
+#: applied to the code too, and a kill by them would be a kill by a copy of the rules).
+_EQUALITIES = ("IMPL-CONTROLLER-EQUIV-SCALAR", "IMPL-CONTROLLER-EQUIV-NUMPY")
+
+
+def restates(oracle_id: str) -> bool:
+    """Whether an oracle only restates the rules (its catalogue label, or an equality with the pipeline)."""
+    if oracle_id in _EQUALITIES:
+        return True
+    prop = SUPERVISOR_PROPERTIES.get(oracle_id) or COMMAND_PROPERTIES.get(oracle_id)
+    return prop is not None and prop.label.claim == "restates"
 
 
 def key(ob: Obligation | Result) -> str:
@@ -55,10 +73,10 @@ class Baseline:
     dependent: frozenset[str]
 
     def oracles(self, obligations: Sequence[Obligation]) -> list[Obligation]:
-        """The obligations a mutant can change: proofs first, the quickest first within a kind (on
-        the original), so that a mutant most oracles kill is killed soon."""
+        """The obligations a mutant can change: honest oracles before restatements, proofs first,
+        the quickest first within a kind (on the original), so that a mutant is killed soon."""
         deps = [ob for ob in obligations if key(ob) in self.dependent]
-        return sorted(deps, key=lambda ob: (_ORDER.get(ob.kind, len(_ORDER)), self.results[key(ob)].seconds))
+        return sorted(deps, key=lambda ob: (restates(ob.id), _ORDER.get(ob.kind, len(_ORDER)), self.results[key(ob)].seconds))
 
 
 def _noting(flag: str, original: Pipeline, params: Params, law: str, policy: str) -> Pipeline:
@@ -139,12 +157,14 @@ def judge(
     every_oracle: bool,
     budget_s: float,
 ) -> Outcome:
-    """Equivalence first, then the oracles on the mutant (stopping at the first kill unless ``every_oracle``)."""
+    """Equivalence first, then the oracles on the mutant (stopping at the first honest kill unless
+    ``every_oracle``; a restatement's refutation is recorded, never counted)."""
     eq = equivalence(original, m.mutated, m.params, equivalence_s)
     details = MutationDetails(m.layer, m.part, m.operator, m.path, m.description, eq.status, eq.note)
     if eq.status == EQUIVALENT:
         return Outcome(Verdict.equivalent, message=eq.note, details=details)
     kills: list[OracleVerdict] = []
+    restated: list[OracleVerdict] = []
     stale: list[OracleVerdict] = []
     undecided: list[OracleVerdict] = []
     asked = 0
@@ -155,7 +175,7 @@ def judge(
             asked += 1
             seen = OracleVerdict(ob.id, ob.variant, ob.kind, before, out.verdict, _evidence(out))
             if out.verdict is Verdict.refuted and before is not Verdict.refuted:
-                kills.append(seen)
+                (restated if restates(ob.id) else kills).append(seen)
             elif before is Verdict.refuted and out.verdict in (Verdict.proved, Verdict.not_refuted):
                 stale.append(seen)
             elif out.verdict in (Verdict.unknown, Verdict.error) and out.verdict is not before:
@@ -165,13 +185,16 @@ def judge(
     details = replace(
         details,
         kills=tuple(kills),
+        restated=tuple(restated),
         stale=tuple(stale),
         undecided=tuple(undecided),
         oracles=asked,
     )
     if kills:
         return Outcome(Verdict.killed, eq.witness, f"killed by {kills[0].id}: {kills[0].evidence}", details)
-    why = "no oracle refuted it"
+    why = "no honest oracle refuted it"
+    if restated:
+        why += f"; only a restatement of the rules refuted it ({', '.join(r.id for r in restated)}), which does not count"
     if stale:
         why += f"; only a stale refutation ({', '.join(s.id for s in stale)}), which does not count"
     if eq.witness is None:
@@ -199,4 +222,4 @@ def budget(equivalence_s: float, oracles: Sequence[Obligation], budget_of: Budge
     return equivalence_s + sum(budget_of(ob) for ob in oracles)
 
 
-__all__ = ["Baseline", "baseline", "budget", "judge", "key", "mutant_obligation"]
+__all__ = ["Baseline", "baseline", "budget", "judge", "key", "mutant_obligation", "restates"]

@@ -16,7 +16,9 @@ from spec.pipeline import pipeline
 CFG = CONFIGS["corrected"]
 ORIGINAL = pipeline(CFG.variant, CFG.params, CFG.law, CFG.policy)
 MUTANTS = pipeline_mutants(CFG.variant, ORIGINAL, CFG.params, CFG.law, CFG.policy)
-ORACLES = [ob for ob in proof_obligations(select("corrected")) if ob.id in ("SUP-FORWARD-CLEAR", "EQ-3")]
+ORACLES = [
+    ob for ob in proof_obligations(select("corrected")) if ob.id in ("SUP-FORWARD-CLEAR", "SUP-NO-TURN-INTO-BLOCKED", "EQ-3")
+]
 BUDGET_S = 60.0
 
 
@@ -26,7 +28,7 @@ def _mutant(part: str, path: str, description: str) -> PipelineMutant:
 
 @pytest.fixture(scope="module")
 def base() -> Baseline:
-    """The original's verdicts on the two oracles."""
+    """The original's verdicts on the three oracles."""
     return baseline(ORACLES, CFG.variant, lambda _: BUDGET_S, jobs=1)
 
 
@@ -37,19 +39,26 @@ def _judge(m: PipelineMutant, base: Baseline, oracles: list[Obligation]) -> tupl
 
 
 def test_baseline_notes_which_oracles_read_the_pipeline(base: Baseline) -> None:
-    """An SMT property of the tree reads the pipeline; the paper's Eq. 3 does not, so no mutant reruns it."""
-    assert [ob.id for ob in base.oracles(ORACLES)] == ["SUP-FORWARD-CLEAR"]
+    """SMT properties of the tree read the pipeline, the honest one first; the paper's Eq. 3 does not, so no mutant reruns it."""
+    assert [ob.id for ob in base.oracles(ORACLES)] == ["SUP-NO-TURN-INTO-BLOCKED", "SUP-FORWARD-CLEAR"]
 
 
-def test_forward_into_a_blocked_rectangle_is_killed(base: Baseline) -> None:
-    """Moving forward where the tree backs up is killed by SUP-FORWARD-CLEAR, with its witness as evidence."""
-    verdict, details, _ = _judge(_mutant("tree", "EEEEEE", "Backward -> Forward"), base, base.oracles(ORACLES))
-    assert verdict is Verdict.killed and [k.id for k in details.kills] == ["SUP-FORWARD-CLEAR"]
+def test_turn_into_the_blocked_side_is_killed(base: Baseline) -> None:
+    """Turning right where the tree turns left is killed by SUP-NO-TURN-INTO-BLOCKED, with its witness as evidence."""
+    verdict, details, _ = _judge(_mutant("tree", "EEEET", "TurnLeft -> TurnRight"), base, base.oracles(ORACLES))
+    assert verdict is Verdict.killed and [k.id for k in details.kills] == ["SUP-NO-TURN-INTO-BLOCKED"]
     assert details.kills[0].original is Verdict.proved and "ranges_m=" in details.kills[0].evidence
+
+
+def test_a_refutation_by_a_restatement_is_no_kill(base: Baseline) -> None:
+    """Moving forward where the tree backs up is refuted only by SUP-FORWARD-CLEAR (it restates a rule): it survives."""
+    verdict, details, _ = _judge(_mutant("tree", "EEEEEE", "Backward -> Forward"), base, base.oracles(ORACLES))
+    assert verdict is Verdict.survived and not details.kills
+    assert [r.id for r in details.restated] == ["SUP-FORWARD-CLEAR"]
 
 
 def test_law_slip_survives_a_tree_property_with_a_witness(base: Baseline) -> None:
     """A 5% faster v_max is invisible to a property of the tree: it survives with a distinguishing witness."""
     verdict, details, witness = _judge(_mutant("command", "", "v[state]: v_max_mps +5%"), base, base.oracles(ORACLES))
-    assert verdict is Verdict.survived and not details.kills and details.oracles == 1
+    assert verdict is Verdict.survived and not details.kills and details.oracles == 2
     assert isinstance(witness, MutationWitness) and witness.original.v_mps != witness.mutant.v_mps
