@@ -22,7 +22,7 @@ from spec.errors import InputError
 if TYPE_CHECKING:
     from proofs.results import Result
 
-LAYER_CHOICES = ("tree", "pipeline", "all")
+LAYER_CHOICES = ("tree", "pipeline", "sim", "all")
 
 #: Seconds z3 gets to decide one mutant's equivalence, per budget.
 EQUIVALENCE_S = {"fast": 10.0, "thorough": 60.0}
@@ -88,8 +88,9 @@ def run(args: argparse.Namespace) -> int:
     """Execute ``mutate``."""
     from nav_impl.sim.sonar import SONAR_MODELS
     from proofs.cli.check import budgets
-    from proofs.mutation.kill import baseline, budget, mutant_obligation
+    from proofs.mutation.kill import baseline, budget, mutant_obligation, sim_obligation, sim_oracles
     from proofs.mutation.mutant import LAYERS, pipeline_mutants
+    from proofs.mutation.sim import SIM_MUTANTS
     from proofs.obligation import Obligation
     from proofs.render.progress import Progress
     from proofs.run.catalogue import proof_obligations, search_obligations
@@ -112,14 +113,15 @@ def run(args: argparse.Namespace) -> int:
     def budget_of(ob: Obligation) -> float:
         return budget_.proof_timeout_s if ob.kind in ("symbolic", "smt") else budget_.search_timeout_s
 
-    layers = LAYERS if args.layer == "all" else (args.layer,)
+    layers = (*LAYERS, "sim") if args.layer == "all" else (args.layer,)
     original = pipeline(cfg.variant, cfg.params, cfg.law, cfg.policy)
-    mutants = [
-        m
-        for m in pipeline_mutants(cfg.variant, original, cfg.params, cfg.law, cfg.policy, layers)
-        if not args.only or any(fnmatch.fnmatchcase(m.id, pat) for pat in args.only)
-    ]
-    if not mutants:
+
+    def wanted(mutant_id: str) -> bool:
+        return not args.only or any(fnmatch.fnmatchcase(mutant_id, pat) for pat in args.only)
+
+    mutants = [m for m in pipeline_mutants(cfg.variant, original, cfg.params, cfg.law, cfg.policy, layers) if wanted(m.id)]
+    sims = [m for m in SIM_MUTANTS if "sim" in layers and wanted(m.id)]
+    if not mutants and not sims:
         raise InputError(f"only={args.only!r}: no mutant matches")
     with Progress(sys.stderr, len(oracles)) as progress:
         progress.message(f"navproof mutate: the original's {len(oracles)} obligations on {args.jobs} lane(s)")
@@ -127,7 +129,9 @@ def run(args: argparse.Namespace) -> int:
     asked = base.oracles(oracles)
     eq_s = EQUIVALENCE_S[args.budget]
     obs = [mutant_obligation(m, original, base, asked, budget_of, eq_s, args.budget == "thorough", sel[0].role) for m in mutants]
-    limit = budget(eq_s, asked, budget_of)
+    harness = sim_oracles(oracles)
+    obs += [sim_obligation(m, base, harness, budget_of, sel[0].role, cfg.name) for m in sims]
+    limit = max(budget(eq_s, asked, budget_of), budget(0.0, harness, budget_of) if sims else 0.0)
     with Progress(sys.stderr, len(obs)) as progress:
         progress.message(
             f"navproof mutate: {len(obs)} mutants ({', '.join(layers)}) against {len(asked)} oracles that read the pipeline "

@@ -31,8 +31,9 @@ from pathlib import Path
 from proofs import __version__
 from proofs.mutation.equivalence import EQUIVALENT, equivalence
 from proofs.mutation.mutant import PipelineMutant
+from proofs.mutation.sim import SimMutant
 from proofs.obligation import Obligation, Outcome
-from proofs.records import MutationDetails, OracleVerdict
+from proofs.records import MutationDetails, MutationWitness, OracleVerdict
 from proofs.render.atomic import write_text_atomic
 from proofs.results import MUTATION, Result, RunResults, Verdict
 from proofs.run.runner import BudgetOf, Display, run
@@ -147,6 +148,17 @@ def _asked(ob: Obligation, budget_s: float) -> Outcome:
         return Outcome(Verdict.error, message=f"{type(exc).__name__}: {exc} [{traceback.format_exc(limit=2).splitlines()[-1]}]")
 
 
+def guided(oracles: Sequence[Obligation], witness: MutationWitness | None) -> list[Obligation]:
+    """The oracles in the order the equivalence witness suggests (stable otherwise): where the
+    mutant picks another state, the supervisor's properties first; where it picks the same state
+    with another command, the command-level properties and the equations of the law first."""
+    if witness is None:
+        return list(oracles)
+    first = "SUP-" if witness.original.state != witness.mutant.state else "CMD-"
+    rank = {first: 0, "IMPL-": 1} if first == "CMD-" else {first: 0, "CMD-": 1}
+    return sorted(oracles, key=lambda ob: (restates(ob.id), next((r for p, r in rank.items() if ob.id.startswith(p)), 2)))
+
+
 def judge(
     m: PipelineMutant,
     original: Pipeline,
@@ -163,6 +175,7 @@ def judge(
     details = MutationDetails(m.layer, m.part, m.operator, m.path, m.description, eq.status, eq.note)
     if eq.status == EQUIVALENT:
         return Outcome(Verdict.equivalent, message=eq.note, details=details)
+    oracles = guided(oracles, eq.witness)
     kills: list[OracleVerdict] = []
     restated: list[OracleVerdict] = []
     stale: list[OracleVerdict] = []
@@ -217,9 +230,66 @@ def mutant_obligation(
     return Obligation(id=m.id, kind=MUTATION, statement=m.line, role=role, variant=m.variant, check=check, stage=m.layer)
 
 
+#: A simulator slip is not a controller z3 can compare: its equivalence is left undecided (kept in the score).
+_SIM_EQUIVALENCE = "the simulator is not a controller z3 compares; the harness check's disagreement is the witness"
+
+
+def judge_sim(m: SimMutant, base: Baseline, oracles: Sequence[Obligation], budget_of: BudgetOf, budget_s: float) -> Outcome:
+    """The harness's obligations on the mutated simulator: killed by the first one that refutes it
+    where the original was not refuted (it stops there: the self-checks come first)."""
+    details = MutationDetails("sim", "simulator", m.operator, "", m.description, "unknown", _SIM_EQUIVALENCE)
+    kills: list[OracleVerdict] = []
+    stale: list[OracleVerdict] = []
+    undecided: list[OracleVerdict] = []
+    asked = 0
+    with m.applied():
+        for ob in oracles:
+            before = base.results[key(ob)].verdict
+            out = _asked(ob, budget_of(ob))
+            asked += 1
+            seen = OracleVerdict(ob.id, ob.variant, ob.kind, before, out.verdict, _evidence(out))
+            if out.verdict is Verdict.refuted and before is not Verdict.refuted:
+                kills.append(seen)
+                break
+            if before is Verdict.refuted and out.verdict is Verdict.not_refuted:
+                stale.append(seen)
+            elif out.verdict in (Verdict.unknown, Verdict.error) and out.verdict is not before:
+                undecided.append(seen)
+    details = replace(details, kills=tuple(kills), stale=tuple(stale), undecided=tuple(undecided), oracles=asked)
+    if kills:
+        return Outcome(Verdict.killed, None, f"killed by {kills[0].id}: {kills[0].evidence}", details)
+    return Outcome(Verdict.survived, None, "no obligation of check refuted the mutated simulator", details)
+
+
+def sim_obligation(
+    m: SimMutant, base: Baseline, oracles: Sequence[Obligation], budget_of: BudgetOf, role: str, variant: str
+) -> Obligation:
+    """The obligation that judges one simulator mutant (kind ``mutation``, layer ``sim``)."""
+    check = partial(judge_sim, m, base, oracles, budget_of)
+    return Obligation(id=m.id, kind=MUTATION, statement=m.line, role=role, variant=variant, check=check, stage="sim")
+
+
+def sim_oracles(obligations: Sequence[Obligation]) -> list[Obligation]:
+    """The obligations a simulator slip can change: every search of check, the harness's self-checks first."""
+    searches = [ob for ob in obligations if ob.kind in ("fuzz", "sim")]
+    return sorted(searches, key=lambda ob: ob.stage != "harness")
+
+
 def budget(equivalence_s: float, oracles: Sequence[Obligation], budget_of: BudgetOf) -> float:
     """The wall time a mutant may take: its equivalence question and every oracle at its budget."""
     return equivalence_s + sum(budget_of(ob) for ob in oracles)
 
 
-__all__ = ["Baseline", "baseline", "budget", "judge", "key", "mutant_obligation", "restates"]
+__all__ = [
+    "Baseline",
+    "baseline",
+    "budget",
+    "judge",
+    "guided",
+    "judge_sim",
+    "key",
+    "mutant_obligation",
+    "restates",
+    "sim_obligation",
+    "sim_oracles",
+]

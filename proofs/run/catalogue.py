@@ -28,14 +28,16 @@ def search_obligations(
     paper_worlds: int | None = None,
 ) -> list[Obligation]:
     """Falsification campaigns (hypothesis) per sonar model, each at ``seeds`` seeds from ``seed``,
-    and the paper's experiment with the first of ``sensors`` over ``paper_worlds`` worlds (None: its
-    fast default): what ``navproof fuzz`` runs. Campaigns report their examples to the runner."""
+    the paper's experiment with the first of ``sensors`` over ``paper_worlds`` worlds (None: its
+    fast default), and the harness's self-checks: what ``navproof fuzz`` runs. Campaigns report
+    their examples to the runner."""
     from proofs.fuzz import obligations, paper_obligations
+    from proofs.fuzz.harness import harness_obligations
 
     campaigns = obligations(
         selected, examples=examples, seed=seed, seeds=seeds, sensors=sensors, save_dir=save_dir, progress=report_progress
     )
-    return [*campaigns, *paper_obligations(selected, sensor=sensors[0], worlds=paper_worlds)]
+    return [*campaigns, *paper_obligations(selected, sensor=sensors[0], worlds=paper_worlds), *harness_obligations(selected)]
 
 
 def montecarlo_obligations(
