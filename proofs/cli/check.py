@@ -32,6 +32,7 @@ from spec.errors import InputError
 if TYPE_CHECKING:
     from proofs.obligation import Obligation
     from proofs.report.evidence import Budget, Evidence
+    from proofs.results import Result
     from proofs.run.acceptance import Acceptance
     from spec.configs import Selected
 
@@ -110,6 +111,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         action="store_true",
         help="accepted risks fail the run (exit 1) instead of PASS WITH ACCEPTED RISKS (exit 0)",
     )
+    p.add_argument(
+        "--mutation",
+        metavar="FILE",
+        help="a `navproof mutate --json` results file whose scores the report's mutation section shows",
+    )
     p.add_argument("--only", nargs="+", default=[], metavar="PATTERN", help="only obligation ids matching a pattern")
     p.add_argument("--seed", type=int, default=0, help="seed of every falsification campaign")
     p.add_argument(
@@ -158,6 +164,8 @@ def execute(
     command: str = "navproof check",
     progress_stream: TextIO | None = None,
     strict: bool = False,
+    mutation: tuple[Result, ...] = (),
+    mutation_file: str | None = None,
 ) -> Evidence:
     """Run a check and publish its report; returns the evidence the report was rendered from."""
     from proofs.obligation import select_obligations
@@ -202,6 +210,8 @@ def execute(
                 command=command,
                 started_utc=started,
                 wall_seconds=time.monotonic() - t0,
+                mutation=mutation,
+                mutation_file=mutation_file,
             )
             progress.message(f"writing the report to {out_dir}")
             write_report(ev, staging.path)
@@ -216,7 +226,7 @@ def _command(args: argparse.Namespace) -> str:
     words = ["navproof", "check", *(["--fast"] if args.fast else [])]
     words += ["--controller", args.controller] if args.controller else ["--variant", args.variant]
     words += ["--out", args.out]
-    for flag, value in (("--params", args.params), ("--accept", args.accept)):
+    for flag, value in (("--params", args.params), ("--accept", args.accept), ("--mutation", args.mutation)):
         if value:
             words += [flag, value]
     if args.only:
@@ -231,6 +241,7 @@ def run(args: argparse.Namespace) -> int:
     from proofs.cli.paths import output_dir
     from proofs.render.progress import clock
     from proofs.render.table import closing_lines, judged_summary_line
+    from proofs.report.mutation import mutation_results
     from proofs.results import KINDS
     from proofs.run.selection import select_configs, select_controller
 
@@ -243,7 +254,20 @@ def run(args: argparse.Namespace) -> int:
     selection = sel[0].config.name if args.controller else args.variant
     acceptances, accept_path = acceptances_arg(args.accept)
     budget = budgets(args.fast, args.seed, args.jobs)
-    ev = execute(sel, budget, args.out, acceptances, accept_path, args.only, selection, _command(args), strict=args.strict)
+    mutation = mutation_results(Path(args.mutation)) if args.mutation else ()
+    ev = execute(
+        sel,
+        budget,
+        args.out,
+        acceptances,
+        accept_path,
+        args.only,
+        selection,
+        _command(args),
+        strict=args.strict,
+        mutation=mutation,
+        mutation_file=args.mutation,
+    )
     results = ev.run.results
     j = ev.judgement
     print(judged_summary_line(results, j))

@@ -36,7 +36,8 @@ def build_document(ev: Evidence, scenarios: Path | None = None) -> Document:
         f"{verdict} · navproof {ev.run.navproof_version} · {ev.budget.name} budget · configurations {names} · "
         f"{len(ev.run.results)} obligations · {ev.started_utc}"
     )
-    mutation = mutation_section(ev.run.results)  # present only when the results hold mutants
+    # Present only when the results hold mutants, or check was given a mutate run's results.
+    mutation = mutation_section(ev.mutation or ev.run.results, ev.mutation_file if ev.mutation else None)
     return Document(
         title="navproof safety report",
         subtitle=subtitle,

@@ -8,7 +8,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from proofs.results import RunResults
+from proofs.results import Result, RunResults
 from proofs.run.acceptance import Acceptance, Judgement
 from spec.rules import Tree
 
@@ -45,6 +45,8 @@ class Evidence:
     started_utc: str
     wall_seconds: float
     scenario_dir: str = "scenarios"  # where counterexample scenarios sit, relative to the report
+    mutation: tuple[Result, ...] = ()  # the latest ``navproof mutate --json`` results (check --mutation)
+    mutation_file: str | None = None
 
     @property
     def exit_code(self) -> int:

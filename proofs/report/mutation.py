@@ -7,11 +7,27 @@ distinguishing witness (each is a property the catalogue lacks), and the equival
 
 from __future__ import annotations
 
+import json
 from collections.abc import Sequence
+from pathlib import Path
 
 from proofs.records import MutationDetails
 from proofs.report.document import Block, Bullets, Code, Para, Section, Strong, Table, Text
 from proofs.results import MUTATION, Result, Verdict
+from proofs.schema import load_results
+from spec.errors import InputError
+
+
+def mutation_results(path: Path) -> tuple[Result, ...]:
+    """The mutants of a ``navproof mutate --json`` results file (for ``check --mutation``)."""
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise InputError(f"mutation={str(path)!r}: cannot read a results file ({exc})") from exc
+    mutants = tuple(r for r in load_results(doc).results if r.kind == MUTATION)
+    if not mutants:
+        raise InputError(f"mutation={str(path)!r}: no mutant in the file (expected navproof mutate --json results)")
+    return mutants
 
 
 def _layer_row(layer: str, rs: Sequence[Result]) -> tuple[Text, ...]:
@@ -24,8 +40,9 @@ def _layer_row(layer: str, rs: Sequence[Result]) -> tuple[Text, ...]:
     return tuple((c,) for c in (*cells, str(undecided), str(unknown_eq)))
 
 
-def mutation_section(results: Sequence[Result]) -> Section | None:
-    """The section, or None when the run judged no mutant."""
+def mutation_section(results: Sequence[Result], source: str | None = None) -> Section | None:
+    """The section, or None when the results hold no mutant; ``source`` names the ``navproof mutate``
+    results file the mutants come from when they are not this run's."""
     mutants = [r for r in results if r.kind == MUTATION and isinstance(r.details, MutationDetails)]
     if not mutants:
         return None
@@ -45,12 +62,19 @@ def mutation_section(results: Sequence[Result]) -> Section | None:
         if r.verdict is Verdict.survived
     ]
     equivalent: list[Text] = [(Code(r.id), f" {r.statement}: {r.message}") for r in mutants if r.verdict is Verdict.equivalent]
+    restated = [r for r in mutants if isinstance(r.details, MutationDetails) and r.details.restated and not r.details.kills]
     blocks: list[Block] = [
+        *(
+            (Para(("These scores are from ", Code(source), ", a ", Code("navproof mutate"), " run, not from this check.")),)
+            if source
+            else ()
+        ),
         Para(
             (
                 "Each mutant is one slip in the controller's one source; it is ",
                 Strong("killed"),
-                " when an obligation the original passes refutes it (a refutation that only goes away never counts).",
+                " when an obligation the original passes refutes it (a refutation that only goes away never counts, nor one"
+                f" by a property that only restates the rules: {len(restated)} survivor(s) were refuted only by such).",
             )
         ),
         table,

@@ -2,10 +2,16 @@
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
+import pytest
+
 from proofs.records import Decided, MutationDetails, MutationWitness
 from proofs.report.document import Bullets, Table
-from proofs.report.mutation import mutation_section
-from proofs.results import Result, Verdict
+from proofs.report.mutation import mutation_results, mutation_section
+from proofs.results import Result, RunResults, Verdict
+from spec.errors import InputError
 
 WITNESS = MutationWitness((0.5,) * 8, 1.0, 0.0, Decided("Forward", 0.3, 0.0), Decided("Forward", 0.315, 0.0))
 
@@ -34,3 +40,25 @@ def test_section_scores_killed_over_non_equivalent() -> None:
 def test_no_section_without_mutants() -> None:
     """A run that judged no mutant has no mutation section."""
     assert mutation_section([]) is None
+
+
+def test_mutate_results_file_feeds_checks_section(tmp_path: Path) -> None:
+    """A `navproof mutate --json` file read back gives its mutants, and the section names the file."""
+    from proofs import __version__
+
+    path = tmp_path / "mutate.json"
+    rs = (_mutant(0, Verdict.killed), _mutant(1, Verdict.survived, WITNESS))
+    path.write_text(json.dumps(RunResults(rs, {}, __version__).to_json()), encoding="utf-8")
+    loaded = mutation_results(path)
+    section = mutation_section(loaded, str(path))
+    assert [r.id for r in loaded] == ["MUT-0", "MUT-1"] and section is not None and str(path) in str(section.blocks[0])
+
+
+def test_a_results_file_without_mutants_is_refused(tmp_path: Path) -> None:
+    """check --mutation on a file that holds no mutant is a usage error, not an empty section."""
+    from proofs import __version__
+
+    path = tmp_path / "check.json"
+    path.write_text(json.dumps(RunResults((), {}, __version__).to_json()), encoding="utf-8")
+    with pytest.raises(InputError):
+        mutation_results(path)
