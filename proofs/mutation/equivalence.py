@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import z3
@@ -44,6 +45,13 @@ class Equivalence:
     witness: MutationWitness | None = None
 
 
+@lru_cache(maxsize=8)
+def _compiled(pipe: Pipeline, params: Params) -> CompiledPipeline:
+    """A pipeline compiled once per process (the original is compared with every mutant; compiling
+    is most of a sampled comparison's time)."""
+    return compile_pipeline(pipe, params)
+
+
 def _decided(c: CompiledPipeline, ranges: tuple[float, ...], rho: float, xi: float) -> Decided:
     r = c.run(list(ranges), rho, xi)
     return Decided(c.tree.leaf_states[r.leaf].value, float(r.v_mps), float(r.omega_radps))
@@ -57,8 +65,8 @@ def replay(
     original: Pipeline, mutant: Pipeline, params: Params, ranges: tuple[float, ...], rho: float, xi: float
 ) -> MutationWitness | None:
     """The witness when the two compiled pipelines decide differently on this input, else None."""
-    a = _decided(compile_pipeline(original, params), ranges, rho, xi)
-    b = _decided(compile_pipeline(mutant, params), ranges, rho, xi)
+    a = _decided(_compiled(original, params), ranges, rho, xi)
+    b = _decided(_compiled(mutant, params), ranges, rho, xi)
     if a.state == b.state and _same_value(a.v_mps, b.v_mps) and _same_value(a.omega_radps, b.omega_radps):
         return None
     return MutationWitness(ranges, rho, xi, a, b)
@@ -84,10 +92,9 @@ def _sampled(original: Pipeline, mutant: Pipeline, params: Params, seed: int = 0
     rho = np.where(rng.random(SAMPLES) < 0.2, rng.uniform(0.0, 2.0 * params.goal_tol_m, SAMPLES), rng.uniform(0.0, 10.0, SAMPLES))
     rho[rng.random(SAMPLES) < 0.2] = math.inf
     xi = rng.uniform(-math.pi, math.pi, SAMPLES)
-    a = compile_pipeline(original, params).batch(d, rho, xi)
-    b = compile_pipeline(mutant, params).batch(d, rho, xi)
-    sa = compile_pipeline(original, params).tree.leaf_codes[a.leaf]
-    sb = compile_pipeline(mutant, params).tree.leaf_codes[b.leaf]
+    ca, cb = _compiled(original, params), _compiled(mutant, params)
+    a, b = ca.batch(d, rho, xi), cb.batch(d, rho, xi)
+    sa, sb = ca.tree.leaf_codes[a.leaf], cb.tree.leaf_codes[b.leaf]
 
     def same(x: np.ndarray, y: np.ndarray) -> np.ndarray:
         return (x == y) | (np.isnan(x) & np.isnan(y))
