@@ -105,8 +105,9 @@ def run(args: argparse.Namespace) -> int:
     sel = select(args.variant)
     cfg = sel[0].config
     budget_ = budgets(args.budget == "fast", 0, args.jobs)
+    # A simulator slip cannot change a proof about the controller: the sim layer alone asks only the searches.
     oracles = [
-        *proof_obligations(sel),
+        *(proof_obligations(sel) if args.layer != "sim" else ()),
         *search_obligations(sel, examples=budget_.examples, seed=budget_.seed, sensors=SONAR_MODELS, save_dir=None),
     ]
 
