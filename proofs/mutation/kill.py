@@ -10,8 +10,11 @@ not cannot see any mutant, so it is not rerun. An original refutation that goes 
 mutant (an accepted finding that would go stale) is reported but never counts as a kill; nor
 does an oracle that times out or fails on the mutant.
 
-No oracle is excluded: until the catalogue labels its near-tautologies (properties that restate
-the tree), every kill names the obligation that made it, so a reader can discount those.
+Only honest oracles kill. A property labelled ``restates`` in its catalogue (``spec.properties``,
+``spec.commands``: a near-tautology a tree with the rule satisfies) and the translation validation
+(an equality of the generated code with the model of the same source) would count a copy of the
+rules as evidence: a refutation by one of them is recorded as ``restated`` and never counts, and
+the fast budget does not stop there but asks them last, after every honest oracle.
 """
 
 from __future__ import annotations
@@ -28,18 +31,34 @@ from pathlib import Path
 from proofs import __version__
 from proofs.mutation.equivalence import EQUIVALENT, equivalence
 from proofs.mutation.mutant import PipelineMutant
+from proofs.mutation.sim import SimMutant
 from proofs.obligation import Obligation, Outcome
-from proofs.records import MutationDetails, OracleVerdict
+from proofs.records import MutationDetails, MutationWitness, OracleVerdict
 from proofs.render.atomic import write_text_atomic
 from proofs.results import MUTATION, Result, RunResults, Verdict
 from proofs.run.runner import BudgetOf, Display, run
 from proofs.schema import load_results
+from spec.commands import BY_ID as COMMAND_PROPERTIES
 from spec.params import Params
 from spec.pipeline import Pipeline
+from spec.properties import BY_ID as SUPERVISOR_PROPERTIES
 from spec.substitution import substituted
 
 #: The order oracles are asked in: proofs first, then the closed-loop searches.
 _ORDER = {"smt": 0, "symbolic": 1, "fuzz": 2, "sim": 3}
+
+
+#: Oracles that state equality with the pipeline under test (a mutant applied to the model is
+#: applied to the code too, and a kill by them would be a kill by a copy of the rules).
+_EQUALITIES = ("IMPL-CONTROLLER-EQUIV-SCALAR", "IMPL-CONTROLLER-EQUIV-NUMPY")
+
+
+def restates(oracle_id: str) -> bool:
+    """Whether an oracle only restates the rules (its catalogue label, or an equality with the pipeline)."""
+    if oracle_id in _EQUALITIES:
+        return True
+    prop = SUPERVISOR_PROPERTIES.get(oracle_id) or COMMAND_PROPERTIES.get(oracle_id)
+    return prop is not None and prop.label.claim == "restates"
 
 
 def key(ob: Obligation | Result) -> str:
@@ -55,10 +74,10 @@ class Baseline:
     dependent: frozenset[str]
 
     def oracles(self, obligations: Sequence[Obligation]) -> list[Obligation]:
-        """The obligations a mutant can change: proofs first, the quickest first within a kind (on
-        the original), so that a mutant most oracles kill is killed soon."""
+        """The obligations a mutant can change: honest oracles before restatements, proofs first,
+        the quickest first within a kind (on the original), so that a mutant is killed soon."""
         deps = [ob for ob in obligations if key(ob) in self.dependent]
-        return sorted(deps, key=lambda ob: (_ORDER.get(ob.kind, len(_ORDER)), self.results[key(ob)].seconds))
+        return sorted(deps, key=lambda ob: (restates(ob.id), _ORDER.get(ob.kind, len(_ORDER)), self.results[key(ob)].seconds))
 
 
 def _noting(flag: str, original: Pipeline, params: Params, law: str, policy: str) -> Pipeline:
@@ -129,6 +148,17 @@ def _asked(ob: Obligation, budget_s: float) -> Outcome:
         return Outcome(Verdict.error, message=f"{type(exc).__name__}: {exc} [{traceback.format_exc(limit=2).splitlines()[-1]}]")
 
 
+def guided(oracles: Sequence[Obligation], witness: MutationWitness | None) -> list[Obligation]:
+    """The oracles in the order the equivalence witness suggests (stable otherwise): where the
+    mutant picks another state, the supervisor's properties first; where it picks the same state
+    with another command, the command-level properties and the equations of the law first."""
+    if witness is None:
+        return list(oracles)
+    first = "SUP-" if witness.original.state != witness.mutant.state else "CMD-"
+    rank = {first: 0, "IMPL-": 1} if first == "CMD-" else {first: 0, "CMD-": 1}
+    return sorted(oracles, key=lambda ob: (restates(ob.id), next((r for p, r in rank.items() if ob.id.startswith(p)), 2)))
+
+
 def judge(
     m: PipelineMutant,
     original: Pipeline,
@@ -139,12 +169,15 @@ def judge(
     every_oracle: bool,
     budget_s: float,
 ) -> Outcome:
-    """Equivalence first, then the oracles on the mutant (stopping at the first kill unless ``every_oracle``)."""
+    """Equivalence first, then the oracles on the mutant (stopping at the first honest kill unless
+    ``every_oracle``; a restatement's refutation is recorded, never counted)."""
     eq = equivalence(original, m.mutated, m.params, equivalence_s)
     details = MutationDetails(m.layer, m.part, m.operator, m.path, m.description, eq.status, eq.note)
     if eq.status == EQUIVALENT:
         return Outcome(Verdict.equivalent, message=eq.note, details=details)
+    oracles = guided(oracles, eq.witness)
     kills: list[OracleVerdict] = []
+    restated: list[OracleVerdict] = []
     stale: list[OracleVerdict] = []
     undecided: list[OracleVerdict] = []
     asked = 0
@@ -155,7 +188,7 @@ def judge(
             asked += 1
             seen = OracleVerdict(ob.id, ob.variant, ob.kind, before, out.verdict, _evidence(out))
             if out.verdict is Verdict.refuted and before is not Verdict.refuted:
-                kills.append(seen)
+                (restated if restates(ob.id) else kills).append(seen)
             elif before is Verdict.refuted and out.verdict in (Verdict.proved, Verdict.not_refuted):
                 stale.append(seen)
             elif out.verdict in (Verdict.unknown, Verdict.error) and out.verdict is not before:
@@ -165,13 +198,16 @@ def judge(
     details = replace(
         details,
         kills=tuple(kills),
+        restated=tuple(restated),
         stale=tuple(stale),
         undecided=tuple(undecided),
         oracles=asked,
     )
     if kills:
         return Outcome(Verdict.killed, eq.witness, f"killed by {kills[0].id}: {kills[0].evidence}", details)
-    why = "no oracle refuted it"
+    why = "no honest oracle refuted it"
+    if restated:
+        why += f"; only a restatement of the rules refuted it ({', '.join(r.id for r in restated)}), which does not count"
     if stale:
         why += f"; only a stale refutation ({', '.join(s.id for s in stale)}), which does not count"
     if eq.witness is None:
@@ -194,9 +230,66 @@ def mutant_obligation(
     return Obligation(id=m.id, kind=MUTATION, statement=m.line, role=role, variant=m.variant, check=check, stage=m.layer)
 
 
+#: A simulator slip is not a controller z3 can compare: its equivalence is left undecided (kept in the score).
+_SIM_EQUIVALENCE = "the simulator is not a controller z3 compares; the harness check's disagreement is the witness"
+
+
+def judge_sim(m: SimMutant, base: Baseline, oracles: Sequence[Obligation], budget_of: BudgetOf, budget_s: float) -> Outcome:
+    """The harness's obligations on the mutated simulator: killed by the first one that refutes it
+    where the original was not refuted (it stops there: the self-checks come first)."""
+    details = MutationDetails("sim", "simulator", m.operator, "", m.description, "unknown", _SIM_EQUIVALENCE)
+    kills: list[OracleVerdict] = []
+    stale: list[OracleVerdict] = []
+    undecided: list[OracleVerdict] = []
+    asked = 0
+    with m.applied():
+        for ob in oracles:
+            before = base.results[key(ob)].verdict
+            out = _asked(ob, budget_of(ob))
+            asked += 1
+            seen = OracleVerdict(ob.id, ob.variant, ob.kind, before, out.verdict, _evidence(out))
+            if out.verdict is Verdict.refuted and before is not Verdict.refuted:
+                kills.append(seen)
+                break
+            if before is Verdict.refuted and out.verdict is Verdict.not_refuted:
+                stale.append(seen)
+            elif out.verdict in (Verdict.unknown, Verdict.error) and out.verdict is not before:
+                undecided.append(seen)
+    details = replace(details, kills=tuple(kills), stale=tuple(stale), undecided=tuple(undecided), oracles=asked)
+    if kills:
+        return Outcome(Verdict.killed, None, f"killed by {kills[0].id}: {kills[0].evidence}", details)
+    return Outcome(Verdict.survived, None, "no obligation of check refuted the mutated simulator", details)
+
+
+def sim_obligation(
+    m: SimMutant, base: Baseline, oracles: Sequence[Obligation], budget_of: BudgetOf, role: str, variant: str
+) -> Obligation:
+    """The obligation that judges one simulator mutant (kind ``mutation``, layer ``sim``)."""
+    check = partial(judge_sim, m, base, oracles, budget_of)
+    return Obligation(id=m.id, kind=MUTATION, statement=m.line, role=role, variant=variant, check=check, stage="sim")
+
+
+def sim_oracles(obligations: Sequence[Obligation]) -> list[Obligation]:
+    """The obligations a simulator slip can change: every search of check, the harness's self-checks first."""
+    searches = [ob for ob in obligations if ob.kind in ("fuzz", "sim")]
+    return sorted(searches, key=lambda ob: ob.stage != "harness")
+
+
 def budget(equivalence_s: float, oracles: Sequence[Obligation], budget_of: BudgetOf) -> float:
     """The wall time a mutant may take: its equivalence question and every oracle at its budget."""
     return equivalence_s + sum(budget_of(ob) for ob in oracles)
 
 
-__all__ = ["Baseline", "baseline", "budget", "judge", "key", "mutant_obligation"]
+__all__ = [
+    "Baseline",
+    "baseline",
+    "budget",
+    "judge",
+    "guided",
+    "judge_sim",
+    "key",
+    "mutant_obligation",
+    "restates",
+    "sim_obligation",
+    "sim_oracles",
+]
