@@ -40,6 +40,7 @@ from spec.rules import (
     Goal,
     Invalid,
     Leaf,
+    Memory,
     Min,
     Mul,
     Named,
@@ -106,7 +107,7 @@ class CompiledTree:
     leaf_paths: tuple[str, ...]
     leaf_states: tuple[State, ...]
     source: str
-    scalar: Callable[[Sequence[float], float], int] = field(repr=False)
+    scalar: Callable[..., int] = field(repr=False)  # (d, rho) or, for a stateful tree, (d, rho, m)
     batched: _BatchTree = field(repr=False)
 
     @property
@@ -114,18 +115,19 @@ class CompiledTree:
         """State code of each leaf index, for vectorised lookup."""
         return np.array([s.code for s in self.leaf_states], dtype=np.int8)
 
-    def state(self, d: Sequence[float], rho: float = math.inf) -> State:
-        """The state the tree picks for one raw reading vector and goal distance."""
-        return self.leaf_states[self.scalar(d, rho)]
+    def state(self, d: Sequence[float], rho: float = math.inf, memory: Sequence[float] | None = None) -> State:
+        """The state the tree picks for one raw reading vector and goal distance (and, for a
+        stateful tree, what it remembers; its initial memory when None)."""
+        return self.leaf_states[self.scalar(d, rho) if memory is None else self.scalar(d, rho, tuple(memory))]
 
-    def batch(self, d: ArrayLike, rho: ArrayLike = math.inf) -> NDArray[np.int32]:
-        """Leaf index for every row of raw readings d[B, N] (rho broadcasts to [B])."""
+    def batch(self, d: ArrayLike, rho: ArrayLike = math.inf, memory: ArrayLike | None = None) -> NDArray[np.int32]:
+        """Leaf index for every row of raw readings d[B, N] (rho broadcasts to [B], memory to [B, M])."""
         with np.errstate(all="ignore"):
-            return _leaves(self.batched, make_batch(d, rho, 0.0, len(self.params.sensors)))
+            return _leaves(self.batched, make_batch(d, rho, 0.0, len(self.params.sensors), m=memory))
 
-    def batch_states(self, d: ArrayLike, rho: ArrayLike = math.inf) -> NDArray[np.int8]:
+    def batch_states(self, d: ArrayLike, rho: ArrayLike = math.inf, memory: ArrayLike | None = None) -> NDArray[np.int8]:
         """State code for every row (see ``State.from_code``)."""
-        return self.leaf_codes[self.batch(d, rho)]
+        return self.leaf_codes[self.batch(d, rho, memory)]
 
 
 # ---- scalar code generation ----------------------------------------------------------------------
@@ -148,6 +150,7 @@ class _ScalarGen(Algebra[str, str, _Code]):
         self.leaf_index = leaf_index
         self.ret = ret
         self.named_lines: list[str] = []
+        self.memory_nodes: dict[int, Memory] = {}  # every Memory node folded, by slot
 
     def dist(self, node: Dist) -> str:
         return f"D{node.index}"
@@ -180,6 +183,10 @@ class _ScalarGen(Algebra[str, str, _Code]):
 
     def bearing(self, node: Bearing) -> str:
         return "xi"
+
+    def memory(self, node: Memory) -> str:
+        assert self.memory_nodes.setdefault(node.index, node) == node, node  # one node per slot
+        return f"m{node.index}"
 
     def mul(self, node: Mul, a: str, b: str) -> str:
         return f"({a} * {b})"
@@ -248,7 +255,9 @@ def _function(
     extra: Callable[[Fold[str, str, _Code]], list[str]] = lambda fold: [],
 ) -> str:
     """The source of ``def name(args)``: readings unpacked, D_i by its definition (Eq. 5), every
-    Named quantity (those the ``extra`` lines use included), the ``extra`` lines, then the tree."""
+    Named quantity (those the ``extra`` lines use included), the ``extra`` lines, then the tree.
+    A stateful tree's function takes its memory as one more argument ``m`` (the initial memory by
+    default); a memoryless tree's source is what it always was."""
     values = param_values(params)
     gen = _ScalarGen(values, {path: i for i, (path, _) in enumerate(leaves(tree))}, ret)
     fold = Fold(gen)
@@ -256,7 +265,12 @@ def _function(
     dist_lines = [f"    D{i} = {fold.expr(distances[i])}" for i in range(n)]
     code = fold.tree(tree)("", 1)
     more = extra(fold)
+    mem = [gen.memory_nodes[i] for i in sorted(gen.memory_nodes)]
+    assert [m.index for m in mem] == list(range(len(mem))), mem  # slots are numbered from 0
+    if mem:
+        args += ", m=(" + "".join(f"{m.initial!r}, " for m in mem) + ")"
     head = [f"def {name}({args}):", "    " + ", ".join(f"d{i}" for i in range(n)) + (", = d" if n == 1 else " = d")]
+    head += [f"    m{m.index} = m[{m.index}]" for m in mem]
     return "\n".join(head + dist_lines + gen.named_lines + more + code) + "\n"
 
 
@@ -280,11 +294,13 @@ class Batch:
     xi: NDArray[np.float64]
     ops: Ops = NUMPY
     named: dict[object, NDArray[Any]] = field(default_factory=dict)
+    m: NDArray[np.float64] | None = None  # memory [M] or [B, M]; None: every slot's initial value
 
 
-def make_batch(d: ArrayLike, rho: ArrayLike, xi: ArrayLike, n: int, ops: Ops = NUMPY) -> Batch:
-    """A batch of ``n``-reading rows with the operators ``ops`` (which read the inputs)."""
-    return Batch(*ops.inputs(d, rho, xi, n), ops=ops)
+def make_batch(d: ArrayLike, rho: ArrayLike, xi: ArrayLike, n: int, ops: Ops = NUMPY, m: ArrayLike | None = None) -> Batch:
+    """A batch of ``n``-reading rows with the operators ``ops`` (which read the inputs) and, for a
+    stateful pipeline, the memory of every row (numpy operators only)."""
+    return Batch(*ops.inputs(d, rho, xi, n), ops=ops, m=None if m is None else np.asarray(m, dtype=float))
 
 
 _Column = Callable[[Batch], NDArray[Any]]
@@ -352,6 +368,14 @@ class _BatchGen(Algebra[_Column, _Column, _BatchTree]):
 
     def bearing(self, node: Bearing) -> _Column:
         return lambda b: b.xi
+
+    def memory(self, node: Memory) -> _Column:
+        def column(b: Batch) -> NDArray[Any]:
+            if b.m is None:
+                return b.ops.full(b.d, node.initial)
+            return np.broadcast_to(np.atleast_2d(b.m)[:, node.index], b.d.shape[:1])
+
+        return column
 
     def mul(self, node: Mul, a: _Column, b: _Column) -> _Column:
         return lambda x: x.ops.multiply(a(x), b(x))
@@ -464,24 +488,28 @@ def compile_tree(tree: Tree, params: Params) -> CompiledTree:
 
 @dataclass(frozen=True)
 class Run:
-    """One decision of the compiled pipeline: leaf index, invalid flags, reported quantities, (v, omega)."""
+    """One decision of the compiled pipeline: leaf index, invalid flags, reported quantities, (v,
+    omega), and what a stateful pipeline remembers for the next decision."""
 
     leaf: int
     invalid: tuple[bool, ...]
     reported: tuple[float, ...]
     v_mps: float
     omega_radps: float
+    memory: tuple[float, ...] = ()
 
 
 @dataclass(frozen=True)
 class BatchRun:
-    """Decisions of the compiled pipeline for a batch: leaf[B], invalid[B, N], reported[B, K], v[B], omega[B]."""
+    """Decisions of the compiled pipeline for a batch: leaf[B], invalid[B, N], reported[B, K], v[B],
+    omega[B], and the next memory[B, M] of a stateful pipeline (None for a memoryless one)."""
 
     leaf: NDArray[np.int32]
     invalid: NDArray[np.bool_]
     reported: NDArray[np.float64]
     v_mps: NDArray[np.float64]
     omega_radps: NDArray[np.float64]
+    memory: NDArray[np.float64] | None = None
 
 
 @dataclass(frozen=True)
@@ -498,17 +526,19 @@ class Probe:
 @dataclass(frozen=True)
 class CompiledPipeline:
     """A pipeline compiled for one parameter set: the tree, and scalar and batched forms of the
-    whole decision from raw readings, rho and xi."""
+    whole decision from raw readings, rho and xi (and, for a stateful pipeline, its memory).
+    ``glue`` is the source the compiled loop calls around ``run``: ``initial_memory()`` and
+    ``decide(d, rho, xi, mem)``, which decides and writes the next memory into ``mem``."""
 
     pipeline: Pipeline
     tree: CompiledTree
     source: str
-    scalar: Callable[[Sequence[float], float, float], tuple[int, tuple[bool, ...], tuple[float, ...], tuple[float, float]]] = (
-        field(repr=False)
-    )
+    glue: str
+    scalar: Callable[..., tuple[int, tuple[bool, ...], tuple[float, ...], tuple[float, ...]]] = field(repr=False)
     _invalid: tuple[_Column, ...] = field(repr=False)
     _reported: tuple[_Column, ...] = field(repr=False)
     _commands: tuple[tuple[_Column, _Column], ...] = field(repr=False)
+    _memory: tuple[tuple[_Column, ...], ...] = field(repr=False)
     _named: Mapping[str, Named] = field(repr=False)
     _distances: tuple[_Column, ...] = field(repr=False)
 
@@ -519,15 +549,24 @@ class CompiledPipeline:
             b = make_batch(d, math.inf, 0.0, len(self.tree.params.sensors))
             return np.broadcast_to(self._distances[i](b), b.d.shape[:1])
 
-    def run(self, d: Sequence[float], rho: float = math.inf, xi: float = 0.0) -> Run:
-        """The decision for one raw reading vector, goal distance and goal bearing."""
-        leaf, invalid, reported, (v, w) = self.scalar(d, rho, xi)
-        return Run(leaf, invalid, reported, v, w)
+    @property
+    def initial_memory(self) -> tuple[float, ...]:
+        """What a stateful pipeline remembers before its first decision (empty when memoryless)."""
+        return tuple(slot.node.initial for slot in self.pipeline.memory)
 
-    def batch(self, d: ArrayLike, rho: ArrayLike = math.inf, xi: ArrayLike = 0.0) -> BatchRun:
-        """The decisions for raw readings d[B, N] (rho and xi broadcast to [B])."""
+    def run(self, d: Sequence[float], rho: float = math.inf, xi: float = 0.0, memory: Sequence[float] | None = None) -> Run:
+        """The decision for one raw reading vector, goal distance and goal bearing, from
+        ``memory`` (the initial memory when None)."""
+        if memory is None or not self.pipeline.memory:
+            leaf, invalid, reported, cmd = self.scalar(d, rho, xi)
+        else:
+            leaf, invalid, reported, cmd = self.scalar(d, rho, xi, tuple(memory))
+        return Run(leaf, invalid, reported, cmd[0], cmd[1], tuple(cmd[2:]))
+
+    def batch(self, d: ArrayLike, rho: ArrayLike = math.inf, xi: ArrayLike = 0.0, memory: ArrayLike | None = None) -> BatchRun:
+        """The decisions for raw readings d[B, N] (rho and xi broadcast to [B], memory to [B, M])."""
         with np.errstate(all="ignore"):
-            return self.evaluate(make_batch(d, rho, xi, len(self.tree.params.sensors)))
+            return self.evaluate(make_batch(d, rho, xi, len(self.tree.params.sensors), m=memory))
 
     def evaluate(self, b: Batch) -> BatchRun:
         """The decisions for a batch, every operation through the batch's operators (numpy's, or
@@ -536,14 +575,17 @@ class CompiledPipeline:
         leaf = _leaves(self.tree.batched, b)
         codes = ops.take(self.tree.leaf_codes, leaf)
         v, w = ops.zeros(b.d), ops.zeros(b.d)
+        mem = [ops.zeros(b.d) for _ in self.pipeline.memory]
         for code, (cv, cw) in enumerate(self._commands):
             rows = ops.equal(codes, code)
             if ops.any(rows):
                 ops.put_rows(v, rows, cv(b))
                 ops.put_rows(w, rows, cw(b))
+                for col, nxt in zip(mem, self._memory[code]):
+                    ops.put_rows(col, rows, nxt(b))
         invalid = ops.stack([col(b) for col in self._invalid], leaf)
         reported = ops.stack([col(b) for col in self._reported], leaf)
-        return BatchRun(leaf, invalid, reported, v, w)
+        return BatchRun(leaf, invalid, reported, v, w, ops.stack(mem, leaf) if mem else None)
 
     def probe(
         self, d: ArrayLike, rho: ArrayLike = math.inf, xi: ArrayLike = 0.0, given: Mapping[str, ArrayLike] | None = None
@@ -575,9 +617,11 @@ def compile_pipeline(pipeline: Pipeline, params: Params) -> CompiledPipeline:
     tree = compile_tree(pipeline.tree, params)
 
     def extra(fold: Fold[str, str, _Code]) -> list[str]:
+        for slot in pipeline.memory:
+            fold.expr(slot.node)  # every slot is an argument, read by the tree or not
         invalid = ", ".join(fold.cond(c) for c in pipeline.invalid)
         reported = ", ".join(fold.expr(e) for e in pipeline.reported)
-        commands = ", ".join(f"({fold.expr(c.v)}, {fold.expr(c.omega)})" for c in pipeline.commands)
+        commands = ", ".join("(" + ", ".join(fold.expr(e) for e in (c.v, c.omega, *c.memory)) + ")" for c in pipeline.commands)
         return [f"    _inv = ({invalid},)", f"    _rep = ({reported},)", f"    _cmd = ({commands},)"]
 
     src = _function(
@@ -595,13 +639,26 @@ def compile_pipeline(pipeline: Pipeline, params: Params) -> CompiledPipeline:
         pipeline=pipeline,
         tree=tree,
         source=src,
+        glue=_glue(pipeline),
         scalar=_exec(src, "run"),
         _invalid=tuple(fold.cond(c) for c in pipeline.invalid),
         _reported=tuple(fold.expr(e) for e in pipeline.reported),
         _commands=commands,
+        _memory=tuple(tuple(fold.expr(e) for e in c.memory) for c in pipeline.commands),
         _named=dict(cast(_BatchGen, fold.algebra).named_nodes),
         _distances=cast(_BatchGen, fold.algebra).distances,
     )
+
+
+def _glue(pipeline: Pipeline) -> str:
+    """``initial_memory()`` and ``decide(d, rho, xi, mem)`` around the generated ``run``: the
+    compiled loop keeps the memory in an array and ``decide`` writes the next memory into it."""
+    slots = pipeline.memory
+    init = "np.array([" + ", ".join(repr(s.node.initial) for s in slots) + "])" if slots else "np.zeros(0)"
+    args = "d, rho, xi, (" + "".join(f"mem[{i}], " for i in range(len(slots))) + ")" if slots else "d, rho, xi"
+    lines = ["def initial_memory():", f"    return {init}", "", "", "def decide(d, rho, xi, mem):", f"    r = run({args})"]
+    lines += [f"    mem[{i}] = r[3][{2 + i}]" for i in range(len(slots))]
+    return "\n".join([*lines, "    return r", ""])
 
 
 __all__ = [

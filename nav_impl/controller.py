@@ -27,7 +27,8 @@ from spec.supervisor import supervisor_tree
 
 @dataclass(frozen=True)
 class Decision:
-    """One control step's result; D values of invalid readings are NaN."""
+    """One control step's result; D values of invalid readings are NaN; ``memory`` is what a
+    stateful controller remembers for its next step (empty for a memoryless one)."""
 
     state: State
     leaf: str
@@ -41,6 +42,7 @@ class Decision:
     xi_rad: float
     v_mps: float
     omega_radps: float
+    memory: tuple[float, ...] = ()
 
 
 @lru_cache(maxsize=64)
@@ -79,12 +81,20 @@ class Controller:
         """The compiled rule tree."""
         return self.program.tree
 
-    def decide(self, readings: Sequence[float], rho_m: float = math.inf, xi_rad: float = 0.0) -> Decision:
-        """Decide one step from raw readings (Table 1 order), goal distance and goal bearing."""
+    @property
+    def initial_memory(self) -> tuple[float, ...]:
+        """What the controller remembers before its first step (empty for a memoryless one)."""
+        return self.program.initial_memory
+
+    def decide(
+        self, readings: Sequence[float], rho_m: float = math.inf, xi_rad: float = 0.0, memory: Sequence[float] | None = None
+    ) -> Decision:
+        """Decide one step from raw readings (Table 1 order), goal distance and goal bearing, and
+        what the controller remembered from its previous step (its initial memory when None)."""
         n = len(self.params.sensors)
         if len(readings) != n:
             raise InputError(f"ranges={list(readings)!r}: expected {n} readings, got {len(readings)}")
-        r = self.program.run([float(x) for x in readings], float(rho_m), float(xi_rad))
+        r = self.program.run([float(x) for x in readings], float(rho_m), float(xi_rad), memory)
         DL, DC, DR, Dmin = r.reported[n:]
         return Decision(
             state=self.tree.leaf_states[r.leaf],
@@ -99,12 +109,15 @@ class Controller:
             xi_rad=float(xi_rad),
             v_mps=r.v_mps,
             omega_radps=r.omega_radps,
+            memory=r.memory,
         )
 
-    def decide_pose(self, readings: Sequence[float], pose: Sequence[float], goal: Sequence[float]) -> Decision:
+    def decide_pose(
+        self, readings: Sequence[float], pose: Sequence[float], goal: Sequence[float], memory: Sequence[float] | None = None
+    ) -> Decision:
         """Decide with the goal given in the world frame and the robot's pose (Eq. 8)."""
         rho, _, xi = goal_polar(np.asarray(pose, dtype=float), np.asarray(goal, dtype=float))
-        return self.decide(readings, float(rho), float(xi))
+        return self.decide(readings, float(rho), float(xi), memory)
 
     def states(self, d: np.ndarray, rho: np.ndarray | float = math.inf) -> np.ndarray:
         """Batched state codes for raw readings d[B, N]."""

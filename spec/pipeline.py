@@ -11,6 +11,10 @@ The policies (``nav_impl.policy`` documents them; tests/nav_impl/reference.py is
 ``sector`` steers Forward toward the goal bearing clamped to the centre sector and turns toward
 the side sectors' bisectors; ``paper`` turns toward +-pi/4; ``straight`` drives Forward straight.
 Stops (Pause, NoRule, or a non-finite D_min) command (0, 0).
+
+A stateful controller (a file with ``memory`` slots) reads what it remembered as Memory nodes and,
+with each state's command, says what it remembers next (``Command.memory``): the state is one more
+input of the decision and one more output, so every backend gets it from this one source.
 """
 
 from __future__ import annotations
@@ -57,7 +61,8 @@ from spec.rules import (
     lt,
 )
 from spec.substitution import replacement
-from spec.supervisor import quantities, written_tree
+from spec.supervisor import controller, quantities, written_tree
+from spec.treefile import MemorySlot
 
 LAWS = ("eq16", "arc")
 
@@ -87,6 +92,7 @@ class Command:
     state: State
     v: Expr
     omega: Expr
+    memory: tuple[Expr, ...] = ()  # what each memory slot holds after this decision
 
 
 @dataclass(frozen=True)
@@ -96,7 +102,8 @@ class Pipeline:
     ``distances[i]`` defines Dist(i) over Reading(i); ``invalid[i]`` is the guard's Invalid(i);
     ``reported`` are the quantities a decision
     reports (D_i, NaN where reading i is invalid, then D^L, D^C, D^R, D_min, NaN when a reading of
-    the region is invalid); ``commands`` has one entry per State, in State order.
+    the region is invalid); ``commands`` has one entry per State, in State order; ``memory`` the state a stateful
+    controller carries between decisions (empty for a memoryless one).
     """
 
     distances: tuple[Expr, ...]
@@ -104,6 +111,7 @@ class Pipeline:
     invalid: tuple[Cond, ...]
     reported: tuple[Expr, ...]
     commands: tuple[Command, ...]
+    memory: tuple[MemorySlot, ...] = ()  # the slots the tree and the commands read as Memory nodes
 
     def command(self, state: State) -> Command:
         """The command of ``state``."""
@@ -270,10 +278,13 @@ def written_pipeline(variant: str, params: Params, law: str = "eq16", policy: st
         unless_invalid(reg.all, q.Dmin),
     )
     steer = STEERING[policy]
+    slots = controller(variant).memory(params)
+    commands = tuple(_command(s, steer, law, params, q.Dmin) for s in State)
     return Pipeline(
         distances=tuple(eq5_distance(params, i) for i in range(n)),
         tree=written_tree(variant, params),
         invalid=tuple(Invalid(i) for i in range(n)),
         reported=reported,
-        commands=tuple(_command(s, steer, law, params, q.Dmin) for s in State),
+        commands=tuple(Command(c.state, c.v, c.omega, tuple(m.next[c.state.code] for m in slots)) for c in commands),
+        memory=slots,
     )

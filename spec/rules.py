@@ -1,7 +1,8 @@
 """The rule language the supervisor is written in once, and the one fold every backend shares.
 
 Expressions name quantities (raw readings d_i, the Eq. 5 distances D_i, rho, xi, parameters,
-constants) and combine them with min, + - * /, sqrt, |.|, the trigonometric functions of the
+constants, the memory m_i a stateful controller carried from its previous decision) and combine
+them with min, + - * /, sqrt, |.|, the trigonometric functions of the
 velocity laws and a conditional Select. Conditions compare expressions and combine with
 and/or/not. A tree is Branch(cond, then, else_) over Leaf(State). The numeric controller, the
 z3 model, the mutation engine and the report are all algebras of ``fold``: one exhaustive match
@@ -138,6 +139,16 @@ class Bearing:
 
 
 @dataclass(frozen=True)
+class Memory:
+    """m_i: what memory slot i (named ``name``) held after the previous decision: the state a
+    stateful controller carries from tick to tick (``spec.pipeline.Slot``)."""
+
+    index: int
+    name: str
+    initial: float  # what the slot holds before the first decision
+
+
+@dataclass(frozen=True)
 class Mul:
     """a * b."""
 
@@ -223,6 +234,7 @@ Expr = (
     | Sub
     | Reading
     | Bearing
+    | Memory
     | Mul
     | Div
     | Neg
@@ -360,6 +372,8 @@ class Algebra(ABC, Generic[E, C, T]):
     @abstractmethod
     def bearing(self, node: Bearing) -> E: ...
     @abstractmethod
+    def memory(self, node: Memory) -> E: ...
+    @abstractmethod
     def mul(self, node: Mul, a: E, b: E) -> E: ...
     @abstractmethod
     def div(self, node: Div, a: E, b: E) -> E: ...
@@ -458,6 +472,8 @@ class Fold(Generic[E, C, T]):
                 out = alg.reading(node)
             case Bearing():
                 out = alg.bearing(node)
+            case Memory():
+                out = alg.memory(node)
             case Mul(a, b):
                 out = alg.mul(node, self.expr(a), self.expr(b))
             case Div(a, b):
@@ -547,6 +563,9 @@ class _Outline(Algebra[tuple[Cmp, ...], tuple[Cmp, ...], _Sites]):
         return ()
 
     def bearing(self, node: Bearing) -> tuple[Cmp, ...]:
+        return ()
+
+    def memory(self, node: Memory) -> tuple[Cmp, ...]:
         return ()
 
     def mul(self, node: Mul, a: tuple[Cmp, ...], b: tuple[Cmp, ...]) -> tuple[Cmp, ...]:
@@ -692,6 +711,9 @@ class Rebuild(Algebra[Expr, Cond, Tree]):
     def bearing(self, node: Bearing) -> Expr:
         return node
 
+    def memory(self, node: Memory) -> Expr:
+        return node
+
     def mul(self, node: Mul, a: Expr, b: Expr) -> Expr:
         return Mul(a, b)
 
@@ -796,6 +818,9 @@ class _Printer(Algebra[_Text, str, _Lines]):
 
     def bearing(self, node: Bearing) -> _Text:
         return "xi", 0
+
+    def memory(self, node: Memory) -> _Text:
+        return node.name, 0
 
     def mul(self, node: Mul, a: _Text, b: _Text) -> _Text:
         return f"{_wrap(a, 2)} * {_wrap(b, 2)}", 1

@@ -18,7 +18,7 @@ from spec.rules import Add, Branch, Dist, Invalid, Leaf, Min, Named, Or, Param, 
 from spec.substitution import replacement
 from spec.treefile import ControllerFile, load_controller
 
-VARIANTS = ("printed", "prose", "corrected")
+VARIANTS = ("printed", "prose", "corrected", "corrected-stateful")
 
 
 @dataclass(frozen=True)

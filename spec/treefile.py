@@ -40,6 +40,7 @@ from spec.rules import (
     Goal,
     Invalid,
     Leaf,
+    Memory,
     Min,
     Mul,
     Named,
@@ -47,6 +48,7 @@ from spec.rules import (
     Not,
     Or,
     Param,
+    Select,
     State,
     Sub,
     Tree,
@@ -57,7 +59,10 @@ FORMAT = "navproof-tree"
 #: Version of the file format; a reader refuses any other (VersionError).
 VERSION = 1
 
-TOP_KEYS = ("format", "version", "name", "description", "law", "policy", "quantities", "conditions", "rules")
+TOP_KEYS = ("format", "version", "name", "description", "law", "policy", "memory", "quantities", "conditions", "rules")
+#: Keys of one memory slot: its value before the first decision, every value it may hold, and
+#: what it holds after each state's decision (a state not named keeps the slot's value).
+MEMORY_KEYS = ("initial", "values", "next")
 #: The velocity law and direction policy a user's controller runs with unless its file names others.
 DEFAULT_LAW, DEFAULT_POLICY = "arc", "sector"
 #: Comparison keys and the operator each stands for.
@@ -88,6 +93,20 @@ class ControllerFile:
     def tree(self, params: Params) -> Tree:
         """The unguarded rule tree over the sensor array of ``params``."""
         return _built(self.source, self.origin, params)
+
+    def memory(self, params: Params) -> tuple[MemorySlot, ...]:
+        """The file's memory slots over the sensor array of ``params`` (none for a memoryless file)."""
+        return _memory(self.source, self.origin, params)
+
+
+@dataclass(frozen=True)
+class MemorySlot:
+    """One memory slot of a stateful controller: its node, the values it may hold and, per state
+    (State order), the expression of what it holds after a decision in that state."""
+
+    node: Memory
+    values: tuple[float, ...]
+    next: tuple[Expr, ...]
 
 
 def load_controller(path: str | Path) -> ControllerFile:
@@ -136,6 +155,13 @@ def _built(source: str, origin: str, params: Params) -> Tree:
     return _Builder(origin, _parse(source), params).build()
 
 
+@lru_cache(maxsize=256)
+def _memory(source: str, origin: str, params: Params) -> tuple[MemorySlot, ...]:
+    b = _Builder(origin, _parse(source), params)
+    b.build()
+    return b.memory_slots()
+
+
 class _Builder:
     """Builds one file's tree; with ``params`` None it checks everything the sensor array does not decide."""
 
@@ -146,6 +172,8 @@ class _Builder:
         self.data = data
         self.quantities = self.table("quantities")
         self.conditions = self.table("conditions")
+        self.memory = self.table("memory")
+        self._slots = {name: self.slot_node(i, name) for i, name in enumerate(self.memory)}
         self._exprs: dict[str, Expr] = {}
         self._conds: dict[str, Cond] = {}
         self._resolving: list[str] = []
@@ -154,6 +182,31 @@ class _Builder:
 
     def fail(self, path: str, why: str) -> NoReturn:
         raise InputError(f"{self.origin}: {path}: {why}" if path else f"{self.origin}: {why}")
+
+    def slot_node(self, i: int, name: str) -> Memory:
+        path = f"memory.{name}"
+        spec = self.memory[name]
+        if not isinstance(spec, Mapping) or set(spec) - set(MEMORY_KEYS) or not {"initial", "values"} <= set(spec):
+            self.fail(path, f"expected a table with initial, values and optionally next; got {spec!r}")
+        if name in BUILTIN_NAMES or name in PARAMETERS or name in self.quantities:
+            self.fail(path, f"{name!r} is already a quantity or built-in name")
+        values = spec["values"]
+        if not isinstance(values, list) or not values or not all(_is_number(v) for v in values):
+            self.fail(f"{path}.values", f"expected a non-empty list of numbers, got {values!r}")
+        if not _is_number(spec["initial"]) or spec["initial"] not in values:
+            self.fail(f"{path}.initial", f"expected one of values={values!r}, got {spec['initial']!r}")
+        return Memory(i, name, float(spec["initial"]))
+
+    def memory_slots(self) -> tuple[MemorySlot, ...]:
+        out = []
+        for name, node in self._slots.items():
+            spec = self.memory[name]
+            nxt = spec.get("next", {})
+            if not isinstance(nxt, Mapping) or set(nxt) - set(LEAVES):
+                self.fail(f"memory.{name}.next", f"expected a table keyed by states ({', '.join(LEAVES)}), got {nxt!r}")
+            exprs = tuple(self.expr(nxt[s.value], f"memory.{name}.next.{s.value}") if s.value in nxt else node for s in State)
+            out.append(MemorySlot(node, tuple(float(v) for v in spec["values"]), exprs))
+        return tuple(out)
 
     def table(self, key: str) -> Mapping[str, Any]:
         value = self.data.get(key, {})
@@ -180,6 +233,7 @@ class _Builder:
             self.named_expr(name)
         for name in self.conditions:
             self.named_cond(name)
+        self.memory_slots()  # every next-value expression checked with the rest of the file
         if "rules" not in self.data:
             self.fail("rules", "missing: the file has no rule tree")
         return self.tree(self.data["rules"], "rules", ())
@@ -278,6 +332,8 @@ class _Builder:
         if isinstance(value, str):
             if value in self.quantities:
                 return self.named_expr(value)
+            if value in self._slots:
+                return self._slots[value]
             if value == "rho":
                 return Goal()
             if value == "xi":
@@ -287,6 +343,13 @@ class _Builder:
             if value in self.conditions:
                 self.fail(path, f"{value!r} is a condition, expected an expression")
             self.fail(path, f"unknown quantity {value!r}")
+        if isinstance(value, Mapping) and set(value) == {"if", "then", "else"}:
+            # A conditional value (what a memory slot holds next, say): only the chosen side counts.
+            return Select(
+                self.cond(value["if"], f"{path}.if"),
+                self.expr(value["then"], f"{path}.then"),
+                self.expr(value["else"], f"{path}.else"),
+            )
         key, arg = self.single(value, path, "an expression")
         at = f"{path}.{key}"
         if key in OPERATORS:
@@ -390,6 +453,16 @@ def schema() -> dict[str, Any]:
             *(one_key(k, operands(n, "#/$defs/expr")) for k, n in OPERATORS.items()),
             *(one_key(k, {"$ref": "#/$defs/expr"}) for k in UNARY),
             one_key("dist", index),
+            {
+                "type": "object",
+                "properties": {
+                    "if": {"$ref": "#/$defs/cond"},
+                    "then": {"$ref": "#/$defs/expr"},
+                    "else": {"$ref": "#/$defs/expr"},
+                },
+                "required": ["if", "then", "else"],
+                "additionalProperties": False,
+            },
         ]
     }
     cond = {
@@ -423,6 +496,16 @@ def schema() -> dict[str, Any]:
             one_key("expr", {"$ref": "#/$defs/expr"}),
         ]
     }
+    slot = {
+        "type": "object",
+        "properties": {
+            "initial": {"type": "number"},
+            "values": {"type": "array", "items": {"type": "number"}, "minItems": 1},
+            "next": {"type": "object", "propertyNames": {"enum": list(LEAVES)}, "additionalProperties": {"$ref": "#/$defs/expr"}},
+        },
+        "required": ["initial", "values"],
+        "additionalProperties": False,
+    }
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "$id": f"https://navproof.invalid/tree.schema.v{VERSION}.json",
@@ -435,13 +518,14 @@ def schema() -> dict[str, Any]:
             "description": {"type": "string"},
             "law": {"type": "string", "description": f"velocity law (default {DEFAULT_LAW})"},
             "policy": {"type": "string", "description": f"direction policy (default {DEFAULT_POLICY})"},
+            "memory": {"type": "object", "additionalProperties": {"$ref": "#/$defs/slot"}},
             "quantities": {"type": "object", "additionalProperties": {"$ref": "#/$defs/quantity"}},
             "conditions": {"type": "object", "additionalProperties": {"$ref": "#/$defs/cond"}},
             "rules": {"$ref": "#/$defs/tree"},
         },
         "required": ["format", "version", "name", "rules"],
         "additionalProperties": False,
-        "$defs": {"expr": expr, "cond": cond, "tree": tree, "quantity": quantity},
+        "$defs": {"expr": expr, "cond": cond, "tree": tree, "quantity": quantity, "slot": slot},
     }
 
 
@@ -449,4 +533,4 @@ if __name__ == "__main__":
     sys.stdout.write(json.dumps(schema(), indent=2) + "\n")
 
 
-__all__ = ["FORMAT", "VERSION", "ControllerFile", "controller_from_text", "load_controller", "schema"]
+__all__ = ["FORMAT", "VERSION", "ControllerFile", "MemorySlot", "controller_from_text", "load_controller", "schema"]

@@ -49,7 +49,7 @@ def source(program: CompiledPipeline) -> str:
     kernels' placeholder), then the numba decorations."""
     text = Path(kernels.__file__).read_text()
     assert set(SCALAR_NAMESPACE) <= set(vars(kernels)), "the kernels define every name of the pipeline's namespace"
-    return f"{text}\n\n# ---- generated: the compiled pipeline (nav_impl.compile) ----\n{program.source}{_TAIL}"
+    return f"{text}\n\n# ---- generated: the compiled pipeline (nav_impl.compile) ----\n{program.source}\n\n{program.glue}{_TAIL}"
 
 
 def module(program: CompiledPipeline) -> ModuleType:

@@ -59,6 +59,16 @@ def run(d: Any, rho: float, xi: float) -> Any:
     raise NotImplementedError
 
 
+def initial_memory() -> Any:
+    """Placeholder: the pipeline's glue (``CompiledPipeline.glue``) defines its initial memory."""
+    raise NotImplementedError
+
+
+def decide(d: Any, rho: float, xi: float, mem: Any) -> Any:
+    """Placeholder: the glue's ``run`` from memory ``mem``, writing the next memory into it."""
+    raise NotImplementedError
+
+
 # ---- numpy's element semantics -----------------------------------------------------------------------
 
 
@@ -452,6 +462,7 @@ def episode(
     n = mount.shape[0]
     d = np.empty(n)
     near_segs, near_circ = np.empty_like(segs), np.empty_like(circ)
+    mem = initial_memory()
     ring = 0.0
     for k in range(n):
         ring = max(ring, math.hypot(mount[k, 0], mount[k, 1]))
@@ -475,7 +486,7 @@ def episode(
             break
         scan(x, y, th, segs, circ, mount, son, rmax, ring, rng, d, near_segs, near_circ)
         xi = _wrap_angle(_wrap_angle(math.atan2(gy - y, gx - x)) - th)
-        r = run(d, rho, xi)
+        r = decide(d, rho, xi, mem)
         leaf = r[0]
         v, w = r[3][0], r[3][1]
         if record:
@@ -574,7 +585,8 @@ def ray_kernel(x: Any, segs: Any, circ: Any, mount: Any, rmax: float, out: Any) 
 
 #: The functions the generated module compiles (every function above, and the pipeline's ``run``).
 KERNELS = (
-    "_sqrt", "_div", "_tan", "_cos", "_sin", "_atan2", "run", "_npmin", "_npmax", "_clip01", "_ray", "_keep",
+    "_sqrt", "_div", "_tan", "_cos", "_sin", "_atan2", "run", "initial_memory", "decide",
+    "_npmin", "_npmax", "_clip01", "_ray", "_keep",
     "_inside", "_beam", "scan", "_box_distance", "_cross_box", "clearance", "arc", "first_contact",
     "_wrap_angle", "episode", "batch", "ray_kernel",
 )  # fmt: skip

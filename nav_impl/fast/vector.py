@@ -227,6 +227,7 @@ def run_batch(
     t_end, min_c, n_ticks = np.zeros(e), c.copy(), np.zeros(e, dtype=np.int64)
     hit_t, hit_o = np.full(e, np.nan), np.full(e, -1, dtype=np.int64)
     active = np.ones(e, dtype=bool)
+    memory = [controller.initial_memory] * e
     last = ticks(limits.time_limit_s, dt)
     for k in range(last + 1):
         t = k * dt
@@ -257,7 +258,8 @@ def run_batch(
         for row, i in enumerate(idx.tolist()):
             p0 = (pose[i, 0], pose[i, 1], pose[i, 2])
             _, xi = goal_polar_scalar(p0, goal[i])
-            r = controller.program.run(d[row].tolist(), float(rho[row]), xi)
+            r = controller.program.run(d[row].tolist(), float(rho[row]), xi, memory[i])
+            memory[i] = r.memory
             cmd[row] = r.v_mps, r.omega_radps
             nxt[row] = arc_pose(p0, r.v_mps, r.omega_radps, dt)
         c_next = _clearance(pad.rows(idx), fp, nxt)

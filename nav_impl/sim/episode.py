@@ -70,12 +70,16 @@ def _wrap_angle(a: float) -> float:
     return math.pi if w == -math.pi else w
 
 
-def closed_loop_step(loop: Loop, pose: Pose, clearance_m: float, rng: np.random.Generator | None) -> Step:
-    """Scan at ``pose``, decide with the compiled rule tree, drive the arc for one period and
-    check the swept footprint against the world (``clearance_m`` is the clearance at ``pose``)."""
+def closed_loop_step(
+    loop: Loop, pose: Pose, clearance_m: float, rng: np.random.Generator | None, memory: Sequence[float] | None = None
+) -> Step:
+    """Scan at ``pose``, decide with the compiled rule tree (from ``memory``, a stateful
+    controller's previous ``Decision.memory``; its initial memory when None), drive the arc for
+    one period and check the swept footprint against the world (``clearance_m`` is the clearance
+    at ``pose``)."""
     d = scan(loop.world, pose, loop.controller.params, loop.sonar, rng)
     rho, xi = goal_polar_scalar(pose, loop.goal_xy)
-    dec = loop.controller.decide(d.tolist(), rho, xi)
+    dec = loop.controller.decide(d.tolist(), rho, xi, memory)
     nxt = arc_pose(pose, dec.v_mps, dec.omega_radps, loop.period_s)
     c_next, _ = clearance(loop.world, loop.footprint, nxt, solid=False)
     hit = first_contact(
@@ -184,6 +188,7 @@ def run_episode(
     monitor = DeadlockMonitor(limits, dt, _hypot(gx - start[0], gy - start[1]))
     poses, clear, cmds, states, reads = [start], [c], [], [], []
     pose = start
+    memory = controller.initial_memory
     outcome, reason, contact, t_end = "timeout", f"no outcome within {limits.time_limit_s:g} s", None, 0.0
     last = ticks(limits.time_limit_s, dt)
     for k in range(last + 1):
@@ -195,8 +200,9 @@ def run_episode(
         if k == last:
             t_end = t
             break
-        step = closed_loop_step(loop, pose, c, rng)
+        step = closed_loop_step(loop, pose, c, rng, memory)
         dec = step.decision
+        memory = dec.memory
         cmds.append((dec.v_mps, dec.omega_radps))
         states.append(dec.state.value)
         reads.append(step.readings_m)

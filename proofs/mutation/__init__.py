@@ -36,6 +36,7 @@ from spec.rules import (
     Goal,
     Invalid,
     Leaf,
+    Memory,
     Min,
     Mul,
     Named,
@@ -187,6 +188,9 @@ class _Slips(Algebra[_ExprSlips, _CondSlips, _TreeSlips]):
         return self._binary(node, a, b)
 
     def reading(self, node: Reading) -> _ExprSlips:
+        return ()
+
+    def memory(self, node: Memory) -> _ExprSlips:
         return ()
 
     def bearing(self, node: Bearing) -> _ExprSlips:

@@ -225,6 +225,10 @@ class DoubleArithmetic:
     def bearing(self) -> z3.FPRef:
         return self.point.xi
 
+    def memory(self, i: int) -> z3.FPRef:
+        # Any double: a claim proved here holds whatever the controller remembered.
+        return z3.FP(f"m{i}", F64)
+
     def mul(self, a: z3.FPRef, b: z3.FPRef) -> z3.FPRef:
         return z3.fpMul(RNE, a, b)
 

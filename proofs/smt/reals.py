@@ -275,6 +275,10 @@ class RealArithmetic:
     def bearing(self) -> z3.ArithRef:
         return z3.Real(f"{self.point.tag}xi")
 
+    def memory(self, i: int) -> z3.ArithRef:
+        # Any real: a claim proved here holds whatever the controller remembered.
+        return z3.Real(f"{self.point.tag}m{i}")
+
     def mul(self, a: z3.ArithRef, b: z3.ArithRef) -> z3.ArithRef:
         return a * b
 

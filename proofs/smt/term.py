@@ -33,6 +33,7 @@ from spec.rules import (
     Goal,
     Invalid,
     Leaf,
+    Memory,
     Min,
     Mul,
     Named,
@@ -69,6 +70,7 @@ class Arithmetic(Protocol):
     def invalid(self, i: int) -> z3.BoolRef: ...
     def reading(self, i: int) -> z3.ExprRef: ...
     def bearing(self) -> z3.ExprRef: ...
+    def memory(self, i: int) -> z3.ExprRef: ...
     def mul(self, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef: ...
     def div(self, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef: ...
     def neg(self, a: z3.ExprRef) -> z3.ExprRef: ...
@@ -126,6 +128,9 @@ class _Z3(Algebra[z3.ExprRef, z3.BoolRef, _TreeTerms]):
 
     def bearing(self, node: Bearing) -> z3.ExprRef:
         return self.arith.bearing()
+
+    def memory(self, node: Memory) -> z3.ExprRef:
+        return self.arith.memory(node.index)
 
     def mul(self, node: Mul, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef:
         return self.arith.mul(a, b)

@@ -38,6 +38,7 @@ from spec.rules import (
     Goal,
     Invalid,
     Leaf,
+    Memory,
     Min,
     Mul,
     Named,
@@ -160,6 +161,9 @@ class SympyLowering(Algebra[sp.Expr, sp.Basic, Choice]):
 
     def bearing(self, node: Bearing) -> sp.Expr:
         return XI
+
+    def memory(self, node: Memory) -> sp.Expr:
+        return sp.Symbol(node.name, real=True)
 
     def mul(self, node: Mul, a: sp.Expr, b: sp.Expr) -> sp.Expr:
         return a * b
