@@ -146,6 +146,7 @@ class Memory:
     index: int
     name: str
     initial: float  # what the slot holds before the first decision
+    values: tuple[float, ...] = ()  # every value the slot may hold (empty: any)
 
 
 @dataclass(frozen=True)

@@ -195,7 +195,7 @@ class _Builder:
             self.fail(f"{path}.values", f"expected a non-empty list of numbers, got {values!r}")
         if not _is_number(spec["initial"]) or spec["initial"] not in values:
             self.fail(f"{path}.initial", f"expected one of values={values!r}, got {spec['initial']!r}")
-        return Memory(i, name, float(spec["initial"]))
+        return Memory(i, name, float(spec["initial"]), tuple(float(v) for v in values))
 
     def memory_slots(self) -> tuple[MemorySlot, ...]:
         out = []

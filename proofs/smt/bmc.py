@@ -12,9 +12,10 @@ the model's readings, memory and states, ``unknown`` on a timeout.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
-from fractions import Fraction
+from functools import partial
 
 import z3
 
@@ -24,7 +25,8 @@ from proofs.smt.term import TreeTerm
 from spec.derived import zone_m
 from spec.params import Params
 from spec.pipeline import Pipeline
-from spec.rules import State
+from spec.rules import Expr, State
+from spec.treefile import MemorySlot
 
 #: Ticks unrolled by default: long enough for a latch to flip twice and come back.
 DEFAULT_TICKS = 6
@@ -55,7 +57,7 @@ class _TickArithmetic(RealArithmetic):
         super().__init__(point, env, params)
         self._memory = tuple(memory)
 
-    def memory(self, i: int) -> z3.ArithRef:
+    def memory(self, i: int, values: tuple[float, ...]) -> z3.ArithRef:
         return self._memory[i]
 
 
@@ -71,6 +73,10 @@ def _in_domain(x: z3.ArithRef, values: Sequence[float]) -> z3.BoolRef:
     return z3.Or([x == rational(v) for v in values])
 
 
+def _next(slot: MemorySlot, state: State) -> Expr:
+    return slot.next[state.code]
+
+
 def unroll(pipe: Pipeline, params: Params, ticks: int) -> _Unrolled:
     """The tree and its next-memory terms over ``ticks`` ticks of one static reading vector, from
     any memory value in the slots' domains."""
@@ -78,15 +84,14 @@ def unroll(pipe: Pipeline, params: Params, ticks: int) -> _Unrolled:
     point = real_point(params, env, "bmc_")
     cons: list[z3.BoolRef] = [*point.constraints, point.rho >= 0]
     xi = z3.Real("bmc_xi")
-    pi = Fraction(math.pi)
-    cons += [xi >= rational(-float(pi)), xi <= rational(float(pi))]
+    cons += [xi >= rational(-math.pi), xi <= rational(math.pi)]
     mem0 = tuple(z3.Real(f"bmc_m0_{s.node.name}") for s in pipe.memory)
     cons += [_in_domain(m, s.values) for m, s in zip(mem0, pipe.memory)]
     memory, states = [mem0], []
     for _ in range(ticks):
         term = TreeTerm(pipe.tree, _TickArithmetic(point, env, params, memory[-1]))
         states.append(term.state_code())
-        memory.append(tuple(term.chosen(lambda st, s=s: s.next[st.code]) for s in pipe.memory))
+        memory.append(tuple(term.chosen(partial(_next, s)) for s in pipe.memory))
     cons += list(env.constraints)
     return _Unrolled(point, tuple(memory), tuple(states), tuple(cons))
 
@@ -108,8 +113,6 @@ def _claim(check: str, u: _Unrolled, pipe: Pipeline, params: Params) -> z3.BoolR
 
 def check(pipe: Pipeline, params: Params, name: str, ticks: int = DEFAULT_TICKS, budget_s: float = 30.0) -> BmcResult:
     """One bounded check of ``pipe`` over ``ticks`` ticks: proved on unsat only."""
-    import time
-
     t0 = time.perf_counter()
     u = unroll(pipe, params, ticks)
     s = z3.Solver()

@@ -135,7 +135,7 @@ class _Atoms:
     def bearing(self) -> z3.ArithRef:
         return z3.Real("atoms_xi")
 
-    def memory(self, i: int) -> z3.ArithRef:
+    def memory(self, i: int, values: tuple[float, ...]) -> z3.ArithRef:
         return z3.Real(f"atoms_m{i}")
 
     def mul(self, a: z3.ArithRef, b: z3.ArithRef) -> z3.ArithRef:

@@ -225,8 +225,9 @@ class DoubleArithmetic:
     def bearing(self) -> z3.FPRef:
         return self.point.xi
 
-    def memory(self, i: int) -> z3.FPRef:
-        # Any double: a claim proved here holds whatever the controller remembered.
+    def memory(self, i: int, values: tuple[float, ...]) -> z3.FPRef:
+        # Any double, not only the slot's values: a claim proved here holds whatever the
+        # controller remembered (a witness replays from the initial memory).
         return z3.FP(f"m{i}", F64)
 
     def mul(self, a: z3.FPRef, b: z3.FPRef) -> z3.FPRef:

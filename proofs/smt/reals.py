@@ -58,6 +58,7 @@ class RealParams:
     threshold: z3.ArithRef
     constraints: list[z3.BoolRef] = field(default_factory=list)
     free: dict[str, z3.ArithRef] = field(default_factory=dict)  # Params field -> variable
+    memory: dict[tuple[str, int], z3.ArithRef] = field(default_factory=dict)  # (point tag, slot) -> variable
 
 
 def fixed_params(params: Params) -> RealParams:
@@ -275,9 +276,16 @@ class RealArithmetic:
     def bearing(self) -> z3.ArithRef:
         return z3.Real(f"{self.point.tag}xi")
 
-    def memory(self, i: int) -> z3.ArithRef:
-        # Any real: a claim proved here holds whatever the controller remembered.
-        return z3.Real(f"{self.point.tag}m{i}")
+    def memory(self, i: int, values: tuple[float, ...]) -> z3.ArithRef:
+        # Every value the slot may hold: a claim proved here holds whatever the controller
+        # remembered, and a witness says which memory it needs (Witness.memory).
+        key = (self.point.tag, i)
+        if key not in self.env.memory:
+            m = z3.Real(f"{self.point.tag}m{i}")
+            if values:
+                self.env.constraints.append(z3.Or([m == rational(v) for v in values]))
+            self.env.memory[key] = m
+        return self.env.memory[key]
 
     def mul(self, a: z3.ArithRef, b: z3.ArithRef) -> z3.ArithRef:
         return a * b
@@ -355,4 +363,5 @@ class RealEncoding:
                 lo, hi = image_bounds(self.params, i, bits * 4)
                 refine += [u >= z3.RealVal(lo), u <= z3.RealVal(hi)]
             ranges.append(reading_for(self.params, i, value))
-        return Witness(tuple(ranges), float(ev(self.point.rho)), params, tuple(self.env.free)), refine
+        memory = tuple(float(ev(m)) for (tag, _), m in sorted(self.env.memory.items()) if tag == self.point.tag)
+        return Witness(tuple(ranges), float(ev(self.point.rho)), params, tuple(self.env.free), memory), refine

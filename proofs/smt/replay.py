@@ -27,6 +27,7 @@ class Witness:
     rho: float
     params: Params
     free_params: tuple[str, ...] = ()  # parameter fields a parametric encoding chose
+    memory: tuple[float, ...] = ()  # what a stateful controller remembered (empty: its initial memory)
 
     def inputs(self) -> Inputs:
         """The witness as the results record: readings, goal distance, chosen parameters."""
@@ -35,7 +36,7 @@ class Witness:
 
     def mirrored(self) -> Witness:
         """The same world seen in a mirror: reading i becomes reading N-1-i."""
-        return Witness(tuple(reversed(self.ranges)), self.rho, self.params, self.free_params)
+        return Witness(tuple(reversed(self.ranges)), self.rho, self.params, self.free_params, self.memory)
 
 
 @lru_cache(maxsize=512)
@@ -65,9 +66,10 @@ class Replay:
 def replay(tree: Tree, w: Witness) -> Replay:
     """Run ``tree`` compiled at the witness's parameters on it, scalar and batched."""
     c = _compiled(tree, w.params)
-    s = c.scalar(list(w.ranges), w.rho)
+    s = c.scalar(list(w.ranges), w.rho, w.memory) if w.memory else c.scalar(list(w.ranges), w.rho)
+    memory = np.array([w.memory]) if w.memory else None
     with np.errstate(over="ignore"):  # a witness may read 1e308 (the double domain): d*d overflows to inf
-        b = int(c.batch(np.array([w.ranges], dtype=float), np.array([w.rho]))[0])
+        b = int(c.batch(np.array([w.ranges], dtype=float), np.array([w.rho]), memory)[0])
     return Replay(c.leaf_paths[s], c.leaf_paths[b], c.leaf_states[s], c.leaf_states[b])
 
 
