@@ -170,7 +170,8 @@ class _ScalarGen(Algebra[str, str, _Code]):
         return var
 
     def minimum(self, node: Min, args: tuple[str, ...]) -> str:
-        return "min(" + ", ".join(args) + ")"
+        # Python's min of one argument iterates it: a one-sensor region is that sensor's value.
+        return args[0] if len(args) == 1 else "min(" + ", ".join(args) + ")"
 
     def add(self, node: Add, a: str, b: str) -> str:
         return f"({a} + {b})"

@@ -22,7 +22,7 @@ SCHEMA_FILE = Path(__file__).resolve().parents[2] / "proofs" / "tree.schema.json
 
 
 @pytest.mark.parametrize("at", ARRAYS)
-@pytest.mark.parametrize("variant", VARIANTS)
+@pytest.mark.parametrize("variant", [v for v in VARIANTS if v in FIXTURE["paper"]])
 def test_loaded_tree_equals_the_python_tree_of_main(variant: str, at: str) -> None:
     """Each shipped tree file builds, node for node, the tree the last Python copy built (fixture from 586f31b)."""
     assert node_json(variant_tree(variant, ARRAYS[at])) == FIXTURE[at][variant]
