@@ -49,7 +49,14 @@ class BlackBoxController:
         self.pose: Pose = (float(start[0]), float(start[1]), float(start[2]))
         self.seen: list[Pose] = []
 
-    def decide(self, readings: Sequence[float], rho_m: float = math.inf, xi_rad: float = 0.0) -> Decision:
+    @property
+    def initial_memory(self) -> tuple[float, ...]:
+        """A black box keeps whatever state it has to itself: the loop carries none for it."""
+        return ()
+
+    def decide(
+        self, readings: Sequence[float], rho_m: float = math.inf, xi_rad: float = 0.0, memory: Sequence[float] | None = None
+    ) -> Decision:
         """The function's command at the loop's current pose (``ControllerFault`` propagates: it ends the episode)."""
         self.seen.append(self.pose)
         v, w = self.box.command(as_call(readings, self.goal, self.pose))
