@@ -71,7 +71,10 @@ class _Ray:
 
         if not ray.is_initialized():
             address = os.environ.get("RAY_ADDRESS")
-            ray.init(address=address, **({} if address else {"num_cpus": self.workers}), log_to_driver=False)
+            if address:
+                ray.init(address=address, log_to_driver=False)
+            else:
+                ray.init(num_cpus=self.workers, log_to_driver=False)
         task = ray.remote(fn)
         plan_ref = ray.put(plan)
         pending = [task.remote(plan_ref, list(c)) for c in chunks]

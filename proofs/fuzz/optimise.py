@@ -68,19 +68,28 @@ def cross_entropy(
     elite: float = 0.3,
     smoothing: float = 0.7,
     min_std: float = 0.02,
+    patience: int = 3,
 ) -> Search:
     """Minimise ``robustness`` over ``box`` with the cross-entropy method, stopping at the first
     point of robustness <= 0 or after ``budget`` evaluations. ``smoothing`` blends each refit
-    with the previous Gaussian; ``min_std`` (a fraction of each side) keeps it from collapsing."""
+    with the previous Gaussian; ``min_std`` (a fraction of each side) keeps it from collapsing.
+    The elite is drawn from the current population and the best points of the current start, so
+    a good point is never forgotten. After ``patience`` generations without a better point the
+    Gaussian has settled in a basin without a failure, and the search restarts from a uniform
+    population (as restarted CMA-ES does), keeping nothing of the old basin."""
     low, high = np.array(box.low), np.array(box.high)
     span = high - low
-    mean, std = (low + high) / 2, span / 2
-    best, where, k = np.inf, mean, 0
-    first = True
+    n_elite = max(2, int(round(elite * population)))
+    best, where, k = np.inf, (low + high) / 2, 0
+    fresh = True
     while k < budget:
+        if fresh:
+            mean, std = (low + high) / 2, span / 2
+            kept_x, kept_r = np.empty((0, len(span))), np.empty(0)
+            start_best, stale = np.inf, 0
         n = min(population, budget - k)
-        xs = box.uniform(rng, n) if first else np.clip(rng.normal(mean, std, (n, len(span))), low, high)
-        first = False
+        xs = box.uniform(rng, n) if fresh else np.clip(rng.normal(mean, std, (n, len(span))), low, high)
+        fresh = False
         scores = np.empty(n)
         for i, x in enumerate(xs):
             k += 1
@@ -89,9 +98,16 @@ def cross_entropy(
                 best, where = float(scores[i]), x
             if scores[i] <= 0.0:
                 return Search(k, k, float(scores[i]), tuple(map(float, x)))
-        top = xs[np.argsort(scores, kind="stable")[: max(2, int(round(elite * n)))]]
-        mean = smoothing * top.mean(axis=0) + (1 - smoothing) * mean
-        std = np.maximum(smoothing * top.std(axis=0) + (1 - smoothing) * std, min_std * span)
+        pool_x, pool_r = np.vstack([kept_x, xs]), np.concatenate([kept_r, scores])
+        order = np.argsort(pool_r, kind="stable")[:n_elite]
+        kept_x, kept_r = pool_x[order], pool_r[order]
+        mean = smoothing * kept_x.mean(axis=0) + (1 - smoothing) * mean
+        std = np.maximum(smoothing * kept_x.std(axis=0) + (1 - smoothing) * std, min_std * span)
+        if kept_r[0] < start_best:
+            start_best, stale = float(kept_r[0]), 0
+        else:
+            stale += 1
+            fresh = stale >= patience
     return Search(None, k, float(best), tuple(map(float, where)))
 
 

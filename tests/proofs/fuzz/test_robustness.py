@@ -3,17 +3,28 @@
 from __future__ import annotations
 
 import statistics
+from dataclasses import replace
 
 import numpy as np
 
 from nav_impl.controller import Controller
-from nav_impl.sim.episode import run_episode
+from nav_impl.sim.episode import Episode, run_episode
+from nav_impl.sim.reachability import reachable
 from nav_impl.sim.sonar import sonar_model
 from nav_impl.sim.world import Circle, World
 from proofs.fuzz.campaign import FUZZ_LIMITS
 from proofs.fuzz.optimise import Box, cross_entropy, uniform_search
-from proofs.fuzz.robustness import FAR_M, collision_robustness, deadlock_robustness, goal_progress
+from proofs.fuzz.planted import PLANTED, PLANTED_LIMITS, Planted, Region, Runner, Task
+from proofs.fuzz.robustness import (
+    FAR_M,
+    clearance_robustness,
+    collision_robustness,
+    deadlock_margin,
+    deadlock_robustness,
+    goal_progress,
+)
 from spec.configs import CONFIGS
+from spec.derived import zone_m
 
 CFG = CONFIGS["corrected"]
 CONTROLLER = Controller(CFG.variant, CFG.params, law=CFG.law, policy_name=CFG.policy)
@@ -49,3 +60,92 @@ def test_cross_entropy_needs_fewer_evaluations_than_uniform_on_a_narrow_well() -
     cem = [cross_entropy(robustness, box, np.random.default_rng(s), 400).evaluations for s in range(10)]
     uni = [uniform_search(robustness, box, np.random.default_rng(s), 400).evaluations for s in range(10)]
     assert statistics.median(cem) < statistics.median(uni)
+
+
+def _samples(name: str, n: int, seed: int) -> list[tuple[Planted, Task, Episode]]:
+    """Episodes of ``n`` uniform points of the planted class called ``name`` (valid tasks only)."""
+    [planted] = [p for p in PLANTED if p.name == name]
+    runner = Runner(planted, CFG, "ray")
+    out = []
+    for x in planted.box.uniform(np.random.default_rng(seed), n):
+        task, ep = runner.episode(x)
+        if ep is not None:
+            out.append((planted, task, ep))
+    return out
+
+
+def test_clearance_robustness_is_at_most_zero_exactly_at_contact() -> None:
+    """Over a pole hit, an empty world and drawn pole worlds, the clearance robustness is <= 0 iff the episode collided."""
+    episodes = [_run(World((Circle(1.0, 0.0, 0.01),))), _run(World(()))] + [
+        ep for _, _, ep in _samples("pole between beams", 40, 3)
+    ]
+    assert any(ep.outcome == "collision" for ep in episodes) and any(ep.outcome != "collision" for ep in episodes)
+    for ep in episodes:
+        assert (clearance_robustness(ep, CFG.params.range_max_m) <= 0.0) == (ep.outcome == "collision"), ep.reason
+
+
+def test_clearance_robustness_prefers_a_close_call_the_sonar_did_not_see() -> None:
+    """Passing a thin pole unseen in a blind gap scores lower than passing a wall at the same clearance that every scan sees."""
+    ep = _run(World(()))
+    c = np.full(len(ep.clearance_m), 0.3)
+    blind = replace(ep, clearance_m=c, readings=np.full_like(ep.readings, CFG.params.range_max_m))
+    seen = replace(ep, clearance_m=c, readings=np.full_like(ep.readings, 0.3))
+    assert clearance_robustness(blind, CFG.params.range_max_m) < clearance_robustness(seen, CFG.params.range_max_m) == 0.3
+
+
+def test_deadlock_margin_is_zero_exactly_when_a_deadlock_rule_fired() -> None:
+    """Over drawn U-trap worlds, the deadlock margin is 0 iff the episode ended in a deadlock, and in [0, 1]."""
+    episodes = [ep for _, _, ep in _samples("U-trap", 40, 5)]
+    assert {ep.outcome for ep in episodes} >= {"deadlock", "reached"}
+    for ep in episodes:
+        m = deadlock_margin(ep, PLANTED_LIMITS, CFG.params.period_s)
+        assert 0.0 <= m <= 1.0 and (m == 0.0) == (ep.outcome == "deadlock"), ep.reason
+
+
+def test_pause_margin_is_zero_exactly_at_a_stall_in_pause() -> None:
+    """Over drawn passage worlds, the Pause-stall margin is 0 iff the episode ended by the stall rule in state Pause."""
+    episodes = [ep for _, _, ep in _samples("Pause trap", 40, 7)]
+    stalls = [ep.reason.startswith("stall") and ep.states[-1] == "Pause" for ep in episodes]
+    assert any(stalls) and not all(stalls)
+    for ep, stall in zip(episodes, stalls):
+        assert (deadlock_margin(ep, PLANTED_LIMITS, CFG.params.period_s, stall_state="Pause") == 0.0) == stall, ep.reason
+
+
+def test_trap_robustness_is_at_most_zero_exactly_when_trapped_inside() -> None:
+    """Over drawn U-trap worlds, the class robustness is <= 0 iff the robot deadlocked inside the U of a feasible world."""
+    samples = _samples("U-trap", 60, 11)
+    for planted, task, ep in samples:
+        assert task.region is not None
+        inside = task.region.distance(*ep.final_pose[:2]) == 0.0
+        trapped = ep.outcome == "deadlock" and inside and reachable(task.world, task.start[:2], task.goal, zone_m(CFG.params))
+        assert (planted.robustness(task, ep, CFG) <= 0.0) == trapped, ep.reason
+
+
+def test_region_distance_is_zero_inside_and_euclidean_outside() -> None:
+    """A turned rectangle's distance is 0 inside it and the distance to its nearest corner beyond a corner."""
+    r = Region(1.0, 2.0, np.pi / 2, 0.5, 0.25)
+    assert r.distance(1.2, 2.4) == 0.0
+    assert abs(r.distance(1.0 + 0.25 + 0.3, 2.0 + 0.5 + 0.4) - 0.5) < 1e-12
+
+
+def test_cross_entropy_finds_a_planted_wall_end_collision_in_a_small_budget() -> None:
+    """At seed 0 the restarted cross-entropy search finds a wall end touched at a front corner within 300 episodes."""
+    [planted] = [p for p in PLANTED if p.name == "wall end at a front corner"]
+    runner = Runner(planted, CFG, "ray")
+    found = cross_entropy(runner.robustness, planted.box, np.random.default_rng(0), 300)
+    assert found.first_failure is not None and found.best_robustness <= 0.0
+    task, ep = runner.episode(np.array(found.best_point))
+    assert ep is not None and ep.outcome == "collision" and planted.robustness(task, ep, CFG) <= 0.0
+
+
+def test_cross_entropy_restarts_out_of_a_basin_without_a_failure() -> None:
+    """On a box with a wide shallow basin and a narrow failing well far from it, restarts find the well that one start misses."""
+    box = Box(("a", "b"), (0.0, 0.0), (1.0, 1.0))
+
+    def robustness(x: np.ndarray) -> float:
+        shallow = 0.2 + float(np.linalg.norm(x - 0.3))
+        return min(shallow, float(np.linalg.norm(x - 0.9)) * 10 - 0.6)
+
+    once = [cross_entropy(robustness, box, np.random.default_rng(s), 400, patience=10**6) for s in range(10)]
+    restarted = [cross_entropy(robustness, box, np.random.default_rng(s), 400) for s in range(10)]
+    assert sum(s.first_failure is not None for s in restarted) > sum(s.first_failure is not None for s in once)
