@@ -10,9 +10,9 @@ robustness-guided optimiser finds one than uniform random search over the same b
 - ``pole between beams``: one pole of radius 5 mm-0.4 m; the failure is touching it;
 - ``wall end at a front corner``: one wall of any angle and length; touching it within 2 cm of one
   of its ends with a front corner of the footprint;
-- ``U-trap``: a U of any orientation; a deadlock with the robot inside the U, in a world where a
-  disk of radius R + D_s can reach the goal;
-- ``Pause trap``: a passage between two parallel walls; a stall in Pause inside it, likewise.
+- ``U-trap``: a U of any orientation; a deadlock rule firing while the robot is inside the U, in a
+  world where a disk of radius R + D_s can reach the goal;
+- ``Pause trap``: a passage between two parallel walls; a stall spent in Pause inside it, likewise.
 """
 
 from __future__ import annotations
@@ -157,7 +157,7 @@ class Planted:
             return 0.0 if miss <= END_TOL_M else miss - END_TOL_M
         assert task.region is not None
         value = trap_robustness(
-            episode, task.region.distance, PLANTED_LIMITS, config.params.period_s, pause=self.failure == "pause"
+            episode, task.goal, task.region.distance, PLANTED_LIMITS, config.params.period_s, pause=self.failure == "pause"
         )
         if value > 0.0:
             return value

@@ -10,9 +10,9 @@ deadlocks it combines the longest stagnation with the progress made toward the g
 The planted failure classes (``proofs.fuzz.planted``) use robustness values that are at most 0
 *exactly* when the episode fails, so that a search can stop on the sign: the least clearance
 (``clearance_robustness``: 0 at a contact, above the contact tolerance otherwise), the margin to the
-deadlock rules (``deadlock_margin``: how far the longest stagnation and the longest stall fell short
-of firing them, 0 when one fired) and, for a trap, that margin plus how far from the trap the
-episode ended (``trap_robustness``).
+deadlock rules (``deadlock_margin``: how far the stagnation and the stall fell short of firing them,
+0 when one fired) and, for a trap, the robustness of "deadlocked while in the trap", which points
+first toward the trap and then into it (``trap_robustness``).
 """
 
 from __future__ import annotations
@@ -22,7 +22,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from nav_impl.sim.deadlock import Limits, ticks
+from nav_impl.geometry import Array
+from nav_impl.sim.deadlock import DeadlockMonitor, Limits, ticks
 from nav_impl.sim.episode import Episode
 
 #: Seconds of look-ahead in the collision robustness (about five control periods).
@@ -73,43 +74,61 @@ def clearance_robustness(episode: Episode, range_max_m: float) -> float:
     return float(min(np.min(c[:n] / (1.0 + BLIND_WEIGHT_PER_M * unseen)), np.min(c[n:], initial=FAR_M)))
 
 
-def _longest_still(episode: Episode, limits: Limits, state: str | None) -> int:
-    """The longest run of control ticks whose command held still (in ``state`` only, unless None)."""
-    cmd = episode.commands
-    still = (np.abs(cmd[:, 0]) <= limits.still_v_mps) & (np.abs(cmd[:, 1]) <= limits.still_omega_radps)
-    if state is not None:
-        still &= np.array([s == state for s in episode.states], dtype=bool)
-    longest = run = 0
-    for flag in still:
-        run = run + 1 if flag else 0
-        longest = max(longest, run)
-    return longest
+#: Weight of the distance to a trap in ``trap_robustness`` (per metre): 0.5 m from the trap weighs
+#: as much as a whole deadlock margin.
+TRAP_WEIGHT_PER_M = 2.0
 
 
-def deadlock_margin(episode: Episode, limits: Limits, period_s: float, *, stall_state: str | None = None) -> float:
-    """``1 - max(stagnation / window, stall / stall_s)`` in [0, 1], both in control ticks: 0 exactly
-    when a deadlock rule fired. With ``stall_state`` only the stall rule counts, and only stalls in
-    that state (a stall in Pause): 0 exactly when such a stall reached ``stall_s``."""
-    dt = period_s
-    stall_ticks = ticks(limits.stall_s, dt) if limits.stall_s > 0 else 0
-    stall = _longest_still(episode, limits, stall_state) / stall_ticks if stall_ticks else 0.0
-    if stall_state is not None:
-        return float(max(0.0, 1.0 - stall))
-    stagnation = round(episode.stagnation_s / dt) / ticks(limits.progress_window_s, dt)
-    return float(max(0.0, 1.0 - max(stagnation, stall)))
+def deadlock_margins(
+    episode: Episode, goal: tuple[float, float], limits: Limits, period_s: float, *, stall_state: str | None = None
+) -> Array:
+    """Per control tick, ``1 - max(stagnation / window, stall / stall_s)`` in [0, 1] (both in ticks),
+    replaying the episode's deadlock monitor: 0 exactly at the tick a deadlock rule fired. With
+    ``stall_state`` only stalls all spent in that state count (a stall in Pause): 0 exactly when one
+    reached ``stall_s``."""
+    gx, gy = goal
+    x0, y0 = float(episode.poses[0, 0]), float(episode.poses[0, 1])
+    monitor = DeadlockMonitor(limits, period_s, float(np.hypot(gx - x0, gy - y0)))
+    stall_ticks = ticks(limits.stall_s, period_s) if limits.stall_s > 0 else 0
+    window_ticks = ticks(limits.progress_window_s, period_s)
+    out = np.empty(len(episode.commands))
+    run = 0
+    for k, ((v, w), state) in enumerate(zip(episode.commands, episode.states)):
+        x, y = float(episode.poses[k, 0]), float(episode.poses[k, 1])
+        monitor.update(k, float(np.hypot(gx - x, gy - y)), float(v), float(w))
+        if stall_state is not None:
+            run = run + 1 if monitor.still and state == stall_state else 0
+            filled = run / stall_ticks if stall_ticks else 0.0
+        else:
+            filled = max((k - monitor.anchor_tick) / window_ticks, monitor.still / stall_ticks if stall_ticks else 0.0)
+        out[k] = max(0.0, 1.0 - filled)
+    return out
+
+
+def deadlock_margin(
+    episode: Episode, goal: tuple[float, float], limits: Limits, period_s: float, *, stall_state: str | None = None
+) -> float:
+    """The least of ``deadlock_margins``: 0 exactly when a deadlock rule fired (1 for an episode of no tick)."""
+    return float(np.min(deadlock_margins(episode, goal, limits, period_s, stall_state=stall_state), initial=1.0))
 
 
 def trap_robustness(
-    episode: Episode, distance: Callable[[float, float], float], limits: Limits, period_s: float, *, pause: bool
+    episode: Episode,
+    goal: tuple[float, float],
+    distance: Callable[[float, float], float],
+    limits: Limits,
+    period_s: float,
+    *,
+    pause: bool,
 ) -> float:
-    """The mean of how near the episode ever came to the trap and how near it ended (``distance`` of
-    a position to the trap, metres) plus its ``deadlock_margin`` (of a stall in Pause when ``pause``):
-    0 exactly when it ended deadlocked in the trap."""
-    x, y, _ = episode.final_pose
-    end = float(distance(x, y))
-    closest = min(end, min(float(distance(px, py)) for px, py in episode.poses[:, :2]))
-    margin = deadlock_margin(episode, limits, period_s, stall_state="Pause" if pause else None)
-    return 0.5 * (closest + end) + margin
+    """``min_k max(TRAP_WEIGHT_PER_M * distance(p_k), margin_k)``: the robustness of "at some tick the
+    robot is in the trap and deadlocked" (of a stall in Pause when ``pause``), with ``distance`` of a
+    position to the trap in metres and ``margin_k`` from ``deadlock_margins``. 0 exactly when a
+    deadlock rule fired while the robot was in the trap; far from the trap it is the weighted
+    closest approach, near it the deadlock margin, so it points first toward the trap, then into it."""
+    margins = deadlock_margins(episode, goal, limits, period_s, stall_state="Pause" if pause else None)
+    near = np.array([TRAP_WEIGHT_PER_M * float(distance(float(px), float(py))) for px, py in episode.poses[: len(margins), :2]])
+    return float(np.min(np.maximum(near, margins), initial=FAR_M))
 
 
 __all__ = [
@@ -118,7 +137,9 @@ __all__ = [
     "REACTION_S",
     "clearance_robustness",
     "collision_robustness",
+    "TRAP_WEIGHT_PER_M",
     "deadlock_margin",
+    "deadlock_margins",
     "deadlock_robustness",
     "goal_progress",
     "trap_robustness",

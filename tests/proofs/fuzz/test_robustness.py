@@ -8,6 +8,7 @@ from dataclasses import replace
 import numpy as np
 
 from nav_impl.controller import Controller
+from nav_impl.sim.deadlock import ticks
 from nav_impl.sim.episode import Episode, run_episode
 from nav_impl.sim.reachability import reachable
 from nav_impl.sim.sonar import sonar_model
@@ -95,28 +96,31 @@ def test_clearance_robustness_prefers_a_close_call_the_sonar_did_not_see() -> No
 
 def test_deadlock_margin_is_zero_exactly_when_a_deadlock_rule_fired() -> None:
     """Over drawn U-trap worlds, the deadlock margin is 0 iff the episode ended in a deadlock, and in [0, 1]."""
-    episodes = [ep for _, _, ep in _samples("U-trap", 40, 5)]
-    assert {ep.outcome for ep in episodes} >= {"deadlock", "reached"}
-    for ep in episodes:
-        m = deadlock_margin(ep, PLANTED_LIMITS, CFG.params.period_s)
+    samples = _samples("U-trap", 40, 5)
+    assert {ep.outcome for _, _, ep in samples} >= {"deadlock", "reached"}
+    for _, task, ep in samples:
+        m = deadlock_margin(ep, task.goal, PLANTED_LIMITS, CFG.params.period_s)
         assert 0.0 <= m <= 1.0 and (m == 0.0) == (ep.outcome == "deadlock"), ep.reason
 
 
 def test_pause_margin_is_zero_exactly_at_a_stall_in_pause() -> None:
-    """Over drawn passage worlds, the Pause-stall margin is 0 iff the episode ended by the stall rule in state Pause."""
-    episodes = [ep for _, _, ep in _samples("Pause trap", 40, 7)]
-    stalls = [ep.reason.startswith("stall") and ep.states[-1] == "Pause" for ep in episodes]
+    """Over drawn passage worlds, the Pause-stall margin is 0 iff the stall rule ended it, every stalled tick in Pause."""
+    samples = _samples("Pause trap", 40, 7)
+    last = ticks(PLANTED_LIMITS.stall_s, CFG.params.period_s)
+    stalls = [ep.reason.startswith("stall") and set(ep.states[-last:]) == {"Pause"} for _, _, ep in samples]
     assert any(stalls) and not all(stalls)
-    for ep, stall in zip(episodes, stalls):
-        assert (deadlock_margin(ep, PLANTED_LIMITS, CFG.params.period_s, stall_state="Pause") == 0.0) == stall, ep.reason
+    for (_, task, ep), stall in zip(samples, stalls):
+        margin = deadlock_margin(ep, task.goal, PLANTED_LIMITS, CFG.params.period_s, stall_state="Pause")
+        assert (margin == 0.0) == stall, ep.reason
 
 
 def test_trap_robustness_is_at_most_zero_exactly_when_trapped_inside() -> None:
-    """Over drawn U-trap worlds, the class robustness is <= 0 iff the robot deadlocked inside the U of a feasible world."""
+    """Over drawn U-trap worlds, the robustness is <= 0 iff a deadlock rule fired with the robot in the U of a feasible world."""
     samples = _samples("U-trap", 60, 11)
     for planted, task, ep in samples:
         assert task.region is not None
-        inside = task.region.distance(*ep.final_pose[:2]) == 0.0
+        # The pose whose scan issued the last command: where the robot stood when the rule fired.
+        inside = task.region.distance(*ep.poses[len(ep.commands) - 1, :2]) == 0.0
         trapped = ep.outcome == "deadlock" and inside and reachable(task.world, task.start[:2], task.goal, zone_m(CFG.params))
         assert (planted.robustness(task, ep, CFG) <= 0.0) == trapped, ep.reason
 
