@@ -8,7 +8,7 @@ uniform random search and the cross-entropy optimiser (``proofs.fuzz.optimise.cr
 guided by ``proofs.fuzz.robustness``) search the same box with the same budget, and optionally
 hypothesis with ``target()`` over the same box. Prints the examples each needed to its first
 failure (">N": none in N), the medians over seeds and the ratio guided / uniform (target <= 0.2).
-Run: python benchmarks/bench_robustness.py [--seeds 10] [--budget 2000] [--sensor ray] [--hypothesis]
+Run: python benchmarks/bench_robustness.py [--seeds 10] [--budget 3000] [--sensor ray] [--hypothesis]
 """
 
 from __future__ import annotations
@@ -72,7 +72,7 @@ def main() -> None:
     """Measure and print."""
     ap = argparse.ArgumentParser()
     ap.add_argument("--seeds", type=int, default=10)
-    ap.add_argument("--budget", type=int, default=2000, help="examples per search")
+    ap.add_argument("--budget", type=int, default=3000, help="examples per search")
     ap.add_argument("--sensor", default="ray")
     ap.add_argument("--hypothesis", action="store_true", help="also hypothesis with target() over the same box")
     ap.add_argument("--only", default="", help="only classes whose name contains this")

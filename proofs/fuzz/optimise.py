@@ -64,11 +64,11 @@ def cross_entropy(
     rng: np.random.Generator,
     budget: int,
     *,
-    population: int = 10,
-    elite: float = 0.3,
+    population: int = 6,
+    elite: float = 0.34,
     smoothing: float = 0.7,
     min_std: float = 0.02,
-    patience: int = 3,
+    patience: int = 4,
 ) -> Search:
     """Minimise ``robustness`` over ``box`` with the cross-entropy method, stopping at the first
     point of robustness <= 0 or after ``budget`` evaluations. ``smoothing`` blends each refit

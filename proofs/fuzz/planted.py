@@ -11,8 +11,10 @@ robustness-guided optimiser finds one than uniform random search over the same b
 - ``wall end at a front corner``: one wall of any angle and length; touching it within 2 cm of one
   of its ends with a front corner of the footprint;
 - ``U-trap``: a U of any orientation; a deadlock rule firing while the robot is inside the U, in a
-  world where a disk of radius R + D_s can reach the goal;
-- ``Pause trap``: a passage between two parallel walls; a stall spent in Pause inside it, likewise.
+  world where the goal lies behind the U's back wall and a disk of radius R + D_s can reach it;
+- ``Pause trap``: a passage between two parallel walls 0.4-3 m apart; a stall spent in Pause inside
+  it, in a world where the straight route to the goal runs through the passage and a disk of radius
+  R + D_s can reach the goal.
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ from nav_impl.sim.reachability import reachable
 from nav_impl.sim.sonar import sonar_model
 from nav_impl.sim.world import Circle, Obstacle, Segment, World
 from proofs.fuzz.optimise import Box
-from proofs.fuzz.robustness import FAR_M, clearance_robustness, trap_robustness
+from proofs.fuzz.robustness import FAR_M, TRAP_WEIGHT_PER_M, clearance_robustness, trap_robustness
 from spec.configs import Config
 from spec.derived import zone_m
 
@@ -73,6 +75,9 @@ class Task:
     start: Pose
     goal: tuple[float, float]
     region: Region | None = None
+    #: How far (m) the world is from the class's own condition on it (0: it holds): the goal behind
+    #: a U's back wall, the straight route through a passage.
+    unmet_m: float = 0.0
 
 
 def _along(u: float, length_m: float) -> float:
@@ -104,7 +109,11 @@ def _u_trap(x: Array) -> Task:
     corners = [(-depth / 2, width / 2), (depth / 2, width / 2), (depth / 2, -width / 2), (-depth / 2, -width / 2)]
     q = [_turned(px, py, angle, cx, yc) for px, py in corners]
     walls: list[Obstacle] = [Segment(*q[k], *q[k + 1]) for k in range(3)]
-    return Task(World(tuple(walls)), (0.0, 0.0, heading), (length, 0.0), Region(cx, yc, angle, depth / 2, width / 2))
+    # Behind the back wall: the strip of the U's width reaching 3 m beyond it.
+    bx, by = _turned(depth / 2 + 1.5, 0.0, angle, cx, yc)
+    behind = Region(bx, by, angle, 1.5, width / 2).distance(length, 0.0)
+    region = Region(cx, yc, angle, depth / 2, width / 2)
+    return Task(World(tuple(walls)), (0.0, 0.0, heading), (length, 0.0), region, behind)
 
 
 def _pause_trap(x: Array) -> Task:
@@ -115,7 +124,10 @@ def _pause_trap(x: Array) -> Task:
         a = _turned(-long / 2, side * width / 2, angle, cx, yc)
         b = _turned(long / 2, side * width / 2, angle, cx, yc)
         walls.append(Segment(*a, *b))
-    return Task(World(tuple(walls)), (0.0, 0.0, heading), (length, 0.0), Region(cx, yc, angle, long / 2, width / 2))
+    region = Region(cx, yc, angle, long / 2, width / 2)
+    # On the way: the straight route from start to goal runs through the passage.
+    off_route = min(region.distance(t * length, 0.0) for t in np.linspace(0.0, 1.0, 41))
+    return Task(World(tuple(walls)), (0.0, 0.0, heading), (length, 0.0), region, float(off_route))
 
 
 def _at_front_corner_of_wall_end(task: Task, episode: Episode, fp: Footprint) -> float:
@@ -156,9 +168,10 @@ class Planted:
             miss = _at_front_corner_of_wall_end(task, episode, fp)
             return 0.0 if miss <= END_TOL_M else miss - END_TOL_M
         assert task.region is not None
-        value = trap_robustness(
-            episode, task.goal, task.region.distance, PLANTED_LIMITS, config.params.period_s, pause=self.failure == "pause"
-        )
+        pause = self.failure == "pause"
+        trapped = trap_robustness(episode, task.goal, task.region.distance, PLANTED_LIMITS, config.params.period_s, pause=pause)
+        # Both must hold, trapped and the class's condition on the world: the robustness of a conjunction.
+        value = max(trapped, TRAP_WEIGHT_PER_M * task.unmet_m)
         if value > 0.0:
             return value
         # Trapped, but it counts only where a disk of radius R + D_s could have reached the goal.

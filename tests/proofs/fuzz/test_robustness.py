@@ -115,14 +115,24 @@ def test_pause_margin_is_zero_exactly_at_a_stall_in_pause() -> None:
 
 
 def test_trap_robustness_is_at_most_zero_exactly_when_trapped_inside() -> None:
-    """Over drawn U-trap worlds, the robustness is <= 0 iff a deadlock rule fired with the robot in the U of a feasible world."""
-    samples = _samples("U-trap", 60, 11)
+    """Over drawn U-trap worlds and a found one, robustness <= 0 iff a deadlock fired in the U, goal behind, world feasible."""
+    [planted] = [p for p in PLANTED if p.name == "U-trap"]
+    runner = Runner(planted, CFG, "ray")
+    found = cross_entropy(runner.robustness, planted.box, np.random.default_rng(6), 60)
+    task, ep = runner.episode(np.array(found.best_point))
+    assert found.first_failure is not None and ep is not None
+    samples = [(planted, task, ep), *_samples("U-trap", 60, 11)]
+    verdicts = []
     for planted, task, ep in samples:
         assert task.region is not None
         # The pose whose scan issued the last command: where the robot stood when the rule fired.
         inside = task.region.distance(*ep.poses[len(ep.commands) - 1, :2]) == 0.0
-        trapped = ep.outcome == "deadlock" and inside and reachable(task.world, task.start[:2], task.goal, zone_m(CFG.params))
+        behind = task.unmet_m == 0.0
+        feasible = reachable(task.world, task.start[:2], task.goal, zone_m(CFG.params))
+        trapped = ep.outcome == "deadlock" and inside and behind and feasible
         assert (planted.robustness(task, ep, CFG) <= 0.0) == trapped, ep.reason
+        verdicts.append(trapped)
+    assert verdicts[0] and not all(verdicts)
 
 
 def test_region_distance_is_zero_inside_and_euclidean_outside() -> None:
