@@ -7,7 +7,8 @@ anywhere within 1.5 m of the route, any orientation), so a failure is rare for u
 as in a real campaign; ``benchmarks/bench_robustness.py`` measures how much sooner the
 robustness-guided optimiser finds one than uniform random search over the same box.
 
-- ``pole between beams``: one pole of radius 5 mm-0.4 m; the failure is touching it;
+- ``pole between beams``: one pole of radius 5 mm-0.4 m; the failure is touching it at a point
+  between two beams (the finding's sector ``gap i-j``, ``nav_impl.sim.contact``);
 - ``wall end at a front corner``: one wall of any angle and length; touching it within 2 cm of one
   of its ends with a front corner of the footprint;
 - ``U-trap``: a U of any orientation; a deadlock rule firing while the robot is inside the U, in a
@@ -29,12 +30,12 @@ from nav_impl.controller import Controller
 from nav_impl.fast import run_episode
 from nav_impl.geometry import Array
 from nav_impl.sim.collision import Footprint, clearance
-from nav_impl.sim.contact import touching_point
+from nav_impl.sim.contact import contact_sector, touching_point
 from nav_impl.sim.deadlock import Limits
 from nav_impl.sim.episode import Episode
 from nav_impl.sim.kinematics import Pose
 from nav_impl.sim.reachability import reachable
-from nav_impl.sim.sonar import sonar_model
+from nav_impl.sim.sonar import SonarModel, sonar_model
 from nav_impl.sim.world import Circle, Obstacle, Segment, World
 from proofs.fuzz.optimise import Box
 from proofs.fuzz.robustness import FAR_M, TRAP_WEIGHT_PER_M, clearance_robustness, trap_robustness
@@ -45,6 +46,8 @@ from spec.derived import zone_m
 PLANTED_LIMITS = Limits(time_limit_s=60.0, stall_s=3.0, progress_window_s=15.0, progress_m=0.05)
 #: How near a wall's end the touching point of a "wall end" collision lies.
 END_TOL_M = 0.02
+#: Robustness of a collision of another class (a pole touched inside a beam or beside the array): just above 0.
+OTHER_M = 0.005
 #: Robustness of a point whose task is invalid (the start footprint or the goal blocked).
 INVALID = FAR_M
 
@@ -154,13 +157,17 @@ class Planted:
     name: str
     box: Box
     task: Callable[[Array], Task]
-    failure: str  # "collision", "wall end", "deadlock" (inside the region) or "pause" (a stall in Pause inside it)
+    failure: str  # "gap collision", "wall end", "deadlock" (inside the region) or "pause" (a stall in Pause inside it)
 
-    def robustness(self, task: Task, episode: Episode, config: Config) -> float:
-        """The class's robustness of an episode: at most 0 exactly when it shows the class's failure."""
+    def robustness(self, task: Task, episode: Episode, config: Config, sonar: SonarModel) -> float:
+        """The class's robustness of an episode under ``sonar``: at most 0 exactly when it shows the class's failure."""
         fp = Footprint.of(config.params)
-        if self.failure == "collision":
-            return clearance_robustness(episode, config.params.range_max_m)
+        if self.failure == "gap collision":
+            if episode.contact is None:
+                return clearance_robustness(episode, config.params.range_max_m)
+            ob = task.world.obstacles[episode.contact.obstacle]
+            where = contact_sector(ob, fp, episode.contact.pose, config.params, sonar.aperture_rad)
+            return 0.0 if where.startswith("gap") else OTHER_M
         if self.failure == "wall end":
             if episode.contact is None:
                 return clearance_robustness(episode, config.params.range_max_m)
@@ -185,7 +192,7 @@ def _box(*sides: tuple[str, float, float]) -> Box:
 _ROUTE = (("goal_m", 1.5, 5.5), ("heading_rad", -math.pi, math.pi), ("x_m", -5.0, 5.0), ("y_m", -5.0, 5.0))
 
 PLANTED = (
-    Planted("pole between beams", _box(*_ROUTE, ("radius_m", 0.005, 0.4)), _pole, "collision"),
+    Planted("pole between beams", _box(*_ROUTE, ("radius_m", 0.005, 0.4)), _pole, "gap collision"),
     Planted(
         "wall end at a front corner",
         _box(*_ROUTE, ("angle_rad", -math.pi, math.pi), ("wall_m", 0.2, 3.0)),
@@ -231,7 +238,7 @@ class Runner:
     def robustness(self, x: Array) -> float:
         """At most 0 exactly when the point's episode shows the class's failure (an invalid task: ``INVALID``)."""
         task, ep = self.episode(x)
-        return INVALID if ep is None else self.planted.robustness(task, ep, self.config)
+        return INVALID if ep is None else self.planted.robustness(task, ep, self.config, self.sonar)
 
 
 __all__ = ["END_TOL_M", "INVALID", "PLANTED", "PLANTED_LIMITS", "Planted", "Region", "Runner", "Task"]

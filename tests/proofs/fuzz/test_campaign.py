@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from dataclasses import replace
 from pathlib import Path
 
@@ -14,6 +15,7 @@ from proofs.fuzz import obligations, paper_obligations
 from proofs.fuzz.campaign import Property, run_campaign
 from proofs.records import FuzzDetails, FuzzWitness, SimDetails
 from proofs.results import Result, Verdict
+from proofs.run.acceptance import DEFAULT_FILE, load_acceptances
 from spec.configs import CONFIGS, select
 from spec.errors import InputError
 
@@ -127,3 +129,11 @@ def test_one_seed_campaign_has_no_stability_record() -> None:
         "SIM-NO-COLLISION", CORRECTED, "ray", examples=2, seed=0, budget_s=60, save_dir=None, families=("clutter",)
     )
     assert isinstance(out.details, FuzzDetails) and out.details.stability is None
+
+
+def test_no_accepted_reason_claims_a_model_finds_no_collision() -> None:
+    """No reason in the shipped accept file claims a sonar model finds no collision (campaigns refute that at some seeds)."""
+    root = Path(__file__).resolve().parents[3]
+    claim = re.compile(r"\b(no|never an?|without)\s+(collision|contact)", re.IGNORECASE)
+    reasons = [a.reason for a in load_acceptances(root / DEFAULT_FILE)]
+    assert reasons and not [r for r in reasons if claim.search(r)]

@@ -8,6 +8,8 @@ from dataclasses import replace
 import numpy as np
 
 from nav_impl.controller import Controller
+from nav_impl.sim.collision import Footprint
+from nav_impl.sim.contact import contact_sector
 from nav_impl.sim.deadlock import ticks
 from nav_impl.sim.episode import Episode, run_episode
 from nav_impl.sim.reachability import reachable
@@ -130,8 +132,26 @@ def test_trap_robustness_is_at_most_zero_exactly_when_trapped_inside() -> None:
         behind = task.unmet_m == 0.0
         feasible = reachable(task.world, task.start[:2], task.goal, zone_m(CFG.params))
         trapped = ep.outcome == "deadlock" and inside and behind and feasible
-        assert (planted.robustness(task, ep, CFG) <= 0.0) == trapped, ep.reason
+        assert (planted.robustness(task, ep, CFG, runner.sonar) <= 0.0) == trapped, ep.reason
         verdicts.append(trapped)
+    assert verdicts[0] and not all(verdicts)
+
+
+def test_pole_robustness_is_at_most_zero_exactly_at_a_touch_between_beams() -> None:
+    """Over drawn pole worlds and a found one, the class robustness is <= 0 iff the pole was touched at a point in a gap."""
+    [planted] = [p for p in PLANTED if p.name == "pole between beams"]
+    runner = Runner(planted, CFG, "ray")
+    found = cross_entropy(runner.robustness, planted.box, np.random.default_rng(3), 200)
+    hit_task, hit = runner.episode(np.array(found.best_point))
+    assert found.first_failure is not None and hit is not None
+    fp = Footprint.of(CFG.params)
+    verdicts = []
+    for _, task, ep in [(planted, hit_task, hit), *_samples("pole between beams", 60, 13)]:
+        gap = ep.contact is not None and contact_sector(
+            task.world.obstacles[ep.contact.obstacle], fp, ep.contact.pose, CFG.params, runner.sonar.aperture_rad
+        ).startswith("gap")
+        assert (planted.robustness(task, ep, CFG, runner.sonar) <= 0.0) == gap, ep.reason
+        verdicts.append(gap)
     assert verdicts[0] and not all(verdicts)
 
 
@@ -149,7 +169,7 @@ def test_cross_entropy_finds_a_planted_wall_end_collision_in_a_small_budget() ->
     found = cross_entropy(runner.robustness, planted.box, np.random.default_rng(0), 300)
     assert found.first_failure is not None and found.best_robustness <= 0.0
     task, ep = runner.episode(np.array(found.best_point))
-    assert ep is not None and ep.outcome == "collision" and planted.robustness(task, ep, CFG) <= 0.0
+    assert ep is not None and ep.outcome == "collision" and planted.robustness(task, ep, CFG, runner.sonar) <= 0.0
 
 
 def test_cross_entropy_restarts_out_of_a_basin_without_a_failure() -> None:
