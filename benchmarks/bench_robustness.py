@@ -33,7 +33,7 @@ CONFIG = CONFIGS["corrected"]
 
 def _hypothesis_search(runs: Runner, seed: int, budget: int) -> Search:
     box = runs.planted.box
-    count, best = [0], [math.inf]
+    count, best, hit = [0], [math.inf], [0]
 
     class Found(Exception):
         pass
@@ -44,23 +44,29 @@ def _hypothesis_search(runs: Runner, seed: int, budget: int) -> Search:
         deadline=None,
         derandomize=False,
         suppress_health_check=list(HealthCheck),
+        report_multiple_bugs=False,
         phases=(Phase.generate, Phase.target),
     )
     @hypothesis_seed(seed)
     @given(st.tuples(*(st.floats(lo, hi) for lo, hi in zip(box.low, box.high))))
     def search(x: tuple[float, ...]) -> None:
+        if hit[0]:
+            raise Found  # hypothesis replays its failing example: fail again without counting it
+        if count[0] >= budget:
+            return  # hypothesis may run past max_examples: the same budget as the other arms
         count[0] += 1
         r = runs.robustness(np.array(x))
         best[0] = min(best[0], r)
         target(-r, label="robustness")
         if r <= 0.0:
+            hit[0] = count[0]
             raise Found
 
     with pinned_constants():
         try:
             search()
         except Found:
-            return Search(count[0], count[0], 0.0, ())
+            return Search(hit[0], hit[0], 0.0, ())
     return Search(None, count[0], best[0], ())
 
 
