@@ -3,7 +3,7 @@
 Each class (``proofs.fuzz.planted``) is a wide box of world parameters hiding one way the corrected
 controller fails: a pole touched between two beams, a wall end touched at a front corner, a
 deadlock inside a U, a stall in Pause inside a passage. The obstacle lies anywhere in the 10 x 10 m
-room around the route, so a failure is rare for uniform sampling (0.1-0.4 % of the box). For each seed,
+room around the route, so a failure is rare for uniform sampling (0.03-0.7 % of the box). For each seed,
 uniform random search and the cross-entropy optimiser (``proofs.fuzz.optimise.cross_entropy``,
 guided by ``proofs.fuzz.robustness``) search the same box with the same budget, and optionally
 hypothesis with ``target()`` over the same box. Prints the examples each needed to its first
