@@ -324,6 +324,30 @@ Tree = Branch | Leaf
 Node = Expr | Cond | Tree
 
 
+def _hash_once(structural: Callable[[Any], int]) -> Callable[[Any], int]:
+    """A node's structural hash, computed once and kept on the node: the folds memoise by node,
+    and an uncached frozen-dataclass hash re-walks the whole subtree (a DAG unfolded) each time."""
+
+    def __hash__(self: Any) -> int:
+        h = self.__dict__.get("_hash")
+        if h is None:
+            h = structural(self)
+            object.__setattr__(self, "_hash", h)
+        return cast(int, h)
+
+    return __hash__
+
+
+def _state(self: Any) -> dict[str, Any]:
+    # The cached hash never travels: string hashes differ between interpreters.
+    return {k: v for k, v in self.__dict__.items() if k != "_hash"}
+
+
+for _cls in Node.__args__:
+    _cls.__hash__ = _hash_once(_cls.__hash__)
+    _cls.__getstate__ = _state
+
+
 # ---- the fold ----------------------------------------------------------------------------------
 
 E = TypeVar("E")

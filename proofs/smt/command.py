@@ -436,9 +436,29 @@ class _Lazy(DoubleArithmetic):
         super().__init__(point, values, flavour)
         self.distances = distances
         self.pairwise = pairwise  # the monotonicity facts between products (many: only where a bound needs them)
-        self.axioms: list[z3.BoolRef] = []
         self.ops: list[tuple[str, tuple[z3.FPRef, ...], z3.FPRef]] = []
         self._memo: dict[tuple[str, tuple[int, ...]], z3.FPRef] = {}
+        self._facts: dict[int, list[z3.BoolRef]] = {}  # by the fresh result's id: its IEEE facts
+
+    def _fact(self, r: z3.FPRef, facts: Sequence[z3.BoolRef]) -> None:
+        self._facts.setdefault(r.get_id(), []).extend(facts)
+
+    def cone(self, roots: Sequence[z3.ExprRef]) -> tuple[list[z3.BoolRef], list[tuple[str, tuple[z3.FPRef, ...], z3.FPRef]]]:
+        """The facts and operations of the fresh results ``roots`` depend on (through the facts
+        of each, which name its operands). Leaving the others out is sound: they only constrain
+        results the question never mentions, and each is satisfiable by the true IEEE value."""
+        seen: set[int] = set()
+        todo = [x for root in roots for x in _constants(root)]
+        facts: list[z3.BoolRef] = []
+        while todo:
+            x = todo.pop()
+            if x.get_id() in seen:
+                continue
+            seen.add(x.get_id())
+            for f in self._facts.get(x.get_id(), ()):
+                facts.append(f)
+                todo += _constants(f)
+        return facts, [op for op in self.ops if op[2].get_id() in seen]
 
     def dist(self, i: int) -> z3.FPRef:
         return self.distances[i]
@@ -457,7 +477,7 @@ class _Lazy(DoubleArithmetic):
             return fp(_evaluate("add", self.flavour, [to_float(a), to_float(b)]))
         r, new = self._fresh("add", (a, b))
         if new:
-            self.axioms += _sum_facts(a, b, r)
+            self._fact(r, _sum_facts(a, b, r))
         return r
 
     def sub(self, a: z3.FPRef, b: z3.FPRef) -> z3.FPRef:
@@ -468,7 +488,7 @@ class _Lazy(DoubleArithmetic):
             return fp(to_float(a) * to_float(b))
         r, new = self._fresh("mul", (a, b))
         if new:
-            self.axioms += _product_facts(a, b, r)
+            self._fact(r, _product_facts(a, b, r))
             if self.pairwise:
                 self._monotone(r, a, b)
         return r
@@ -478,7 +498,7 @@ class _Lazy(DoubleArithmetic):
             return fp(_ieee_div(to_float(a), to_float(b)))
         r, new = self._fresh("div", (a, b))
         if new:
-            self.axioms += _quotient_facts(a, b, r)
+            self._fact(r, _quotient_facts(a, b, r))
         return r
 
     def _monotone(self, r: z3.FPRef, a: z3.FPRef, b: z3.FPRef) -> None:
@@ -492,25 +512,25 @@ class _Lazy(DoubleArithmetic):
             for x, y, x2, y2 in ((a, b, a2, b2), (b, a, a2, b2), (a, b, b2, a2), (b, a, b2, a2)):
                 same = z3.fpEQ(z3.fpAbs(x), z3.fpAbs(x2))
                 fine = z3.Not(z3.Or(z3.fpIsNaN(x), z3.fpIsNaN(y), z3.fpIsNaN(y2), z3.fpIsInf(x)))
-                self.axioms.append(
-                    z3.Implies(z3.And(fine, same, z3.fpLEQ(z3.fpAbs(y), z3.fpAbs(y2))), z3.fpLEQ(z3.fpAbs(r), z3.fpAbs(r2)))
-                )
-                self.axioms.append(
-                    z3.Implies(z3.And(fine, same, z3.fpLEQ(z3.fpAbs(y2), z3.fpAbs(y))), z3.fpLEQ(z3.fpAbs(r2), z3.fpAbs(r)))
-                )
+                pair = [
+                    z3.Implies(z3.And(fine, same, z3.fpLEQ(z3.fpAbs(y), z3.fpAbs(y2))), z3.fpLEQ(z3.fpAbs(r), z3.fpAbs(r2))),
+                    z3.Implies(z3.And(fine, same, z3.fpLEQ(z3.fpAbs(y2), z3.fpAbs(y))), z3.fpLEQ(z3.fpAbs(r2), z3.fpAbs(r))),
+                ]
+                self._fact(r, pair)
+                self._fact(r2, pair)
 
     def call(self, name: str, args: Sequence[z3.FPRef]) -> z3.FPRef:
         if all(_is_const(a) for a in args):
             return fp(_libm(name, self.flavour, [to_float(a) for a in args]))
         r, new = self._fresh(name, tuple(args))
         if new:
-            self.axioms += _libm_facts(name, tuple(args), r)
+            self._fact(r, _libm_facts(name, tuple(args), r))
         return r
 
-    def refine(self, model: z3.ModelRef) -> list[z3.BoolRef]:
-        """The true value of every operation at the model's operands, where the model is wrong."""
+    def refine(self, model: z3.ModelRef, ops: Sequence[tuple[str, tuple[z3.FPRef, ...], z3.FPRef]]) -> list[z3.BoolRef]:
+        """The true value of each of ``ops`` at the model's operands, where the model is wrong."""
         out = []
-        for op, args, r in self.ops:
+        for op, args, r in ops:
             vals = [to_float(model.eval(a, model_completion=True)) for a in args]
             true = _evaluate(op, self.flavour, vals)
             got = to_float(model.eval(r, model_completion=True))
@@ -519,6 +539,104 @@ class _Lazy(DoubleArithmetic):
             at = z3.And([_is(a, x) for a, x in zip(args, vals)])
             out.append(z3.Implies(at, _is(r, true)))
         return out
+
+
+def _constants(e: z3.ExprRef) -> list[z3.ExprRef]:
+    """The uninterpreted constants (inputs and fresh results) in ``e``."""
+    out, seen, todo = [], set(), [e]
+    while todo:
+        x = todo.pop()
+        if x.get_id() in seen:
+            continue
+        seen.add(x.get_id())
+        if z3.is_const(x) and x.decl().kind() == z3.Z3_OP_UNINTERPRETED:
+            out.append(x)
+        todo += x.children()
+    return out
+
+
+#: One case of a formula: the If conditions it assumes (by id, with their truth) and the guards
+#: and If-free formula they leave.
+_Case = tuple[dict[int, bool], tuple[z3.BoolRef, ...], z3.ExprRef]
+
+#: More cases than this and a question is asked whole (the split would cost more than it saves).
+MAX_CASES = 256
+
+
+def cases(e: z3.ExprRef) -> list[tuple[z3.BoolRef, ...]] | None:
+    """``e`` split at its If-then-else nodes into cases, each as the conjunction (a tuple) of its
+    guards (the If conditions, whole) and the formula left with those branches taken; a case z3's
+    simplifier finds false is left out, so [] means ``e`` is unsatisfiable. The cases'
+    disjunction is equivalent to ``e`` (a condition met twice takes one truth value per case).
+    None when there are more than MAX_CASES."""
+    has_if: dict[int, bool] = {}
+
+    def ite_in(x: z3.ExprRef) -> bool:
+        k = x.get_id()
+        if k not in has_if:
+            has_if[k] = z3.is_app_of(x, z3.Z3_OP_ITE) or any(ite_in(c) for c in x.children())
+        return has_if[k]
+
+    class _TooMany(Exception):
+        pass
+
+    count = [0]
+
+    def split(x: z3.ExprRef, assign: dict[int, bool], guards: tuple[z3.BoolRef, ...]) -> list[_Case]:
+        if not ite_in(x):
+            return [(assign, guards, x)]
+        if z3.is_app_of(x, z3.Z3_OP_ITE):
+            # The condition stays whole (a guard): splitting the minima's If chains inside it
+            # would multiply cases without telling the branches of the command apart.
+            c, k = x.arg(0), x.arg(0).get_id()
+            if k in assign:
+                return split(x.arg(1) if assign[k] else x.arg(2), assign, guards)
+            out: list[_Case] = []
+            for truth in (True, False):
+                lit = c if truth else z3.Not(c)
+                out += split(x.arg(1) if truth else x.arg(2), {**assign, k: truth}, (*guards, lit))
+            count[0] += len(out)
+            if count[0] > 64 * MAX_CASES:
+                raise _TooMany
+            return out
+        partial: list[tuple[dict[int, bool], tuple[z3.BoolRef, ...], list[z3.ExprRef]]] = [(assign, guards, [])]
+        for child in x.children():
+            partial = [(a2, g2, [*vals, cv]) for a, g, vals in partial for a2, g2, cv in split(child, a, g)]
+            if len(partial) > 64 * MAX_CASES:
+                raise _TooMany
+        return [(a, g, x.decl()(*vals)) for a, g, vals in partial]
+
+    try:
+        found = split(e, {}, ())
+    except _TooMany:
+        return None
+    out = []
+    for assign, guards, formula in found:
+        # A guard may hold an If whose condition the case decides later: take that branch.
+        conj = (*(_resolved(g, assign) for g in guards), formula)
+        if not z3.is_false(z3.simplify(z3.And(*conj))):
+            out.append(conj)
+    return out if len(out) <= MAX_CASES else None
+
+
+def _resolved(e: z3.ExprRef, assign: dict[int, bool]) -> z3.ExprRef:
+    """``e`` with every If whose condition ``assign`` decides replaced by the branch taken."""
+    memo: dict[int, z3.ExprRef] = {}
+
+    def go(x: z3.ExprRef) -> z3.ExprRef:
+        k = x.get_id()
+        if k not in memo:
+            if z3.is_app_of(x, z3.Z3_OP_ITE) and x.arg(0).get_id() in assign:
+                memo[k] = go(x.arg(1) if assign[x.arg(0).get_id()] else x.arg(2))
+            elif x.num_args() == 0:
+                memo[k] = x
+            else:
+                kids = [go(c) for c in x.children()]
+                same = all(a.eq(b) for a, b in zip(kids, x.children()))
+                memo[k] = x if same else x.decl()(*kids)
+        return memo[k]
+
+    return go(e)
 
 
 def _same_double(a: float, b: float) -> bool:
@@ -718,13 +836,19 @@ class _Asker:
         states = [State.Pause] if "pause" in forbid.premise else list(State)
         if scaled and any(e != eq5_distance(self.params, i) for i, e in enumerate(self.program.pipe.distances)):
             return "unknown", None, "the pipeline's D_i are not Eq. 5 as written (no reference to bound the speed by)"
+        # Each state's violation, split at its If-then-else nodes (the limiter, the law's branches,
+        # the stops): the cases z3's simplifier refutes need no solver; the rest are asked as one
+        # disjunction, with the IEEE facts of only the operations they depend on.
         bad: dict[State, tuple[_Lazy, z3.BoolRef]] = {}
         for state in states:
             arith, term = terms()
             cmd = self.program.pipe.command(state)
             v, w = term.expr(cmd.v), term.expr(cmd.omega)
             b = z3.simplify(self.z3face.violation(forbid.violation, v, w, p.xi, self._bound(term) if scaled else None))
-            if not z3.is_false(b):
+            split = None if z3.is_false(b) else cases(b)
+            if split is not None:
+                b = z3.Or([z3.And(*conj) for conj in split])
+            if not z3.is_false(b) and split != []:
                 bad[state] = (arith, b)
         if not bad:
             return "absent", None, ""
@@ -737,19 +861,10 @@ class _Asker:
             return "absent", None, ""
         notes: list[str] = []
         for state, (arith, b) in bad.items():
+            facts, ops = arith.cone([b])
             s = z3.Solver()
-            s.add(*cons, *premise, tree.is_state(state))
-            r = self._check(s)
-            if r == z3.unsat:
-                continue
-            if r != z3.sat:
-                notes.append(f"{state.value}: {'time budget spent' if r is None else s.reason_unknown()}")
-                continue
-            found = self._replayed(forbid, enc, s.model(), state)
-            if found is not None:
-                return "found", found, ""
-            s.add(b, *arith.axioms)
-            status, found, note = self._refine(s, forbid, enc, arith, state)
+            s.add(*cons, *premise, tree.is_state(state), b, *facts)
+            status, found, note = self._refine(s, forbid, enc, arith, ops, state)
             if status == "found":
                 return status, found, ""
             if status == "unknown":
@@ -764,7 +879,13 @@ class _Asker:
         return term.expr(Mul(mu, Param("v_max_mps")))
 
     def _refine(
-        self, s: z3.Solver, forbid: Forbid, enc: DoubleEncoding, arith: _Lazy, state: State
+        self,
+        s: z3.Solver,
+        forbid: Forbid,
+        enc: DoubleEncoding,
+        arith: _Lazy,
+        ops: Sequence[tuple[str, tuple[z3.FPRef, ...], z3.FPRef]],
+        state: State,
     ) -> tuple[str, _Found | None, str]:
         search = Search()
         for _ in range(ROUNDS):
@@ -780,7 +901,7 @@ class _Asker:
             if found is not None:
                 return "found", found, ""
             _, refine = enc.concretize(m, search)
-            more = refine + arith.refine(m)
+            more = refine + arith.refine(m, ops)
             if not more:
                 return "unknown", None, "a model that does not replay and nothing left to refine"
             s.add(*more)

@@ -171,3 +171,40 @@ def test_a_controller_bug_below_the_tree_makes_prove_fail_with_a_replayed_witnes
     assert r["verdict"] == "refuted", r["message"]
     witness = r["witness"]
     assert isinstance(witness, dict) and witness["command"]["violated_by"]
+
+
+def test_the_cases_of_a_formula_are_equivalent_to_it() -> None:
+    """The disjunction of a formula's If cases is equivalent to the formula (z3 proves it)."""
+    import z3
+
+    from proofs.smt.command import cases
+
+    x, y = z3.FPs("x y", z3.Float64())
+    bound = z3.FPVal(0.3, z3.Float64())
+    v = z3.If(z3.fpLEQ(z3.fpAbs(x), bound), x, z3.If(z3.fpGT(x, y), bound, y))
+    e = z3.Or(z3.fpGT(v, y), z3.fpIsNaN(v))
+    split = cases(e)
+    assert split is not None and len(split) > 1
+    s = z3.Solver()
+    s.add(z3.Not(e == z3.Or([z3.And(*c) for c in split])))
+    assert s.check() == z3.unsat
+
+
+def test_a_limited_command_never_needs_the_solver_for_its_bound() -> None:
+    """Every case of |limited(x)| > bound is false to z3's simplifier: no case is left to ask."""
+    import z3
+
+    from proofs.smt.command import cases
+
+    x = z3.FP("x", z3.Float64())
+    b = z3.FPVal(0.3, z3.Float64())
+    limited = z3.If(
+        z3.fpLEQ(z3.fpAbs(x), b),
+        x,
+        z3.If(
+            z3.fpLT(z3.fpAbs(x), z3.fpPlusInfinity(z3.Float64())),
+            z3.If(z3.fpGT(x, z3.FPVal(0.0, z3.Float64())), b, -b),
+            z3.FPVal(0.0, z3.Float64()),
+        ),
+    )
+    assert cases(z3.Not(z3.fpLEQ(z3.fpAbs(limited), b))) == []
