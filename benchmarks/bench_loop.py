@@ -1,5 +1,7 @@
 """Closed-loop step cost, side by side in one process: IR-SIM, navproof's reference step, the
-compiled single robot, the compiled batch and a bare ray-cast kernel, on the same world.
+compiled single robot, the compiled batch and two bare ray-cast kernels, on the same world: the
+exact cast of every ray against every obstacle, and the loop's own cast (the sector index, rebuilt
+as the robot moves) along the single robots' trajectories.
 
 The world: a 10 x 10 m room (4 walls) with 20 poles, 8 beams of 4 m, dt 0.1 s. Each round times
 every contender once, in turn (interleaved, so machine load hits all alike); the script prints each
@@ -168,6 +170,16 @@ def main() -> None:
     rays_poses = np.array(starts)
     rays_out = np.empty((len(starts), 8))
     mod.ray_kernel(rays_poses, pw.segs, pw.circ, mount, RANGE_M, rays_out)
+    track = np.concatenate([loop.run_episode(ctl, world, s, goal, sonar, limits=LIMITS).poses for s in starts[:16]])
+    track_out = np.empty((len(track), 8))
+    ring = float(np.hypot(mount[:, 0], mount[:, 1]).max())
+    n_obs = pw.segs.shape[0] + pw.circ.shape[0]
+
+    def track_cast() -> None:
+        centre, tab, cnt = np.full(2, np.nan), np.empty((128, n_obs), dtype=np.int64), np.zeros(128, dtype=np.int64)
+        mod.ray_track(track, pw.segs, pw.circ, mount, RANGE_M, ring, track_out, centre, tab, cnt)
+
+    track_cast()
 
     def reference() -> float:
         t0, ticks = time.perf_counter(), 0
@@ -193,6 +205,13 @@ def main() -> None:
             mod.ray_kernel(rays_poses, pw.segs, pw.circ, mount, RANGE_M, rays_out)
         return (time.perf_counter() - t0) / (reps * len(starts))
 
+    def indexed_rays() -> float:
+        reps = 5
+        t0 = time.perf_counter()
+        for _ in range(reps):
+            track_cast()
+        return (time.perf_counter() - t0) / (reps * len(track))
+
     with tempfile.TemporaryDirectory() as tmp:
         ir = _irsim(poles, tmp)
         contenders: dict[str, Callable[[], float]] = {}
@@ -205,6 +224,7 @@ def main() -> None:
             "compiled single robot": single,
             "compiled batch (per robot)": batch,
             "bare ray-cast kernel (8 rays)": rays,
+            "indexed ray cast (8 rays, loop's)": indexed_rays,
         }
         times: dict[str, list[float]] = {k: [] for k in contenders}
         for _ in range(args.rounds):
@@ -213,7 +233,7 @@ def main() -> None:
     med = {k: statistics.median(v) for k, v in times.items()}
     print(f"\nmedian over {args.rounds} interleaved rounds, time per robot-step:")
     for k, v in med.items():
-        print(f"  {k:32s} {v * 1e6:10.3f} us   ({1 / v:12,.0f} steps/s)")
+        print(f"  {k:34s} {v * 1e6:10.3f} us   ({1 / v:12,.0f} steps/s)")
     print()
     if "IR-SIM step" in med:
         ir_s = med["IR-SIM step"]
@@ -223,6 +243,9 @@ def main() -> None:
     print(f"reference / compiled single robot: {med['navproof reference step'] / med['compiled single robot']:.0f}x")
     per_robot = med["compiled batch (per robot)"] / med["bare ray-cast kernel (8 rays)"]
     print(f"batch per robot-step / bare ray-cast kernel: {per_robot:.2f}x")
+    indexed = med["compiled batch (per robot)"] / med["indexed ray cast (8 rays, loop's)"]
+    print(f"batch per robot-step / indexed ray cast (the loop's): {indexed:.2f}x")
+    print(f"load at the end: {os.getloadavg()[0]:.1f}")
 
 
 if __name__ == "__main__":

@@ -30,7 +30,7 @@ _TAIL = """
 from numba import njit as _njit  # noqa: E402
 
 for _name in KERNELS:
-    globals()[_name] = _njit(cache=CACHE, error_model="numpy")(globals()[_name])
+    globals()[_name] = _njit(cache=CACHE, error_model="numpy", _nrt=_name in ALLOCATING)(globals()[_name])
 """
 
 _MODULES: dict[str, ModuleType] = {}

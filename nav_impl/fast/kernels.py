@@ -90,72 +90,205 @@ def _clip01(x: float) -> float:
 _FAR = 2.0**900  # |n| * _FAR >= |d| keeps n / d away from underflow, so its sign is n's sign times d's
 
 
-def _ray(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, rmax: float) -> tuple[float, float]:
-    """World.ray_cast for one ray: (distance or inf, |cos| of the incidence), where only a hit
-    within ``rmax`` matters (every caller loses a farther echo; a farther nearest hit may be
-    replaced by another farther one or inf).
+def _seg_t(ox: float, oy: float, ux: float, uy: float, segs: Any, i: int, far: float) -> float:
+    """World.ray_cast's t for segment row i, or inf where its test fails.
 
-    Obstacles are skipped without dividing when the reference's test would fail anyway (behind the
-    ray, off the wall's ends, beyond range, by sign and magnitude arguments that are exact in IEEE
+    The segment is skipped without dividing when the reference's test would fail anyway (behind the
+    ray, off the wall's ends, beyond ``far``, by sign and magnitude arguments that are exact in IEEE
     arithmetic), so every hit within range is the reference's to the bit.
     """
-    best = _INF
-    cos_inc = 1.0
+    ax, ay, ex, ey = segs[i, 0], segs[i, 1], segs[i, 2], segs[i, 3]
+    denom = ux * ey - uy * ex
+    wx, wy = ax - ox, ay - oy
+    nt = wx * ey - wy * ex
+    ns = wx * uy - wy * ux
+    if denom == 0.0:
+        return _INF  # s = ns / 0 is +-inf or NaN: never in [0, 1]
+    an, asn, ad = (nt, ns, denom) if denom > 0.0 else (-nt, -ns, -denom)
+    if (an < 0.0 and -an * _FAR >= ad) or (asn < 0.0 and -asn * _FAR >= ad) or asn > 2.0 * ad or an > far * ad:
+        return _INF  # t < 0, s < 0, s > 1 or t > rmax
+    t = nt / denom
+    s = ns / denom
+    if not ((t >= 0.0) and (s >= 0.0) and (s <= 1.0)):
+        return _INF
+    return t
+
+
+def _circ_t(ox: float, oy: float, ux: float, uy: float, circ: Any, i: int, far: float) -> float:
+    """World.ray_cast's t for circle row i, or inf where it is missed (or wholly beyond ``far``)."""
+    qx, qy = ox - circ[i, 0], oy - circ[i, 1]
+    b = ux * qx + uy * qy
+    r = circ[i, 2]
+    cc = qx * qx + qy * qy - r * r
+    if cc <= 0.0:
+        return 0.0
+    if b > 0.0 or -b > far + r:
+        return _INF  # outside and moving away (t < 0), or every point beyond rmax
+    disc = b * b - cc
+    if not (disc >= 0.0):
+        return _INF
+    t = -b - math.sqrt(disc)
+    return t if t >= 0.0 else _INF
+
+
+def _seg_cos(ux: float, uy: float, segs: Any, j: int) -> float:
+    return abs(ux * segs[j, 3] - uy * segs[j, 2]) * segs[j, 4]
+
+
+def _circ_cos(ox: float, oy: float, ux: float, uy: float, circ: Any, j: int, t: float) -> float:
+    nx = ox - circ[j, 0] + t * ux
+    ny = oy - circ[j, 1] + t * uy
+    return abs(ux * nx + uy * ny) / circ[j, 2] if t > 0.0 else 1.0
+
+
+def _ray(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, rmax: float) -> tuple[float, float]:
+    """World.ray_cast for one ray against every obstacle: (distance or inf, |cos| of the incidence),
+    where only a hit within ``rmax`` matters (every caller loses a farther echo; a farther nearest
+    hit may be replaced by another farther one or inf). Ties go to the reference's first minimum:
+    the lowest segment row, segments before circles."""
     far = rmax * (1.0 + 1e-9)
-    m = segs.shape[0]
-    if m:
-        j = 0
-        tb = _INF
-        for i in range(m):
-            ax, ay, ex, ey = segs[i, 0], segs[i, 1], segs[i, 2], segs[i, 3]
-            denom = ux * ey - uy * ex
-            wx, wy = ax - ox, ay - oy
-            nt = wx * ey - wy * ex
-            ns = wx * uy - wy * ux
-            if denom == 0.0:
-                continue  # s = ns / 0 is +-inf or NaN: never in [0, 1]
-            an, asn, ad = (nt, ns, denom) if denom > 0.0 else (-nt, -ns, -denom)
-            if (an < 0.0 and -an * _FAR >= ad) or (asn < 0.0 and -asn * _FAR >= ad) or asn > 2.0 * ad or an > far * ad:
-                continue  # t < 0, s < 0, s > 1 or t > rmax
-            t = nt / denom
-            s = ns / denom
-            if not ((t >= 0.0) and (s >= 0.0) and (s <= 1.0)):
-                continue
-            if t < tb:
-                tb, j = t, i
+    best, cos_inc, j = _INF, 1.0, -1
+    for i in range(segs.shape[0]):
+        t = _seg_t(ox, oy, ux, uy, segs, i, far)
+        if t < best:
+            best, j = t, i
+    if j >= 0:
+        cos_inc = _seg_cos(ux, uy, segs, j)
+    tb, j = _INF, -1
+    for i in range(circ.shape[0]):
+        t = _circ_t(ox, oy, ux, uy, circ, i, far)
+        if t < tb:
+            tb, j = t, i
+    if tb < best:
+        cos_inc = _circ_cos(ox, oy, ux, uy, circ, j, tb)
         best = tb
-        if best < _INF:
-            ax, ay, ex, ey = segs[j, 0], segs[j, 1], segs[j, 2], segs[j, 3]
-            cos_inc = abs(ux * ey - uy * ex) * segs[j, 4]
-    c = circ.shape[0]
-    if c:
-        j = 0
-        tb = _INF
-        for i in range(c):
-            qx, qy = ox - circ[i, 0], oy - circ[i, 1]
-            b = ux * qx + uy * qy
-            r = circ[i, 2]
-            cc = qx * qx + qy * qy - r * r
-            if cc <= 0.0:
-                t = 0.0
-            else:
-                if b > 0.0 or -b > far + r:
-                    continue  # outside and moving away (t < 0), or every point beyond rmax
-                disc = b * b - cc
-                if not (disc >= 0.0):
-                    continue
-                t = -b - math.sqrt(disc)
-                if not (t >= 0.0):
-                    continue
-            if t < tb:
-                tb, j = t, i
-        if tb < best:
-            qx, qy = ox - circ[j, 0], oy - circ[j, 1]
-            nx = qx + tb * ux
-            ny = qy + tb * uy
-            cos_inc = abs(ux * nx + uy * ny) / circ[j, 2] if tb > 0.0 else 1.0
-            best = tb
     return best, _npmin(cos_inc, 1.0)
+
+
+def _ray_in(
+    ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, rmax: float, tab: Any, cnt: Any
+) -> tuple[float, float]:
+    """``_ray`` over the obstacles the sector index lists for this ray's direction (``_index``):
+    every obstacle it can hit within range is listed, segments before circles, each in row order,
+    so the nearest hit and its tie-break are ``_ray``'s."""
+    far = rmax * (1.0 + 1e-9)
+    s = _sector(ux, uy)
+    m = segs.shape[0]
+    n = cnt[s]
+    best, cos_inc, j = _INF, 1.0, -1
+    k = 0
+    while k < n and tab[s, k] < m:
+        i = tab[s, k]
+        t = _seg_t(ox, oy, ux, uy, segs, i, far)
+        if t < best:
+            best, j = t, i
+        k += 1
+    if j >= 0:
+        cos_inc = _seg_cos(ux, uy, segs, j)
+    tb, j = _INF, -1
+    while k < n:
+        i = tab[s, k] - m
+        t = _circ_t(ox, oy, ux, uy, circ, i, far)
+        if t < tb:
+            tb, j = t, i
+        k += 1
+    if tb < best:
+        cos_inc = _circ_cos(ox, oy, ux, uy, circ, j, tb)
+        best = tb
+    return best, _npmin(cos_inc, 1.0)
+
+
+# ---- the sector index: a broad phase for the beams ---------------------------------------------------
+#
+# Around a centre p0, directions are cut into _SECTORS sectors (by a monotone pseudo-angle, no
+# trigonometry); sector s lists every obstacle that a ray starting within ``reach`` of p0, pointing
+# into sector s, can meet within range. Beams read the list of their own direction only. The robot
+# re-indexes when its centre has moved _SLACK_M from p0: turning on the spot never re-indexes.
+# Ranges are widened by two sectors beyond the geometric bound, far above rounding. A ray almost
+# parallel to a segment has an ill-conditioned t (the reference may compute a hit far from the
+# geometric one), so each segment is also listed, whatever its distance, in the sectors of its own
+# two directions: every ray within a sector of parallel to it tests it exactly.
+
+_SECTORS = 128  # a power of two: `& _WRAP` is the sector arithmetic modulo _SECTORS
+_WRAP = _SECTORS - 1
+_SLACK_M = 0.25
+_MARGIN_M = 1e-6
+
+
+def _pseudo(x: float, y: float) -> float:
+    """A stand-in for atan2 in [0, 4) (one unit a quadrant), monotone in the angle, changing by at
+    most one unit per radian."""
+    if y >= 0.0:
+        if x > 0.0:
+            return y / (x + y)
+        return 1.0 + (-x) / (y - x) if y - x > 0.0 else 0.0
+    if x < 0.0:
+        return 2.0 + (-y) / (-x - y)
+    return 3.0 + x / (x - y)
+
+
+def _sector(x: float, y: float) -> int:
+    """The sector of direction (x, y); 0 for a NaN direction (every list misses a NaN ray alike)."""
+    p = _pseudo(x, y)
+    if not (p >= 0.0):
+        return 0
+    k = int(p * (_SECTORS / 4.0))
+    return k if k < _SECTORS else _SECTORS - 1
+
+
+def _widen(sin_b: float) -> int:
+    """Sectors to add on each side for a half-angle asin(sin_b) <= 0.7 (bounded by its tangent), plus two."""
+    return int(sin_b / math.sqrt(1.0 - sin_b * sin_b) * (_SECTORS / 4.0)) + 2
+
+
+def _put(tab: Any, cnt: Any, j: int, lo: int, n: int) -> None:
+    """List obstacle j in n sectors from lo on (wrapping), once each."""
+    if n >= _SECTORS:
+        lo, n = 0, _SECTORS
+    for q in range(n):
+        s = (lo + q) & _WRAP
+        c = cnt[s]
+        if c == 0 or tab[s, c - 1] != j:
+            tab[s, c] = j
+            cnt[s] = c + 1
+
+
+def _index(px: float, py: float, reach: float, rmax: float, segs: Any, circ: Any, tab: Any, cnt: Any) -> None:
+    """Fill the sector index around (px, py) for rays starting within ``reach`` of it (see above)."""
+    for s in range(_SECTORS):
+        cnt[s] = 0
+    lim = rmax * (1.0 + 1e-9) + reach + _MARGIN_M
+    rr = reach + _MARGIN_M
+    m = segs.shape[0]
+    for i in range(m):
+        ax, ay, ex, ey, il = segs[i, 0], segs[i, 1], segs[i, 2], segs[i, 3], segs[i, 4]
+        wx, wy = px - ax, py - ay
+        tt = _clip01((wx * ex + wy * ey) * (il * il))
+        dmin = math.hypot(wx - tt * ex, wy - tt * ey)
+        if not (dmin <= lim):
+            if not (dmin > lim):
+                _put(tab, cnt, i, 0, _SECTORS)  # NaN: list everywhere
+        elif not (rr < 0.7 * dmin):
+            _put(tab, cnt, i, 0, _SECTORS)
+        else:
+            la, lb = _sector(ax - px, ay - py), _sector(ax + ex - px, ay + ey - py)
+            if (ax - px) * (ay + ey - py) - (ay - py) * (ax + ex - px) < 0.0:
+                la, lb = lb, la
+            k = _widen(rr / dmin)
+            _put(tab, cnt, i, la - k + _SECTORS, ((lb - la) & _WRAP) + 2 * k + 1)
+        _put(tab, cnt, i, _sector(ex, ey) - 2 + _SECTORS, 5)
+        _put(tab, cnt, i, _sector(-ex, -ey) - 2 + _SECTORS, 5)
+    for i in range(circ.shape[0]):
+        wx, wy, r = circ[i, 0] - px, circ[i, 1] - py, circ[i, 2]
+        d = math.hypot(wx, wy)
+        if not (d - r <= lim):
+            if not (d - r > lim):
+                _put(tab, cnt, m + i, 0, _SECTORS)
+        elif not (r + rr < 0.7 * d):
+            _put(tab, cnt, m + i, 0, _SECTORS)
+        else:
+            k = _widen((r + rr) / d)
+            _put(tab, cnt, m + i, _sector(wx, wy) - k + _SECTORS, 2 * k + 1)
 
 
 def _keep(dist: float, cos_inc: float, best: float, cos_crit: float, min_range: float, rmax: float) -> float:
@@ -171,40 +304,81 @@ def _inside(px: float, py: float, ox: float, oy: float, ux: float, uy: float, co
     return n, (dx * ux + dy * uy) >= n * cos_a
 
 
-def _beam(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, son: Any, rmax: float) -> float:
-    """The nearest echo that is not lost of one transducer (inf for none): sonar.scan's minimum."""
+def _echo_segment(i: int, ox: float, oy: float, ux: float, uy: float, segs: Any, son: Any, rmax: float, best: float) -> float:
+    """``best`` and segment i's beam echoes (its closest point, its two ends, where inside the beam)."""
+    cos_a, cos_crit, min_range = son[1], son[3], son[4]
+    ax, ay, ex, ey, il = segs[i, 0], segs[i, 1], segs[i, 2], segs[i, 3], segs[i, 4]
+    t = _clip01(((ox - ax) * ex + (oy - ay) * ey) * (il * il))
+    n, ok = _inside(ax + t * ex, ay + t * ey, ox, oy, ux, uy, cos_a)
+    if ok:
+        best = _keep(n, 1.0, best, cos_crit, min_range, rmax)
+    n, ok = _inside(ax, ay, ox, oy, ux, uy, cos_a)
+    if ok:
+        best = _keep(n, 1.0, best, cos_crit, min_range, rmax)
+    n, ok = _inside(segs[i, 5], segs[i, 6], ox, oy, ux, uy, cos_a)
+    if ok:
+        best = _keep(n, 1.0, best, cos_crit, min_range, rmax)
+    return best
+
+
+def _echo_circle(i: int, ox: float, oy: float, ux: float, uy: float, circ: Any, son: Any, rmax: float, best: float) -> float:
+    """``best`` and circle i's beam echo (its near side, where its centre is inside the beam)."""
+    n, ok = _inside(circ[i, 0], circ[i, 1], ox, oy, ux, uy, son[1])
+    if ok:
+        return _keep(_npmax(n - circ[i, 2], 0.0), 1.0, best, son[3], son[4], rmax)
+    return best
+
+
+def _beam(
+    ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, son: Any, rmax: float, tab: Any, cnt: Any, seen: Any
+) -> float:
+    """The nearest echo that is not lost of one transducer (inf for none): sonar.scan's minimum.
+
+    A beam reads the obstacles the sector index lists for the sectors its directions span, each
+    once (``seen[j]`` holds the stamp of the last beam that read obstacle j, ``seen[-1]`` the current
+    stamp); a beam wider than about 140 degrees reads every obstacle.
+    """
     cos_crit, min_range = son[3], son[4]
     if son[0] <= 0.0:
-        dist, ci = _ray(ox, oy, ux, uy, segs, circ, rmax)
+        dist, ci = _ray_in(ox, oy, ux, uy, segs, circ, rmax, tab, cnt)
         return _keep(dist, ci, _INF, cos_crit, min_range, rmax)
     cos_a, sin_a = son[1], son[2]
+    rx, ry = ux * cos_a + uy * sin_a, uy * cos_a - ux * sin_a  # the axis turned by -half aperture
+    lx, ly = ux * cos_a - uy * sin_a, uy * cos_a + ux * sin_a  # and by +half aperture
     best = _INF
-    for i in range(circ.shape[0]):
-        n, ok = _inside(circ[i, 0], circ[i, 1], ox, oy, ux, uy, cos_a)
-        if ok:
-            best = _keep(_npmax(n - circ[i, 2], 0.0), 1.0, best, cos_crit, min_range, rmax)
-    for i in range(segs.shape[0]):
-        ax, ay, ex, ey, il = segs[i, 0], segs[i, 1], segs[i, 2], segs[i, 3], segs[i, 4]
-        t = _clip01(((ox - ax) * ex + (oy - ay) * ey) * (il * il))
-        n, ok = _inside(ax + t * ex, ay + t * ey, ox, oy, ux, uy, cos_a)
-        if ok:
-            best = _keep(n, 1.0, best, cos_crit, min_range, rmax)
-        n, ok = _inside(ax, ay, ox, oy, ux, uy, cos_a)
-        if ok:
-            best = _keep(n, 1.0, best, cos_crit, min_range, rmax)
-        n, ok = _inside(segs[i, 5], segs[i, 6], ox, oy, ux, uy, cos_a)
-        if ok:
-            best = _keep(n, 1.0, best, cos_crit, min_range, rmax)
-    dist, ci = _ray(ox, oy, ux * cos_a + uy * sin_a, uy * cos_a - ux * sin_a, segs, circ, rmax)
+    m = segs.shape[0]
+    lo = _sector(rx, ry)
+    span = ((_sector(lx, ly) - lo) & _WRAP) + 3
+    if cos_a > 0.35 and span < _SECTORS:
+        stamp = seen[-1] + 1
+        seen[-1] = stamp
+        for q in range(span):
+            s = (lo - 1 + _SECTORS + q) & _WRAP
+            for k in range(cnt[s]):
+                j = tab[s, k]
+                if seen[j] == stamp:
+                    continue
+                seen[j] = stamp
+                if j < m:
+                    best = _echo_segment(j, ox, oy, ux, uy, segs, son, rmax, best)
+                else:
+                    best = _echo_circle(j - m, ox, oy, ux, uy, circ, son, rmax, best)
+    else:
+        for i in range(m):
+            best = _echo_segment(i, ox, oy, ux, uy, segs, son, rmax, best)
+        for i in range(circ.shape[0]):
+            best = _echo_circle(i, ox, oy, ux, uy, circ, son, rmax, best)
+    dist, ci = _ray_in(ox, oy, rx, ry, segs, circ, rmax, tab, cnt)
     best = _keep(dist, ci, best, cos_crit, min_range, rmax)
-    dist, ci = _ray(ox, oy, ux * cos_a - uy * sin_a, uy * cos_a + ux * sin_a, segs, circ, rmax)
+    dist, ci = _ray_in(ox, oy, lx, ly, segs, circ, rmax, tab, cnt)
     return _keep(dist, ci, best, cos_crit, min_range, rmax)
 
 
 def scan(
     X: float,
     Y: float,
-    th: float,
+    c: float,
+    s: float,
     segs: Any,
     circ: Any,
     mount: Any,
@@ -213,36 +387,28 @@ def scan(
     ring: float,
     rng: Any,
     out: Any,
-    near_segs: Any,
-    near_circ: Any,
+    centre: Any,
+    tab: Any,
+    cnt: Any,
+    seen: Any,
 ) -> None:
-    """sonar.scan at (X, Y, th) into ``out[N]``: mounts ``mount[N, 4]`` rows (x, y, cos delta, sin delta).
+    """sonar.scan at (X, Y, th) into ``out[N]`` (c, s: cos and sin of th): mounts ``mount[N, 4]`` rows
+    (x, y, cos delta, sin delta), ``ring`` the farthest mount from the body origin; ``seen`` the
+    beams' scratch (see ``_beam``).
 
-    Only obstacles within ``rmax`` plus the ring radius ``ring`` of the robot (copied, in order, into
-    the scratch ``near_*`` arrays) can give an echo that is not lost, so the beams see only those.
+    The sector index ``tab``/``cnt`` around ``centre[0:2]`` (NaN: none yet) is rebuilt when the robot
+    is more than _SLACK_M from it, so every beam origin lies within ``ring`` + _SLACK_M of its centre.
     """
-    c, s = math.cos(th), math.sin(th)
+    dx, dy = X - centre[0], Y - centre[1]
+    if not (dx * dx + dy * dy <= _SLACK_M * _SLACK_M):
+        centre[0], centre[1] = X, Y
+        _index(X, Y, ring * (1.0 + 1e-9) + _SLACK_M + 1e-9, rmax, segs, circ, tab, cnt)
     n = mount.shape[0]
-    ks = 0
-    lim = (rmax + ring) * (1.0 + 1e-9) + 1e-9
-    for i in range(segs.shape[0]):
-        px, py = X - segs[i, 0], Y - segs[i, 1]
-        tt = _clip01((px * segs[i, 2] + py * segs[i, 3]) * (segs[i, 4] * segs[i, 4]))
-        qx, qy = px - tt * segs[i, 2], py - tt * segs[i, 3]
-        if qx * qx + qy * qy <= lim * lim or not (qx * qx + qy * qy < _INF):
-            near_segs[ks, :] = segs[i, :]
-            ks += 1
-    kc = 0
-    for i in range(circ.shape[0]):
-        dx, dy = circ[i, 0] - X, circ[i, 1] - Y
-        lc = lim + circ[i, 2] * (1.0 + 1e-9)
-        if dx * dx + dy * dy <= lc * lc or not (dx * dx + dy * dy < _INF):
-            near_circ[kc, :] = circ[i, :]
-            kc += 1
-    sg, cr = near_segs[:ks], near_circ[:kc]
     for k in range(n):
         bx, by, bc, bs = mount[k, 0], mount[k, 1], mount[k, 2], mount[k, 3]
-        out[k] = _beam(X + c * bx - s * by, Y + s * bx + c * by, c * bc - s * bs, s * bc + c * bs, sg, cr, son, rmax)
+        out[k] = _beam(
+            X + c * bx - s * by, Y + s * bx + c * by, c * bc - s * bs, s * bc + c * bs, segs, circ, son, rmax, tab, cnt, seen
+        )
     if son[8] > 0.0:
         # the reference draws n normals (noise on echoes only), then n uniforms for dropouts, then n for invalid readings
         for k in range(n):
@@ -277,23 +443,39 @@ def _cross_box(ax: float, ay: float, ex: float, ey: float, hx: float, hy: float)
     return enter <= leave
 
 
-def clearance(
-    x: float, y: float, th: float, segs: Any, seg_own: Any, circ: Any, circ_own: Any, off: float, hx: float, hy: float
+def _clearance_of(
+    x: float,
+    y: float,
+    th: float,
+    segs: Any,
+    seg_own: Any,
+    sidx: Any,
+    ns: int,
+    circ: Any,
+    circ_own: Any,
+    cidx: Any,
+    nc: int,
+    every: bool,
+    c: float,
+    s: float,
+    off: float,
+    hx: float,
+    hy: float,
 ) -> tuple[float, int]:
-    """collision.clearance with solid=False: (distance, obstacle index), (inf, -1) in an empty world.
+    """collision.clearance with solid=False over segment rows ``sidx[:ns]`` and circle rows
+    ``cidx[:nc]`` (ascending), or over every row when ``every``; c, s are cos and sin of ``th``.
 
     An obstacle farther from the box centre than the best so far plus the half diagonal (with a
     margin far above rounding) cannot be the nearest, so its exact distance is not computed: the
     minimum and the first index attaining it are the reference's.
     """
-    c, s = math.cos(th), math.sin(th)
     hd = math.sqrt(hx * hx + hy * hy)
     bcx, bcy = x + off * c, y + off * s
     best, owner = _INF, -1
-    m = segs.shape[0]
-    if m:
+    if ns:
         db, jb = _INF, 0
-        for i in range(m):
+        for k in range(ns):
+            i = k if every else sidx[k]
             wex, wey = segs[i, 2], segs[i, 3]
             if db < _INF:
                 px, py = bcx - segs[i, 0], bcy - segs[i, 1]
@@ -319,10 +501,10 @@ def clearance(
             if d < db:
                 db, jb = d, i
         best, owner = db, seg_own[jb]
-    n = circ.shape[0]
-    if n:
+    if nc:
         db, jb = _INF, 0
-        for i in range(n):
+        for k in range(nc):
+            i = k if every else cidx[k]
             dx, dy = circ[i, 0] - x, circ[i, 1] - y
             cap = db if db < best else best
             if cap < _INF:
@@ -340,6 +522,90 @@ def clearance(
         if db < best:
             best, owner = db, circ_own[jb]
     return best, owner
+
+
+def clearance(
+    x: float, y: float, th: float, segs: Any, seg_own: Any, circ: Any, circ_own: Any, off: float, hx: float, hy: float
+) -> tuple[float, int]:
+    """collision.clearance with solid=False: (distance, obstacle index), (inf, -1) in an empty world."""
+    m, n = segs.shape[0], circ.shape[0]
+    c, s = math.cos(th), math.sin(th)
+    return _clearance_of(x, y, th, segs, seg_own, seg_own, m, circ, circ_own, circ_own, n, True, c, s, off, hx, hy)
+
+
+_NEAR_M = 0.3  # the clearance cache keeps obstacles this much beyond the nearest one (plus a box diagonal)
+
+
+def _near(bx: float, by: float, hd: float, segs: Any, circ: Any, near: Any, lbs: Any, state: Any) -> None:
+    """Rebuild the clearance cache around box centre (bx, by): ``near`` lists the segment rows, then
+    the circle rows, whose distance from the centre is within _NEAR_M plus a box diagonal of the
+    nearest; ``state`` = (centre x, y, least distance of an obstacle left out, segments, circles)."""
+    m, n = segs.shape[0], circ.shape[0]
+    low = _INF
+    bad = False
+    for i in range(m):
+        ax, ay, ex, ey, il = segs[i, 0], segs[i, 1], segs[i, 2], segs[i, 3], segs[i, 4]
+        wx, wy = bx - ax, by - ay
+        tt = _clip01((wx * ex + wy * ey) * (il * il))
+        lbs[i] = math.hypot(wx - tt * ex, wy - tt * ey)
+    for i in range(n):
+        lbs[m + i] = math.hypot(circ[i, 0] - bx, circ[i, 1] - by) - circ[i, 2]
+    for j in range(m + n):
+        if lbs[j] != lbs[j]:
+            bad = True
+        elif lbs[j] < low:
+            low = lbs[j]
+    keep = low + 2.0 * hd + _NEAR_M
+    out = _INF
+    ks, kc = 0, 0
+    for j in range(m + n):
+        if lbs[j] <= keep:
+            if j < m:
+                near[ks] = j
+                ks += 1
+            else:
+                near[m + kc] = j - m
+                kc += 1
+        elif lbs[j] < out:
+            out = lbs[j]
+    state[0], state[1], state[2], state[3], state[4] = bx, by, -_INF if bad else out, ks, kc
+
+
+def near_clearance(
+    x: float,
+    y: float,
+    th: float,
+    c: float,
+    s: float,
+    segs: Any,
+    seg_own: Any,
+    circ: Any,
+    circ_own: Any,
+    off: float,
+    hx: float,
+    hy: float,
+    near: Any,
+    lbs: Any,
+    state: Any,
+) -> tuple[float, int]:
+    """``clearance`` through the cache of nearby obstacles (``_near``): an obstacle left out is at
+    least its distance from the cache's centre, less the centre's move and a half diagonal, from
+    the box, so a nearer result over the cached ones is the reference's (minimum and first index).
+    The cache is rebuilt when that cannot be shown, and every obstacle read when even then not.
+    c, s are cos and sin of ``th``."""
+    hd = math.sqrt(hx * hx + hy * hy)
+    bx, by = x + off * c, y + off * s
+    m = segs.shape[0]
+    for attempt in range(2):
+        moved = math.hypot(bx - state[0], by - state[1])
+        bound = state[2] - moved - hd - _MARGIN_M * (1.0 + abs(state[2]))
+        ns, nc = int(state[3]), int(state[4])
+        best, owner = _clearance_of(x, y, th, segs, seg_own, near, ns, circ, circ_own, near[m:], nc, False, c, s, off, hx, hy)
+        if best < bound:
+            return best, owner
+        if attempt == 0:
+            _near(bx, by, hd, segs, circ, near, lbs, state)
+    return _clearance_of(x, y, th, segs, seg_own, seg_own, m, circ, circ_own, circ_own, circ.shape[0], True, c, s, off, hx, hy)
 
 
 def arc(x: float, y: float, th: float, v: float, w: float, t: float) -> tuple[float, float, float]:
@@ -363,9 +629,11 @@ def first_contact(
     world: tuple[Any, Any, Any, Any],
     fp: Any,
     max_evals: int,
+    stack: Any,
 ) -> tuple[int, float, float, float, float, int]:
     """collision.first_contact: (status, t, x, y, th, obstacle); status 0 clear, 1 contact,
-    2 NaN clearance at the ends, 3 evaluation budget spent or NaN inside (t then holds tm, x the clearance)."""
+    2 NaN clearance at the ends, 3 evaluation budget spent or NaN inside (t then holds tm, x the clearance).
+    ``stack[_STACK, 4]`` is the search's scratch (intervals still to certify)."""
     segs, seg_own, circ, circ_own = world
     off, hx, hy, reach = fp[0], fp[1], fp[2], fp[3]
     if c_start != c_start or c_end != c_end:
@@ -379,7 +647,6 @@ def first_contact(
     if c_end <= tol:
         bx, by, bth = arc(x, y, th, v, w, period)
         status, bt, bo = 1, period, clearance(bx, by, bth, segs, seg_own, circ, circ_own, off, hx, hy)[1]
-    stack = np.empty((_STACK, 4))
     stack[0, 0], stack[0, 1], stack[0, 2], stack[0, 3] = 0.0, c_start, period, c_end
     top = 1
     evaluations = 0
@@ -451,11 +718,19 @@ def episode(
     window_ticks, progress_m, max_evals = int(lim[4]), lim[5], int(lim[6])
     n = mount.shape[0]
     d = np.empty(n)
-    near_segs, near_circ = np.empty_like(segs), np.empty_like(circ)
+    centre = np.full(2, _NAN)
+    stack = np.empty((_STACK, 4))
+    near = np.empty(segs.shape[0] + circ.shape[0], dtype=np.int64)
+    lbs = np.empty(segs.shape[0] + circ.shape[0])
+    cstate = np.array([_NAN, _NAN, -_INF, 0.0, 0.0])
+    tab = np.empty((_SECTORS, segs.shape[0] + circ.shape[0]), dtype=np.int64)
+    cnt = np.zeros(_SECTORS, dtype=np.int64)
+    seen = np.zeros(segs.shape[0] + circ.shape[0] + 1, dtype=np.int64)
     ring = 0.0
     for k in range(n):
         ring = max(ring, math.hypot(mount[k, 0], mount[k, 1]))
     x, y, th, c = x0, y0, th0, c0
+    cos_th, sin_th = math.cos(th), math.sin(th)
     min_c = c0
     if record:
         poses[0, 0], poses[0, 1], poses[0, 2], clear[0] = x, y, th, c
@@ -473,7 +748,7 @@ def episode(
         if k == last:
             t_end = t
             break
-        scan(x, y, th, segs, circ, mount, son, rmax, ring, rng, d, near_segs, near_circ)
+        scan(x, y, cos_th, sin_th, segs, circ, mount, son, rmax, ring, rng, d, centre, tab, cnt, seen)
         xi = _wrap_angle(_wrap_angle(math.atan2(gy - y, gx - x)) - th)
         r = run(d, rho, xi)
         leaf = r[0]
@@ -484,8 +759,9 @@ def episode(
                 reads[k, i] = d[i]
         k_run = k + 1
         nx, ny, nth = arc(x, y, th, v, w, dt)
-        c_next = clearance(nx, ny, nth, segs, seg_own, circ, circ_own, fp[0], fp[1], fp[2])[0]
-        status, ht, hx, hy, hth, hob = first_contact(x, y, th, v, w, dt, c, c_next, tol, world, fp, max_evals)
+        nct, nst = math.cos(nth), math.sin(nth)  # shared by the clearance and the next tick's scan
+        c_next = near_clearance(nx, ny, nth, nct, nst, segs, seg_own, circ, circ_own, fp[0], fp[1], fp[2], near, lbs, cstate)[0]
+        status, ht, hx, hy, hth, hob = first_contact(x, y, th, v, w, dt, c, c_next, tol, world, fp, max_evals, stack)
         if status >= 2:
             outcome, ct, cx = 4, ht, hx
             why = status
@@ -500,7 +776,7 @@ def episode(
             if record:
                 poses[k + 1, 0], poses[k + 1, 1], poses[k + 1, 2], clear[k + 1] = x, y, th, 0.0
             break
-        x, y, th, c = nx, ny, nth, c_next
+        x, y, th, c, cos_th, sin_th = nx, ny, nth, c_next, nct, nst
         if c < min_c:
             min_c = c
         if record:
@@ -563,7 +839,8 @@ def batch(
 
 
 def ray_kernel(x: Any, segs: Any, circ: Any, mount: Any, rmax: float, out: Any) -> None:
-    """The bare ray-cast kernel of the benchmarks: every sensor's ray from every pose x[B, 3]."""
+    """The bare ray-cast kernel of the benchmarks: every sensor's ray from every pose x[B, 3], each
+    against every obstacle (no broad phase)."""
     for b in range(x.shape[0]):
         c, s = math.cos(x[b, 2]), math.sin(x[b, 2])
         for k in range(mount.shape[0]):
@@ -572,9 +849,34 @@ def ray_kernel(x: Any, segs: Any, circ: Any, mount: Any, rmax: float, out: Any) 
             out[b, k] = _ray(ox, oy, c * bc - s * bs, s * bc + c * bs, segs, circ, rmax)[0]
 
 
+def ray_track(
+    x: Any, segs: Any, circ: Any, mount: Any, rmax: float, ring: float, out: Any, centre: Any, tab: Any, cnt: Any
+) -> None:
+    """The benchmarks' indexed ray-cast kernel: every sensor's ray from each pose x[B, 3] in turn (a
+    trajectory), through the sector index the way the loop casts (rebuilt when the robot has moved
+    _SLACK_M from its centre)."""
+    for b in range(x.shape[0]):
+        X, Y = x[b, 0], x[b, 1]
+        dx, dy = X - centre[0], Y - centre[1]
+        if not (dx * dx + dy * dy <= _SLACK_M * _SLACK_M):
+            centre[0], centre[1] = X, Y
+            _index(X, Y, ring * (1.0 + 1e-9) + _SLACK_M + 1e-9, rmax, segs, circ, tab, cnt)
+        c, s = math.cos(x[b, 2]), math.sin(x[b, 2])
+        for k in range(mount.shape[0]):
+            bx, by, bc, bs = mount[k, 0], mount[k, 1], mount[k, 2], mount[k, 3]
+            ox, oy = X + c * bx - s * by, Y + s * bx + c * by
+            out[b, k] = _ray_in(ox, oy, c * bc - s * bs, s * bc + c * bs, segs, circ, rmax, tab, cnt)[0]
+
+
+#: The functions that allocate arrays, so need numba's reference counting; the others are compiled
+#: without it (each array handed to a counted function costs atomic increments, about half a beam's time).
+ALLOCATING = ("episode", "batch")
+
 #: The functions the generated module compiles (every function above, and the pipeline's ``run``).
 KERNELS = (
-    "_sqrt", "_div", "_tan", "_cos", "_sin", "_atan2", "run", "_npmin", "_npmax", "_clip01", "_ray", "_keep",
-    "_inside", "_beam", "scan", "_box_distance", "_cross_box", "clearance", "arc", "first_contact",
-    "_wrap_angle", "episode", "batch", "ray_kernel",
+    "_sqrt", "_div", "_tan", "_cos", "_sin", "_atan2", "run", "_npmin", "_npmax", "_clip01", "_seg_t", "_circ_t",
+    "_seg_cos", "_circ_cos", "_ray", "_ray_in", "_pseudo", "_sector", "_widen", "_put", "_index", "_keep", "_inside",
+    "_echo_segment", "_echo_circle", "_beam", "scan", "_box_distance", "_cross_box", "_clearance_of", "clearance",
+    "_near", "near_clearance", "arc", "first_contact",
+    "_wrap_angle", "episode", "batch", "ray_kernel", "ray_track",
 )  # fmt: skip

@@ -69,6 +69,7 @@ class PackedWorld:
 _PACKED: dict[int, tuple[World, PackedWorld]] = {}
 
 
+@lru_cache(maxsize=64)
 def sonar_row(model: SonarModel) -> Array:
     """The kernels' sonar row: half aperture, its cos and sin, cos critical angle, min range,
     noise std, dropout and invalid probabilities, random flag."""
@@ -132,12 +133,26 @@ def _lim(params: Params, limits: Limits) -> Array:
 
 @dataclass(frozen=True)
 class _Compiled:
-    """What one controller's episodes share: the compiled module, mounts, leaf codes and state names."""
+    """What one controller's episodes share: the compiled module, mounts, leaf codes, state names,
+    and the kernels' ``cfg`` and ``lim`` rows by Limits (built once: Params hash slowly)."""
 
     mod: ModuleType
     mount: Array
     codes: NDArray[np.int64]
     names: tuple[str, ...]
+    params: Params
+    rows: dict[Limits, tuple[Array, Array]]
+
+    def tables(self, limits: Limits) -> tuple[Array, Array]:
+        """The ``cfg`` and ``lim`` rows for ``limits``."""
+        hit = self.rows.get(limits)
+        if hit is None:
+            hit = self.rows[limits] = (_cfg(self.params, limits), _lim(self.params, limits))
+        return hit
+
+
+#: The generator handed to the kernels for a sonar model that draws nothing (it is never read).
+_IDLE_RNG = np.random.default_rng(0)
 
 
 _BY_CONTROLLER: dict[int, tuple[Controller, _Compiled]] = {}
@@ -153,6 +168,8 @@ def _compiled(controller: Controller) -> _Compiled:
         _mount(controller.params),
         controller.tree.leaf_codes.astype(np.int64),
         tuple(s.value for s in controller.tree.leaf_states),
+        controller.params,
+        {},
     )
     if len(_BY_CONTROLLER) >= 64:
         del _BY_CONTROLLER[next(iter(_BY_CONTROLLER))]
@@ -228,14 +245,14 @@ def run_episode(
         )
     last = ticks(limits.time_limit_s, dt)
     poses, clear, cmds, leaves, reads = _records(last, len(params.sensors))
-    rng = np.random.default_rng(seed if sonar.random else 0)
-    args = (PackedWorld.of(world).arrays(), comp.mount, sonar_row(sonar), _cfg(params, limits), _lim(params, limits))
+    rng = np.random.default_rng(seed) if sonar.random else _IDLE_RNG
+    args = (PackedWorld.of(world).arrays(), comp.mount, sonar_row(sonar), *comp.tables(limits))
     r = mod.episode(*pose, c0, gx, gy, *args, comp.codes, rng, poses, clear, cmds, leaves, reads, True)
     outcome, n = int(r[0]), int(r[1])
     if outcome == _ERROR:
         _raise(r, pose)
     names = comp.names
-    states = tuple(names[i] for i in leaves[:n].tolist())
+    states = tuple(map(names.__getitem__, leaves[:n].tolist()))
     rows = n + 1
     times: Array = np.arange(rows, dtype=np.float64) * dt  # k * dt, as the reference computes each
     contact = None
@@ -334,11 +351,11 @@ def run_batch(
     circ_own = np.concatenate([p.circ_own for p in packed]).astype(np.int64)
     from numba.typed import List
 
-    rngs = List([np.random.default_rng(s if sonar.random else 0) for s in seeds])
+    rngs = List([np.random.default_rng(s) if sonar.random else _IDLE_RNG for s in seeds])
     out = np.empty((e, 16))
     codes = comp.codes
     g = np.ascontiguousarray(np.array([[float(a), float(b)] for a, b in goals]).reshape(e, 2))
-    cfg, lim = _cfg(params, limits), _lim(params, limits)
+    cfg, lim = comp.tables(limits)
     mod.batch(
         x0, c0, g, segs, seg_own, seg_off, circ, circ_own, circ_off, comp.mount, sonar_row(sonar), cfg, lim, codes, rngs, out
     )
