@@ -243,7 +243,8 @@ CATALOGUE: tuple[Property, ...] = (
     ),
     Property(
         "SUP-MIRROR",
-        "Mirroring the world left-right (reading i -> N-1-i, goal distance unchanged) mirrors the decision: "
+        "Mirroring the world left-right (reading i -> the reading of its mirror sensor, derived from the sensor poses; goal "
+        "distance unchanged) mirrors the decision: "
         "TurnLeft and TurnRight swap, every other state stays.",
         "mirror",
         label=Label("consequence", "a symmetry of the whole tree, no rule states it"),

@@ -82,7 +82,8 @@ def register(controller: ControllerFile) -> str:
     if controller.name in VARIANTS:
         raise InputError(f"{controller.origin}: name: {controller.name!r} is a built-in variant's name; choose another")
     known = _USER.get(controller.name)
-    if known is not None and known != controller:
+    # The same text read again (from another path, say) replaces the entry; other text may not.
+    if known is not None and known.source != controller.source:
         raise InputError(f"{controller.origin}: name: {controller.name!r} is already taken by {known.origin!r}")
     _USER[controller.name] = controller
     return controller.name

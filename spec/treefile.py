@@ -13,12 +13,13 @@ proofs/tree.schema.json: regenerate it with ``python -m spec.treefile > proofs/t
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import sys
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from pathlib import Path
 from typing import Any, NoReturn
@@ -84,6 +85,13 @@ class ControllerFile:
     law: str
     policy: str
     source: str
+    path: str = ""  # the absolute path it was read from ("" for a controller made from text)
+
+    @property
+    def sha256(self) -> str:
+        """The SHA-256 of the file's text: what a saved scenario records to reload this controller."""
+        text = self.source[5:] if self.source.startswith("json:") else self.source
+        return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
     def tree(self, params: Params) -> Tree:
         """The unguarded rule tree over the sensor array of ``params``."""
@@ -100,9 +108,9 @@ def load_controller(path: str | Path) -> ControllerFile:
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
             raise InputError(f"controller={str(p)!r}: cannot read as JSON ({exc})") from None
         # Keep one text form: the JSON document is the source, parsed again on each build.
-        return _checked(data, p.name, "json:" + text)
+        return replace(_checked(data, p.name, "json:" + text), path=str(p.resolve()))
     data = read_toml(p, "controller", InputError)  # the file's OS, encoding and syntax errors, one line each
-    return _checked(data, p.name, p.read_text(encoding="utf-8"))
+    return replace(_checked(data, p.name, p.read_text(encoding="utf-8")), path=str(p.resolve()))
 
 
 def controller_from_text(text: str, origin: str) -> ControllerFile:

@@ -6,6 +6,7 @@ Format (``format_version`` 1; every length in metres, every angle in radians)::
     {"format": "navproof-scenario", "format_version": 1, "navproof_version": "0.1.0",
      "name": "...", "notes": "...",
      "variant": "corrected", "law": "arc", "policy": "sector",      # optional: default corrected's
+     "controller": {"path": "/abs/tree.toml", "sha256": "..."},     # a user controller's file
      "params": {"robot_radius_m": 0.3, ...},                       # optional, over the variant's
      "sonar": {"model": "ray", "noise_std_m": 0.0, ...},           # optional, default ray
      "seed": 0, "limits": {"time_limit_s": 120.0, ...},            # optional
@@ -23,7 +24,9 @@ naming the field (its JSON path), e.g. ``world.obstacles[2].radius_m=-1: out of 
 NaN/Infinity literals, a file over ``MAX_BYTES``, nested deeper than ``MAX_DEPTH``, not UTF-8,
 more than ``MAX_OBSTACLES`` obstacles, coordinates, headings and radii outside
 ``spec.ranges.WORLD``, and degenerate obstacles (see ``nav_impl.sim.world``; a polygon's closing
-vertex equal to its first is the one defect that is cleaned, not rejected).
+vertex equal to its first is the one defect that is cleaned, not rejected). A scenario of a
+user's controller records the controller file (absolute path and SHA-256 of its text), so that a
+new process reloads it; a file changed since it was saved is an InputError.
 """
 
 from __future__ import annotations
@@ -61,6 +64,7 @@ _TOP_KEYS = {
     "name",
     "notes",
     "variant",
+    "controller",
     "law",
     "policy",
     "params",
@@ -139,6 +143,7 @@ class Scenario:
             "name": self.name,
             "notes": self.notes,
             "variant": self.variant,
+            **_controller_block(self.variant),
             "law": self.law,
             "policy": self.policy,
             "params": self.params.to_dict(),
@@ -253,6 +258,39 @@ def _obstacle(where: str, data: object) -> Obstacle:
         raise InputError(text if text.startswith(where) else f"{where}.{text}") from None
 
 
+def _controller_block(variant: str) -> dict[str, Any]:
+    """The ``controller`` field of a user controller's scenario (none for a built-in variant)."""
+    from spec.supervisor import VARIANTS, controller
+
+    if variant in VARIANTS:
+        return {}
+    ctl = controller(variant)
+    return {"controller": {"path": ctl.path, "sha256": ctl.sha256}} if ctl.path else {}
+
+
+def _reload_controller(block: dict[str, Any], variant: object) -> None:
+    """Register the controller file a scenario recorded, unless the same text is registered already."""
+    from spec.supervisor import register, user_controllers
+    from spec.treefile import load_controller
+
+    path, digest = block.get("path"), block.get("sha256")
+    if set(block) != {"path", "sha256"} or not isinstance(path, str) or not isinstance(digest, str):
+        raise InputError(f"controller={_short(block)}: expected {{'path': FILE, 'sha256': HEX}}")
+    for c in user_controllers():
+        if c.name == variant and c.sha256 != digest:
+            raise InputError(f"controller.sha256={digest!r}: the loaded {c.origin} hashes to {c.sha256!r}; not the file saved")
+        if c.name == variant:
+            return
+    ctl = load_controller(path)
+    if ctl.sha256 != digest:
+        raise InputError(
+            f"controller.sha256={digest!r}: {path} now hashes to {ctl.sha256!r}; it changed since the scenario was saved"
+        )
+    if ctl.name != variant:
+        raise InputError(f"variant={_short(variant)}: the recorded controller {path} is named {ctl.name!r}")
+    register(ctl)
+
+
 def scenario_from_dict(
     data: object, source: str = "scenario", *, variant: str | None = None, sensor: str | None = None
 ) -> Scenario:
@@ -278,6 +316,8 @@ def scenario_from_dict(
         k = sorted(extra)[0]
         raise InputError(f"{k}={_short(d[k])}: unknown field (allowed: {', '.join(sorted(_TOP_KEYS))})")
     file_variant = d.get("variant", "corrected")
+    if "controller" in d:
+        _reload_controller(_obj("controller", d["controller"]), file_variant)
     known = configs()  # the built-in configurations and any registered user controller
     for value in (file_variant, *([] if variant is None else [variant])):
         if not isinstance(value, str) or value not in known:

@@ -1,4 +1,4 @@
-"""Arguments shared by several subcommands: number lists, params files, deferred choices."""
+"""Arguments shared by several subcommands: number lists, params and controller files, deferred choices."""
 
 from __future__ import annotations
 
@@ -6,13 +6,16 @@ import math
 from collections.abc import Callable, Iterator, Sequence
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING, overload
+from typing import TYPE_CHECKING, Any, overload
 
 from spec.errors import InputError
 from spec.params import Params, load_params
 
 if TYPE_CHECKING:
+    import argparse
+
     from proofs.run.acceptance import Acceptance
+    from spec.configs import Selected
 
 
 def float_list(text: str, name: str, count: int | None = None) -> list[float]:
@@ -57,6 +60,28 @@ def acceptances_arg(path: str | None) -> tuple[tuple[Acceptance, ...], str | Non
 def params_arg(path: str | None, base: Params) -> Params:
     """Params from ``--params FILE`` over ``base``, or ``base`` itself."""
     return base if path is None else load_params(path, base)
+
+
+def add_variant_or_controller(p: argparse.ArgumentParser, **variant: Any) -> None:
+    """``--variant`` (with the subcommand's own choices and default) or ``--controller FILE``, not both."""
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--variant", **variant)
+    g.add_argument(
+        "--controller",
+        metavar="FILE",
+        help="a controller file (spec/treefile.py format) to run instead of a built-in variant; "
+        "--params then applies over navproof's own parameters",
+    )
+
+
+def selected_arg(args: argparse.Namespace) -> list[Selected]:
+    """The configurations of ``--controller FILE`` (one, held to its requirements) or of
+    ``--variant``, with ``--params`` applied."""
+    from proofs.run.selection import select_configs, select_controller
+
+    if args.controller:
+        return select_controller(args.controller, args.params)
+    return select_configs(args.variant, args.params)
 
 
 class DeferredChoices(Sequence[str]):

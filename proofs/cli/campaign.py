@@ -15,7 +15,7 @@ import time
 from functools import partial
 
 from proofs.cli import outputs
-from proofs.cli.args import DeferredChoices, sonar_models
+from proofs.cli.args import DeferredChoices, add_variant_or_controller, sonar_models
 from proofs.run.acceptance import DEFAULT_FILE
 from spec.configs import SELECTIONS
 from spec.errors import InputError
@@ -44,7 +44,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument(
         "-n", "--episodes", type=int, required=True, metavar="EPISODES", help="episodes per configuration and sonar model"
     )
-    p.add_argument("--variant", choices=SELECTIONS, default="corrected", help="configurations")
+    add_variant_or_controller(p, choices=SELECTIONS, default="corrected", help="configurations")
     p.add_argument(
         "--sensor",
         choices=DeferredChoices(lambda: (*sonar_models(), "all")),
@@ -80,7 +80,7 @@ def _check(args: argparse.Namespace) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``campaign``."""
-    from proofs.cli.args import acceptances_arg
+    from proofs.cli.args import acceptances_arg, selected_arg
     from proofs.cli.paths import output_dir
     from proofs.fuzz.backends import backend
     from proofs.fuzz.montecarlo import obligations, run_montecarlo
@@ -90,13 +90,12 @@ def run(args: argparse.Namespace) -> int:
     from proofs.run.acceptance import judge
     from proofs.run.record import run_record
     from proofs.run.runner import outcome_result
-    from proofs.run.selection import select_configs
 
     _check(args)
     output_dir(args.save, "save")
     outputs.validate(args)
     engine = backend(args.backend, args.workers)
-    sel = select_configs(args.variant, args.params)
+    sel = selected_arg(args)
     acceptances, _ = acceptances_arg(args.accept)
     sensors = list(sonar_models()) if args.sensor == "all" else [args.sensor]
     families = FAMILIES if not args.family or "all" in args.family else tuple(dict.fromkeys(args.family))

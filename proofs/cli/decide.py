@@ -7,7 +7,7 @@ import json
 import math
 from typing import TYPE_CHECKING
 
-from proofs.cli.args import finite_list, float_list, params_arg
+from proofs.cli.args import add_variant_or_controller, finite_list, float_list, params_arg
 from spec.configs import CONFIGS
 from spec.errors import InputError
 
@@ -22,7 +22,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="decide one step for raw sonar readings",
         description="Run a supervisor variant on one raw sonar vector (Table 1 order).",
     )
-    p.add_argument("--variant", choices=list(CONFIGS), default="corrected", help="configuration")
+    add_variant_or_controller(p, choices=list(CONFIGS), default="corrected", help="configuration")
     p.add_argument("--ranges", required=True, help="raw readings d0,d1,...,d7 in metres")
     p.add_argument("--goal", help="goal X,Y in the world frame (m)")
     p.add_argument("--pose", help="robot pose X,Y,THETA (m, m, rad); default 0,0,0")
@@ -35,9 +35,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 def run(args: argparse.Namespace) -> int:
     """Execute ``decide``."""
     from nav_impl.controller import Controller
+    from proofs.run.selection import select_controller
 
-    cfg = CONFIGS[args.variant]
-    params = params_arg(args.params, cfg.params)
+    cfg = select_controller(args.controller, args.params)[0].config if args.controller else CONFIGS[args.variant]
+    params = cfg.params if args.controller else params_arg(args.params, cfg.params)
     ranges = float_list(args.ranges, "ranges", len(params.sensors))
     ctl = Controller(cfg.variant, params, law=args.law or cfg.law, policy_name=cfg.policy)
     if args.goal is None and args.pose is not None:
@@ -48,7 +49,7 @@ def run(args: argparse.Namespace) -> int:
         dec = ctl.decide_pose(ranges, pose, goal)
     else:
         dec = ctl.decide(ranges)
-    print(json.dumps(as_json(dec, args.variant), allow_nan=False) if args.json else as_text(dec, args.variant))
+    print(json.dumps(as_json(dec, cfg.name), allow_nan=False) if args.json else as_text(dec, cfg.name))
     return 0
 
 

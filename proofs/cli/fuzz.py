@@ -13,7 +13,7 @@ import math
 import sys
 
 from proofs.cli import outputs
-from proofs.cli.args import DeferredChoices, sonar_models
+from proofs.cli.args import DeferredChoices, add_variant_or_controller, sonar_models
 from proofs.run.acceptance import DEFAULT_FILE
 from spec.configs import SELECTIONS
 from spec.errors import InputError
@@ -30,7 +30,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         description="Hypothesis campaigns SIM-NO-COLLISION and SIM-NO-DEADLOCK per configuration "
         "and sonar model, plus the paper's experiment (SIM-PAPER-EXPERIMENT).",
     )
-    p.add_argument("--variant", choices=SELECTIONS, default="corrected", help="configurations")
+    add_variant_or_controller(p, choices=SELECTIONS, default="corrected", help="configurations")
     p.add_argument(
         "--sensor",
         choices=DeferredChoices(lambda: (*sonar_models(), "all")),
@@ -52,7 +52,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``fuzz``."""
-    from proofs.cli.args import acceptances_arg
+    from proofs.cli.args import acceptances_arg, selected_arg
     from proofs.cli.paths import output_dir
     from proofs.obligation import select_obligations
     from proofs.records import FuzzDetails
@@ -62,7 +62,6 @@ def run(args: argparse.Namespace) -> int:
     from proofs.run.catalogue import search_obligations
     from proofs.run.record import run_record
     from proofs.run.runner import run as run_obligations
-    from proofs.run.selection import select_configs
 
     if not args.timeout > 0 or not math.isfinite(args.timeout):
         raise InputError(f"timeout={args.timeout!r}: must be a positive number of seconds")
@@ -72,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"seeds={args.seeds!r}: must be from 1 to 1000")
     output_dir(args.save, "save")
     outputs.validate(args)
-    sel = select_configs(args.variant, args.params)
+    sel = selected_arg(args)
     acceptances, _ = acceptances_arg(args.accept)
     sensors = list(sonar_models()) if args.sensor == "all" else [args.sensor]
     found = search_obligations(sel, examples=args.examples, seed=args.seed, seeds=args.seeds, sensors=sensors, save_dir=args.save)
@@ -83,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
         results = run_obligations(obs, lambda _: args.timeout, display=progress)
     record = run_record(results, sel)
     print(results_table(results))
-    if args.variant == "all":
+    if args.variant == "all" and not args.controller:
         print("\nverdict matrix (property x variant)\n" + verdict_matrix(results))
     saved = [r.details.scenario_file for r in results if isinstance(r.details, FuzzDetails) and r.details.scenario_file]
     if saved:

@@ -7,6 +7,7 @@ import math
 import sys
 
 from proofs.cli import outputs
+from proofs.cli.args import add_variant_or_controller
 from spec.configs import SELECTIONS
 from spec.errors import InputError
 
@@ -18,7 +19,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="prove the equations and supervisor properties",
         description="Run symbolic (sympy) and SMT (z3) obligations.",
     )
-    p.add_argument("--variant", choices=SELECTIONS, default="corrected", help="configurations")
+    add_variant_or_controller(p, choices=SELECTIONS, default="corrected", help="configurations")
     p.add_argument("--only", nargs="+", default=[], metavar="PATTERN", help="obligation id patterns, e.g. 'EQ-*'")
     p.add_argument("--timeout", type=float, default=60.0, metavar="SECONDS", help="budget per obligation")
     p.add_argument("--params", metavar="FILE", help="TOML parameter file over each configuration's parameters")
@@ -28,18 +29,18 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``prove``."""
+    from proofs.cli.args import selected_arg
     from proofs.obligation import select_obligations
     from proofs.render.progress import Progress
     from proofs.render.table import results_table, summary_line, verdict_matrix
     from proofs.run.catalogue import proof_obligations
     from proofs.run.record import run_record
     from proofs.run.runner import run as run_obligations
-    from proofs.run.selection import select_configs
 
     if not args.timeout > 0 or not math.isfinite(args.timeout):
         raise InputError(f"timeout={args.timeout!r}: must be a positive number of seconds")
     outputs.validate(args)
-    sel = select_configs(args.variant, args.params)
+    sel = selected_arg(args)
     obligations = select_obligations(proof_obligations(sel), args.only)
     if not obligations:
         raise InputError(f"only={args.only!r}: no obligation matches")
@@ -47,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
         results = run_obligations(obligations, lambda _: args.timeout, display=progress)
     record = run_record(results, sel)
     print(results_table(results))
-    if args.variant == "all":
+    if args.variant == "all" and not args.controller:
         matrix = verdict_matrix([r for r in results if r.kind == "smt"])
         if matrix:
             print("\nverdict matrix (property x variant)\n" + matrix)

@@ -1,5 +1,8 @@
 """``navproof replay FILE``: re-run a saved scenario and check it reproduces what it recorded.
 
+A scenario of a user's controller names its controller file (path and SHA-256), which replay
+reloads; ``--controller FILE`` gives the file from elsewhere (its text must hash the same).
+
 Exit code 0 when the run reproduces the file's ``expected`` block (the outcome, and every
 recorded number bit for bit via the digest) or the file records nothing; 1 when it does not;
 2 for a bad file.
@@ -19,6 +22,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         description="Re-run a scenario file through the compiled controller and compare with its expected outcome and digest.",
     )
     p.add_argument("file", metavar="FILE")
+    p.add_argument("--controller", metavar="FILE", help="the scenario's controller file, if it has moved (same text as recorded)")
     p.add_argument("--plot", metavar="FILE", help="write the path, sonar points, heading, v and omega as SVG")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
@@ -35,6 +39,10 @@ def run(args: argparse.Namespace) -> int:
     if args.plot is not None:
         output_file(args.plot, "plot")
 
+    if args.controller:
+        from proofs.run.selection import select_controller
+
+        select_controller(args.controller, None)  # registered before the scenario names it
     sc = load_scenario(args.file)
     ep = sc.run()
     exp = sc.expected

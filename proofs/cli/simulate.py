@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from proofs.cli.args import DeferredChoices, sonar_models
+from proofs.cli.args import DeferredChoices, add_variant_or_controller, sonar_models
 from spec.configs import CONFIGS
 
 
@@ -22,8 +22,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "scenario FILE, and report outcome, time, final pose and minimum clearance.",
     )
     p.add_argument("scenario", metavar="paper|FILE")
-    p.add_argument(
-        "--variant", choices=list(CONFIGS), help="configuration to run (paper default: corrected; FILE default: the file's)"
+    add_variant_or_controller(
+        p, choices=list(CONFIGS), help="configuration to run (paper default: corrected; FILE default: the file's)"
     )
     p.add_argument(
         "--sensor",
@@ -48,12 +48,14 @@ def run(args: argparse.Namespace) -> int:
     if args.plot is not None:
         output_file(args.plot, "plot")
     from proofs.results import _jsonable
+    from proofs.run.selection import select_controller
 
+    user = select_controller(args.controller, None)[0].config if args.controller else None
     paper = args.scenario == "paper"
     if paper:
-        sc = paper_scenario(CONFIGS[args.variant or "corrected"], args.sensor or "ray")
+        sc = paper_scenario(user or CONFIGS[args.variant or "corrected"], args.sensor or "ray")
     else:
-        sc = load_scenario(args.scenario, variant=args.variant, sensor=args.sensor)
+        sc = load_scenario(args.scenario, variant=user.name if user else args.variant, sensor=args.sensor)
     ep = sc.run()
     if args.plot is not None:
         write_text_atomic(args.plot, episode_figure(sc, ep))

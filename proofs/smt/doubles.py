@@ -150,14 +150,14 @@ def double_point(params: Params, domain: str, tag: str, exact: bool = False) -> 
 
 
 def mirrored_point(p: DoublePoint, params: Params, domain: str, tag: str) -> DoublePoint:
-    """The mirror image of ``p``: reading i is p's reading N-1-i, rho unchanged; D'_i is p's
-    D_{N-1-i} when the two sensors' Eq. 5 constants are the same doubles."""
+    """The mirror image of ``p``: reading i is p's reading of i's mirror sensor j
+    (``SensorArray.mirror_map``), rho unchanged; D'_i is p's D_j when the two sensors' Eq. 5
+    constants are the same doubles."""
     k, c = eq5_constants(params)
-    n = len(k)
-    d = tuple(reversed(p.d))
+    image = params.sensors.mirror_map()
+    d = tuple(p.d[j] for j in image)
     D, cons = [], []
-    for i in range(n):
-        j = n - 1 - i
+    for i, j in enumerate(image):
         if (k[i], c[i]) == (k[j], c[j]):
             D.append(p.D[j])
         else:

@@ -194,17 +194,17 @@ def real_point(params: Params, env: RealParams, tag: str) -> RealPoint:
 
 
 def mirrored_point(p: RealPoint, params: Params, env: RealParams, tag: str) -> RealPoint:
-    """The mirror image of ``p``: reading i is p's reading N-1-i, rho unchanged.
+    """The mirror image of ``p``: reading i is p's reading of i's mirror sensor j
+    (``SensorArray.mirror_map``), rho unchanged.
 
-    When sensors i and N-1-i have the same Eq. 5 constants (a symmetric array, as Table 1) the
-    mirrored U'_i is p's U_{N-1-i}. Otherwise the shared raw reading d is made explicit, with
+    When sensors i and j have the same Eq. 5 constants (a symmetric array, as Table 1) the
+    mirrored U'_i is p's U_j. Otherwise the shared raw reading d is made explicit, with
     U^2 = d^2 + k + 2 d c for both sensors (nonlinear, slower, exact).
     """
     k, c = eq5_constants(params)
-    n = len(k)
+    image = params.sensors.mirror_map()
     U, cons = [], []
-    for i in range(n):
-        j = n - 1 - i
+    for i, j in enumerate(image):
         if (k[i], c[i]) == (k[j], c[j]):
             U.append(p.U[j])
             continue

@@ -34,8 +34,9 @@ class Witness:
         return Inputs(self.ranges, self.rho, Point(chosen))
 
     def mirrored(self) -> Witness:
-        """The same world seen in a mirror: reading i becomes reading N-1-i."""
-        return Witness(tuple(reversed(self.ranges)), self.rho, self.params, self.free_params)
+        """The same world seen in a mirror: reading i becomes the reading of i's mirror sensor."""
+        ranges = tuple(self.ranges[j] for j in self.params.sensors.mirror_map())
+        return Witness(ranges, self.rho, self.params, self.free_params)
 
 
 @lru_cache(maxsize=512)
