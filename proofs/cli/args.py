@@ -16,6 +16,7 @@ if TYPE_CHECKING:
 
     from proofs.run.acceptance import Acceptance
     from spec.configs import Selected
+    from spec.propfile import PropertyFile
 
 
 def float_list(text: str, name: str, count: int | None = None) -> list[float]:
@@ -82,6 +83,25 @@ def selected_arg(args: argparse.Namespace) -> list[Selected]:
     if args.controller:
         return select_controller(args.controller, args.params)
     return select_configs(args.variant, args.params)
+
+
+def add_properties_argument(p: argparse.ArgumentParser) -> None:
+    """``--properties FILE``: the user's own properties (spec/propfile.py format)."""
+    p.add_argument(
+        "--properties",
+        metavar="FILE",
+        help="user-written properties (TOML, spec/propfile.py format) over the controller's quantities, proved by z3",
+    )
+
+
+def properties_arg(path: str | None, sel: Sequence[Selected]) -> PropertyFile | None:
+    """The properties file of ``--properties``, checked against the first selected controller's names."""
+    if path is None:
+        return None
+    from spec.propfile import load_properties
+    from spec.supervisor import controller
+
+    return load_properties(path, controller(sel[0].config.variant))
 
 
 class DeferredChoices(Sequence[str]):

@@ -34,6 +34,7 @@ if TYPE_CHECKING:
     from proofs.report.evidence import Budget, Evidence
     from proofs.run.acceptance import Acceptance
     from spec.configs import Selected
+    from spec.propfile import PropertyFile
 
 #: Most worker lanes ``--jobs`` may ask for: each lane is a process that forks one more per check,
 #: so a mistyped ``--jobs 100`` would fork far past any machine's cores instead of being refused.
@@ -100,6 +101,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         metavar="FILE",
         help="a controller file (spec/treefile.py format) to check instead of the built-in variants",
     )
+    p.add_argument(
+        "--properties",
+        metavar="FILE",
+        help="user-written properties (TOML, spec/propfile.py format) over the controller's quantities, proved by z3",
+    )
     p.add_argument("--out", default="reports", metavar="DIR", help="report folder")
     p.add_argument("--params", metavar="FILE", help="TOML parameter file over each configuration's parameters")
     p.add_argument("--accept", metavar="FILE", help=f"accepted findings (TOML; {DEFAULT_FILE} when it exists)")
@@ -122,12 +128,16 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.set_defaults(func=run)
 
 
-def obligations(sel: Sequence[Selected], budget: Budget, save_dir: Path) -> list[Obligation]:
-    """Every obligation of the selected configurations, from every backend."""
+def obligations(
+    sel: Sequence[Selected], budget: Budget, save_dir: Path, properties: PropertyFile | None = None
+) -> list[Obligation]:
+    """Every obligation of the selected configurations, from every backend, and of the user's properties."""
     from proofs.run.catalogue import montecarlo_obligations, proof_obligations, search_obligations
+    from proofs.smt.userprops import obligations as user_obligations
 
     return [
         *proof_obligations(sel),
+        *(user_obligations(sel, properties) if properties is not None else []),
         *search_obligations(
             sel,
             examples=budget.examples,
@@ -158,6 +168,7 @@ def execute(
     command: str = "navproof check",
     progress_stream: TextIO | None = None,
     strict: bool = False,
+    properties: PropertyFile | None = None,
 ) -> Evidence:
     """Run a check and publish its report; returns the evidence the report was rendered from."""
     from proofs.obligation import select_obligations
@@ -174,7 +185,7 @@ def execute(
     t0 = time.monotonic()
     staging = Staging(out_dir)
     try:
-        obs = select_obligations(obligations(sel, budget, staging.path / "scenarios"), only)
+        obs = select_obligations(obligations(sel, budget, staging.path / "scenarios", properties), only)
         if not obs:
             raise InputError(f"only={list(only)!r}: no obligation matches")
         with Progress(progress_stream or sys.stderr, len(obs)) as progress:
@@ -216,7 +227,7 @@ def _command(args: argparse.Namespace) -> str:
     words = ["navproof", "check", *(["--fast"] if args.fast else [])]
     words += ["--controller", args.controller] if args.controller else ["--variant", args.variant]
     words += ["--out", args.out]
-    for flag, value in (("--params", args.params), ("--accept", args.accept)):
+    for flag, value in (("--params", args.params), ("--properties", args.properties), ("--accept", args.accept)):
         if value:
             words += [flag, value]
     if args.only:
@@ -227,7 +238,7 @@ def _command(args: argparse.Namespace) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``check``."""
-    from proofs.cli.args import acceptances_arg
+    from proofs.cli.args import acceptances_arg, properties_arg
     from proofs.cli.paths import output_dir
     from proofs.render.progress import clock
     from proofs.render.table import closing_lines, judged_summary_line
@@ -241,9 +252,21 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"variant={args.variant!r}: --controller checks one controller file; drop --variant")
     sel = select_controller(args.controller, args.params) if args.controller else select_configs(args.variant, args.params)
     selection = sel[0].config.name if args.controller else args.variant
+    props = properties_arg(args.properties, sel)
     acceptances, accept_path = acceptances_arg(args.accept)
     budget = budgets(args.fast, args.seed, args.jobs)
-    ev = execute(sel, budget, args.out, acceptances, accept_path, args.only, selection, _command(args), strict=args.strict)
+    ev = execute(
+        sel,
+        budget,
+        args.out,
+        acceptances,
+        accept_path,
+        args.only,
+        selection,
+        _command(args),
+        strict=args.strict,
+        properties=props,
+    )
     results = ev.run.results
     j = ev.judgement
     print(judged_summary_line(results, j))

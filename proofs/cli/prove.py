@@ -7,7 +7,7 @@ import math
 import sys
 
 from proofs.cli import outputs
-from proofs.cli.args import add_variant_or_controller
+from proofs.cli.args import add_properties_argument, add_variant_or_controller
 from spec.configs import SELECTIONS
 from spec.errors import InputError
 
@@ -23,13 +23,14 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--only", nargs="+", default=[], metavar="PATTERN", help="obligation id patterns, e.g. 'EQ-*'")
     p.add_argument("--timeout", type=float, default=60.0, metavar="SECONDS", help="budget per obligation")
     p.add_argument("--params", metavar="FILE", help="TOML parameter file over each configuration's parameters")
+    add_properties_argument(p)
     outputs.add_arguments(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``prove``."""
-    from proofs.cli.args import selected_arg
+    from proofs.cli.args import properties_arg, selected_arg
     from proofs.obligation import select_obligations
     from proofs.render.progress import Progress
     from proofs.render.table import results_table, summary_line, verdict_matrix
@@ -41,7 +42,13 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"timeout={args.timeout!r}: must be a positive number of seconds")
     outputs.validate(args)
     sel = selected_arg(args)
-    obligations = select_obligations(proof_obligations(sel), args.only)
+    props = properties_arg(args.properties, sel)
+    found = proof_obligations(sel)
+    if props is not None:
+        from proofs.smt.userprops import obligations as user_obligations
+
+        found += user_obligations(sel, props)
+    obligations = select_obligations(found, args.only)
     if not obligations:
         raise InputError(f"only={args.only!r}: no obligation matches")
     with Progress(sys.stderr, len(obligations)) as progress:
