@@ -34,8 +34,10 @@ Robot = Params | str | Path | None
 
 def load_controller(path: str | Path) -> ControllerFile:
     """Read and check a controller file and make it available by its name to every backend."""
+    from navproof.plugins import install
     from spec.supervisor import register
 
+    install()  # a controller file may name a plugin's direction policy
     ctl = _load_file(path)
     register(ctl)
     return ctl

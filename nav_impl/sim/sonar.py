@@ -85,17 +85,22 @@ class SonarModel:
 
 #: The names a model can have (each is also a preset with these defaults).
 SONAR_MODELS = ("ray", "cone", "specular")
+#: Named presets of the models above added by plugins (navproof.plugins), e.g. a wider cone.
+PLUGIN_PRESETS: dict[str, SonarModel] = {}
 
 
 def sonar_model(name: str, **overrides: Any) -> SonarModel:
     """The preset of that name with optional field overrides (noise, dropouts, ...)."""
-    if name not in SONAR_MODELS:
-        raise InputError(f"sensor={name!r}: expected one of {', '.join(SONAR_MODELS)}")
-    preset = {
-        "ray": SonarModel("ray"),
-        "cone": SonarModel("cone", aperture_rad=math.radians(25.0)),
-        "specular": SonarModel("specular", critical_angle_rad=math.radians(30.0)),
-    }[name]
+    if name not in SONAR_MODELS and name not in PLUGIN_PRESETS:
+        raise InputError(f"sensor={name!r}: expected one of {', '.join([*SONAR_MODELS, *PLUGIN_PRESETS])}")
+    preset = (
+        PLUGIN_PRESETS.get(name)
+        or {
+            "ray": SonarModel("ray"),
+            "cone": SonarModel("cone", aperture_rad=math.radians(25.0)),
+            "specular": SonarModel("specular", critical_angle_rad=math.radians(30.0)),
+        }[name]
+    )
     unknown = set(overrides) - set(_LIMITS)
     if unknown:
         key = sorted(unknown)[0]

@@ -80,6 +80,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     # A terminated command unwinds like an interrupted one: staging removed, lanes stopped.
     previous = signal.signal(signal.SIGTERM, _terminated)
     try:
+        from navproof.plugins import install
+
+        install()  # the navproof.plugins entry points, before any name they add is looked up
         return int(args.func(args))
     except NavproofError as exc:
         print(f"navproof: error: {exc}", file=sys.stderr)

@@ -90,7 +90,8 @@ def add_properties_argument(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--properties",
         metavar="FILE",
-        help="user-written properties (TOML, spec/propfile.py format) over the controller's quantities, proved by z3",
+        help="user-written properties (TOML, spec/propfile.py format) over the controller's quantities, proved by z3; "
+        "or the name of a properties file a plugin added",
     )
 
 
@@ -98,10 +99,12 @@ def properties_arg(path: str | None, sel: Sequence[Selected]) -> PropertyFile | 
     """The properties file of ``--properties``, checked against the first selected controller's names."""
     if path is None:
         return None
+    from navproof.plugins import PROPERTY_FILES, install
     from spec.propfile import load_properties
     from spec.supervisor import controller
 
-    return load_properties(path, controller(sel[0].config.variant))
+    install()
+    return load_properties(PROPERTY_FILES.get(path, path), controller(sel[0].config.variant))
 
 
 class DeferredChoices(Sequence[str]):
@@ -136,7 +139,9 @@ class DeferredChoices(Sequence[str]):
 
 
 def sonar_models() -> tuple[str, ...]:
-    """The simulator's sonar model names (importing the simulator, hence numpy)."""
-    from nav_impl.sim.sonar import SONAR_MODELS
+    """The simulator's sonar model names and plugins' presets (importing the simulator, hence numpy)."""
+    from nav_impl.sim.sonar import PLUGIN_PRESETS, SONAR_MODELS
+    from navproof.plugins import install
 
-    return SONAR_MODELS
+    install()
+    return (*SONAR_MODELS, *PLUGIN_PRESETS)

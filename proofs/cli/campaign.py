@@ -27,9 +27,11 @@ MAX_EPISODES = 100_000_000
 
 
 def _families() -> tuple[str, ...]:
-    from proofs.fuzz.worlds import FAMILIES
+    from navproof.plugins import install
+    from proofs.fuzz.worlds import families
 
-    return (*FAMILIES, "all")
+    install()
+    return (*families(), "all")
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:

@@ -206,9 +206,14 @@ _BUILDERS = {
 }
 
 
+def families() -> tuple[str, ...]:
+    """Every world family: the built-in FAMILIES, then any a plugin added (navproof.plugins)."""
+    return tuple(_BUILDERS)
+
+
 def fuzz_cases(params: Params, families: tuple[str, ...] = FAMILIES) -> st.SearchStrategy[FuzzCase]:
     """A case from one of ``families``, drawn evenly (hypothesis shrinks toward the first)."""
-    assert families and set(families) <= set(FAMILIES), families
+    assert families and set(families) <= set(_BUILDERS), families
     return st.sampled_from(families).flatmap(lambda f: _BUILDERS[f](params))
 
 
