@@ -3,6 +3,7 @@
     import navproof
     ctl = navproof.load_controller("tree.toml")           # spec.treefile format, one-line errors
     proofs = navproof.prove(ctl, "robot.toml")            # symbolic + SMT obligations -> RunResults
+    mine = navproof.prove(ctl, properties="props.toml")   # your own properties (spec/propfile.py) too
     search = navproof.falsify(ctl, "robot.toml")          # falsification campaigns -> RunResults
     episode = navproof.simulate(ctl, "robot.toml")        # one episode in the paper's world -> Episode
     evidence = navproof.report(ctl, "robot.toml", "out")  # everything ``navproof check`` runs, report written
@@ -59,15 +60,27 @@ def _run(sel: list[Selected], obligations: Sequence[Obligation], timeout_s: floa
 
 
 def prove(
-    controller: ControllerFile, robot: Robot = None, *, only: Sequence[str] = (), timeout_s: float = 60.0, jobs: int = 1
+    controller: ControllerFile,
+    robot: Robot = None,
+    *,
+    properties: str | Path | None = None,
+    only: Sequence[str] = (),
+    timeout_s: float = 60.0,
+    jobs: int = 1,
 ) -> RunResults:
     """The symbolic (sympy) and SMT (z3) obligations of ``controller`` on ``robot`` (a Params, a
-    parameter file over navproof's own parameters, or None for those); ``only``: id patterns."""
+    parameter file over navproof's own parameters, or None for those), and those of a
+    ``properties`` file (spec/propfile.py format) over the controller's quantities; ``only``: id patterns."""
     from proofs.obligation import select_obligations
     from proofs.run.catalogue import proof_obligations
+    from proofs.smt.userprops import obligations as user_obligations
+    from spec.propfile import load_properties
 
     sel = _selected(controller, robot)
-    return _run(sel, select_obligations(proof_obligations(sel), only), timeout_s, jobs)
+    found = proof_obligations(sel)
+    if properties is not None:
+        found += user_obligations(sel, load_properties(properties, controller))
+    return _run(sel, select_obligations(found, only), timeout_s, jobs)
 
 
 def falsify(
