@@ -41,10 +41,10 @@ from typing import Any, NoReturn
 
 from spec.errors import InputError, VersionError
 from spec.params import Params
-from spec.properties import BY_ID, DOMAINS, SEMANTICS, Label, Never, Property
+from spec.properties import BY_ID, DOMAINS, SEMANTICS, Claims, Label, Never, Property
 from spec.rules import Cond, State
 from spec.tomlfile import read_toml
-from spec.treefile import ControllerFile, _Builder, _parse
+from spec.treefile import Builder, ControllerFile, parse_source
 from spec.treefile import schema as tree_schema
 
 FORMAT = "navproof-properties"
@@ -98,18 +98,20 @@ class PropertyFile:
         return tuple(out)
 
 
-def _claims(p: UserProperty, when: Cond) -> Any:
+def _claims(p: UserProperty, when: Cond) -> Claims:
+    """The catalogue's claims function of a never property: its one premise, whatever the quantities."""
     states = frozenset(State(s) for s in p.states)
     return lambda q, n: (Never(p.id.lower(), when, states),)
 
 
 def _data(pf: PropertyFile) -> Any:
-    return _parse(pf.source)
+    """The file's parsed text."""
+    return parse_source(pf.source)
 
 
-def _builder(pf: PropertyFile, controller: ControllerFile, params: Params | None) -> _Builder:
+def _builder(pf: PropertyFile, controller: ControllerFile, params: Params | None) -> Builder:
     """A tree builder over the controller's names and the file's extra ones (names in ``pf``'s messages)."""
-    ctl, own = _parse(controller.source), _data(pf)
+    ctl, own = parse_source(controller.source), _data(pf)
     for key in ("quantities", "conditions"):
         for name in own.get(key, {}):
             if name in ctl.get("quantities", {}) or name in ctl.get("conditions", {}):
@@ -121,7 +123,7 @@ def _builder(pf: PropertyFile, controller: ControllerFile, params: Params | None
         "quantities": {**ctl.get("quantities", {}), **own.get("quantities", {})},
         "conditions": {**ctl.get("conditions", {}), **own.get("conditions", {})},
     }
-    return _Builder(pf.origin, merged, params)
+    return Builder(pf.origin, merged, params)
 
 
 def load_properties(path: str | Path, controller: ControllerFile) -> PropertyFile:

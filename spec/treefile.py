@@ -125,7 +125,7 @@ def controller_from_text(text: str, origin: str) -> ControllerFile:
 def _checked(data: Any, origin: str, source: str) -> ControllerFile:
     from spec.pipeline import LAWS, STEERING  # spec.pipeline builds on this module: imported here
 
-    b = _Builder(origin, data, None)
+    b = Builder(origin, data, None)
     b.build()  # structure, names and types: everything but the sensor array
     law, policy = data.get("law", DEFAULT_LAW), data.get("policy", DEFAULT_POLICY)
     if law not in LAWS:
@@ -135,17 +135,19 @@ def _checked(data: Any, origin: str, source: str) -> ControllerFile:
     return ControllerFile(name=b.name, origin=origin, description=b.description, law=law, policy=policy, source=source)
 
 
-def _parse(source: str) -> Any:
+def parse_source(source: str) -> Any:
+    """A controller's stored text parsed again (TOML, or JSON behind the ``json:`` prefix)."""
     return json.loads(source[5:]) if source.startswith("json:") else tomllib.loads(source)
 
 
 @lru_cache(maxsize=256)
 def _built(source: str, origin: str, params: Params) -> Tree:
-    return _Builder(origin, _parse(source), params).build()
+    return Builder(origin, parse_source(source), params).build()
 
 
-class _Builder:
-    """Builds one file's tree; with ``params`` None it checks everything the sensor array does not decide."""
+class Builder:
+    """Builds one file's tree; with ``params`` None it checks everything the sensor array does not decide.
+    A properties file (spec.propfile) builds its conditions with it over the controller's names."""
 
     def __init__(self, origin: str, data: Any, params: Params | None) -> None:
         self.origin, self.params = origin, params
