@@ -24,11 +24,11 @@ def test_load_controller_registers_the_tree_by_name() -> None:
 
 
 def test_ring_tree_reads_the_rear_sonars() -> None:
-    """The ring tree's rear-arc minimum DB is over the six rear sonars at 130-170 degrees (the range wraps through 180)."""
+    """The ring tree's pause minimum Dmin is over all 16 sonars, the rear ones included (they watch backing up)."""
     params = load_params(RING / "robot.toml", CORRECTED)
     tree = repr(navproof.load_controller(RING / "tree.toml").tree(params))
-    rear = ", ".join(f"Dist(index={i})" for i in (0, 1, 2, 13, 14, 15))
-    assert f"Named(name='DB', expr=Min(args=({rear})))" in tree
+    every = ", ".join(f"Dist(index={i})" for i in range(16))
+    assert f"Named(name='Dmin', expr=Min(args=({every})))" in tree
 
 
 def test_simulate_runs_the_user_controller_in_the_paper_world() -> None:
