@@ -13,12 +13,13 @@ proofs/tree.schema.json: regenerate it with ``python -m spec.treefile > proofs/t
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import sys
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from pathlib import Path
 from typing import Any, NoReturn
@@ -89,6 +90,13 @@ class ControllerFile:
     law: str
     policy: str
     source: str
+    path: str = ""  # the absolute path it was read from ("" for a controller made from text)
+
+    @property
+    def sha256(self) -> str:
+        """The SHA-256 of the file's text: what a saved scenario records to reload this controller."""
+        text = self.source[5:] if self.source.startswith("json:") else self.source
+        return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
     def tree(self, params: Params) -> Tree:
         """The unguarded rule tree over the sensor array of ``params``."""
@@ -119,9 +127,9 @@ def load_controller(path: str | Path) -> ControllerFile:
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
             raise InputError(f"controller={str(p)!r}: cannot read as JSON ({exc})") from None
         # Keep one text form: the JSON document is the source, parsed again on each build.
-        return _checked(data, p.name, "json:" + text)
+        return replace(_checked(data, p.name, "json:" + text), path=str(p.resolve()))
     data = read_toml(p, "controller", InputError)  # the file's OS, encoding and syntax errors, one line each
-    return _checked(data, p.name, p.read_text(encoding="utf-8"))
+    return replace(_checked(data, p.name, p.read_text(encoding="utf-8")), path=str(p.resolve()))
 
 
 def controller_from_text(text: str, origin: str) -> ControllerFile:
@@ -136,7 +144,7 @@ def controller_from_text(text: str, origin: str) -> ControllerFile:
 def _checked(data: Any, origin: str, source: str) -> ControllerFile:
     from spec.pipeline import LAWS, STEERING  # spec.pipeline builds on this module: imported here
 
-    b = _Builder(origin, data, None)
+    b = Builder(origin, data, None)
     b.build()  # structure, names and types: everything but the sensor array
     law, policy = data.get("law", DEFAULT_LAW), data.get("policy", DEFAULT_POLICY)
     if law not in LAWS:
@@ -146,24 +154,26 @@ def _checked(data: Any, origin: str, source: str) -> ControllerFile:
     return ControllerFile(name=b.name, origin=origin, description=b.description, law=law, policy=policy, source=source)
 
 
-def _parse(source: str) -> Any:
+def parse_source(source: str) -> Any:
+    """A controller's stored text parsed again (TOML, or JSON behind the ``json:`` prefix)."""
     return json.loads(source[5:]) if source.startswith("json:") else tomllib.loads(source)
 
 
 @lru_cache(maxsize=256)
 def _built(source: str, origin: str, params: Params) -> Tree:
-    return _Builder(origin, _parse(source), params).build()
+    return Builder(origin, parse_source(source), params).build()
 
 
 @lru_cache(maxsize=256)
 def _memory(source: str, origin: str, params: Params) -> tuple[MemorySlot, ...]:
-    b = _Builder(origin, _parse(source), params)
+    b = Builder(origin, parse_source(source), params)
     b.build()
     return b.memory_slots()
 
 
-class _Builder:
-    """Builds one file's tree; with ``params`` None it checks everything the sensor array does not decide."""
+class Builder:
+    """Builds one file's tree; with ``params`` None it checks everything the sensor array does not decide.
+    A properties file (spec.propfile) builds its conditions with it over the controller's names."""
 
     def __init__(self, origin: str, data: Any, params: Params | None) -> None:
         self.origin, self.params = origin, params

@@ -1,4 +1,4 @@
-"""Arguments shared by several subcommands: number lists, params files, deferred choices."""
+"""Arguments shared by several subcommands: number lists, params and controller files, deferred choices."""
 
 from __future__ import annotations
 
@@ -6,13 +6,17 @@ import math
 from collections.abc import Callable, Iterator, Sequence
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING, overload
+from typing import TYPE_CHECKING, Any, overload
 
 from spec.errors import InputError
 from spec.params import Params, load_params
 
 if TYPE_CHECKING:
+    import argparse
+
     from proofs.run.acceptance import Acceptance
+    from spec.configs import Selected
+    from spec.propfile import PropertyFile
 
 
 def float_list(text: str, name: str, count: int | None = None) -> list[float]:
@@ -59,6 +63,50 @@ def params_arg(path: str | None, base: Params) -> Params:
     return base if path is None else load_params(path, base)
 
 
+def add_variant_or_controller(p: argparse.ArgumentParser, **variant: Any) -> None:
+    """``--variant`` (with the subcommand's own choices and default) or ``--controller FILE``, not both."""
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--variant", **variant)
+    g.add_argument(
+        "--controller",
+        metavar="FILE",
+        help="a controller file (spec/treefile.py format) to run instead of a built-in variant; "
+        "--params then applies over navproof's own parameters",
+    )
+
+
+def selected_arg(args: argparse.Namespace) -> list[Selected]:
+    """The configurations of ``--controller FILE`` (one, held to its requirements) or of
+    ``--variant``, with ``--params`` applied."""
+    from proofs.run.selection import select_configs, select_controller
+
+    if args.controller:
+        return select_controller(args.controller, args.params)
+    return select_configs(args.variant, args.params)
+
+
+def add_properties_argument(p: argparse.ArgumentParser) -> None:
+    """``--properties FILE``: the user's own properties (spec/propfile.py format)."""
+    p.add_argument(
+        "--properties",
+        metavar="FILE",
+        help="user-written properties (TOML, spec/propfile.py format) over the controller's quantities, proved by z3; "
+        "or the name of a properties file a plugin added",
+    )
+
+
+def properties_arg(path: str | None, sel: Sequence[Selected]) -> PropertyFile | None:
+    """The properties file of ``--properties``, checked against the first selected controller's names."""
+    if path is None:
+        return None
+    from navproof.plugins import PROPERTY_FILES, install
+    from spec.propfile import load_properties
+    from spec.supervisor import controller
+
+    install()
+    return load_properties(PROPERTY_FILES.get(path, path), controller(sel[0].config.variant))
+
+
 class DeferredChoices(Sequence[str]):
     """argparse choices read only when argparse needs them (to check a value or print a
     subcommand's help), so that registering the parser imports nothing heavy. Give the argument
@@ -91,7 +139,9 @@ class DeferredChoices(Sequence[str]):
 
 
 def sonar_models() -> tuple[str, ...]:
-    """The simulator's sonar model names (importing the simulator, hence numpy)."""
-    from nav_impl.sim.sonar import SONAR_MODELS
+    """The simulator's sonar model names and plugins' presets (importing the simulator, hence numpy)."""
+    from nav_impl.sim.sonar import PLUGIN_PRESETS, SONAR_MODELS
+    from navproof.plugins import install
 
-    return SONAR_MODELS
+    install()
+    return (*SONAR_MODELS, *PLUGIN_PRESETS)
