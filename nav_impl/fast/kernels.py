@@ -885,7 +885,8 @@ ALLOCATING = ("episode", "batch", "initial_memory")
 
 #: The functions the generated module compiles (every function above, and the pipeline's ``run``).
 KERNELS = (
-    "_sqrt", "_div", "_tan", "_cos", "_sin", "_atan2", "run", "initial_memory", "decide", "_npmin", "_npmax", "_clip01", "_seg_t", "_circ_t",
+    "_sqrt", "_div", "_tan", "_cos", "_sin", "_atan2", "run", "initial_memory", "decide", "_npmin", "_npmax", "_clip01",
+    "_seg_t", "_circ_t",
     "_seg_cos", "_circ_cos", "_ray", "_ray_in", "_pseudo", "_sector", "_widen", "_put", "_index", "_keep", "_inside",
     "_echo_segment", "_echo_circle", "_beam", "scan", "_box_distance", "_cross_box", "_clearance_of", "clearance",
     "_near", "near_clearance", "arc", "first_contact",
