@@ -38,16 +38,20 @@ def _functions(term: z3.ExprRef) -> set[str]:
 @pytest.mark.parametrize("params", [PAPER, CORRECTED], ids=["paper", "corrected"])
 def test_pipeline_terms_agree_with_the_controller(variant: str, params: Params) -> None:
     """Without trigonometry (arc law, straight policy) z3's state, v and omega equal the controller's bit for bit."""
-    terms = pipeline_terms(pipeline(variant, params, "arc", "straight"), params)
+    pipe = pipeline(variant, params, "arc", "straight")
+    terms = pipeline_terms(pipe, params)
     assert not _functions(terms.v) and not _functions(terms.omega)
     p = terms.point
-    state, v, omega = (substituter(t, [*p.d, p.rho, p.xi]) for t in (terms.state, terms.v, terms.omega))
+    # A stateful controller decides from its initial memory here, as its first step does.
+    memory = [z3.FP(f"m{i}", z3.Float64()) for i in range(len(pipe.memory))]
+    state, v, omega = (substituter(t, [*p.d, p.rho, p.xi, *memory]) for t in (terms.state, terms.v, terms.omega))
+    initial = [fp(float(slot.node.initial)) for slot in pipe.memory]
     ctl = Controller(variant, params, "arc", "straight")
     rng = np.random.default_rng(2)
     d = random_batch(params, 24, seed=8)
     d[3, 2], d[5, 0] = math.nan, -1.0
     for row, rho in zip(d, rng.choice([math.inf, 0.02, 0.7, 2.5], len(d))):
-        values = [*(fp(float(x)) for x in row), fp(float(rho)), fp(0.3)]
+        values = [*(fp(float(x)) for x in row), fp(float(rho)), fp(0.3), *initial]
         dec = ctl.decide(row.tolist(), float(rho), 0.3)
         got = (State.from_code(state(values).as_long()), to_float(v(values)), to_float(omega(values)))
         assert got == (dec.state, dec.v_mps, dec.omega_radps), (row.tolist(), rho)
