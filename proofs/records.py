@@ -706,6 +706,13 @@ class ReadingRun:
     final_heading_errors_rad: tuple[float, ...]
     stops: tuple[Tally, ...]  # stop classes of the runs that did not reach
     world_stops: tuple[str, ...]  # the stop class of every world, in world order ("reached" for a success)
+    # The narrow passage (proofs.paper.passage): full runs whose centre entered the pocket through
+    # its doorway, and the passage leg (each world started just east of the doorway, facing it).
+    entered_pocket: int
+    leg_runs: int  # worlds whose leg start leaves the footprint clear
+    leg_entered: int
+    leg_reached: int
+    leg_stops: tuple[Tally, ...]  # stop classes of the legs that did not reach
 
 
 @dataclass(frozen=True)

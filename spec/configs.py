@@ -6,7 +6,11 @@ Eq. 16 keeps phi_d in [-pi/2, pi/2]) at the paper's published values except v_ma
 paper's text lost: they run at navproof's own v_max = 0.3 m/s, not the paper's (the Section 4
 reproduction runs them at both readings of the lost value too, spec.paper.V_MAX_READINGS).
 navproof's own (``corrected``) runs the arc law with the ``sector`` policy at parameters chosen
-so that its requirements hold.
+so that its requirements hold. ``corrected-dsred`` audits the paper's run-time D_s reduction for
+a narrow passage (spec.dsred) at navproof's reading of it, D_s = 0.1 m away from passages and
+D_s_min = 0.01 m in one, at the paper's R = 0.22 m: the paper's trees stop before the doorway
+(printed flip-flops, prose has no rule on its Option-2 tie), so navproof's tree carries the
+mechanism to the passage. Every property is held at D_s_min.
 """
 
 from __future__ import annotations
@@ -14,7 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from spec.errors import InputError
-from spec.params import CORRECTED, PAPER, Params
+from spec.params import CORRECTED, PAPER, PAPER_DSRED, Params
 
 REQUIREMENT = "requirement"
 AUDIT = "audit"
@@ -40,6 +44,7 @@ CONFIGS: dict[str, Config] = {
     "printed": Config("printed", "printed", "eq16", "paper", PAPER, ours=False),
     "prose": Config("prose", "prose", "eq16", "paper", PAPER, ours=False),
     "corrected": Config("corrected", "corrected", "arc", "sector", CORRECTED, ours=True),
+    "corrected-dsred": Config("corrected-dsred", "corrected", "arc", "sector", PAPER_DSRED, ours=False),
 }
 
 SELECTIONS = (*CONFIGS, "all")

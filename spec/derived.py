@@ -92,12 +92,17 @@ def rectangle_distances(params: Params) -> RectangleDistances:
 
 
 def param_values(params: Params) -> dict[str, float]:
-    """Every value a rule's Param node can name: the scalar Params fields, oP1, oP2 and phi_0 (Eq. 12)."""
+    """Every value a rule's Param node can name: the scalar Params fields, oP1, oP2, phi_0 (Eq. 12) and
+    oP1, oP2 at the open D_s of the passage reduction."""
     rect = rectangle_distances(params)
     values = {k: float(v) for k, v in params.to_dict().items() if k != "sensors"}
     values["op1_m"] = rect.op1_m
     values["op2_m"] = rect.op2_m
     values["phi0_rad"] = phi0(params)
+    # oP1, oP2 at the open D_s of the passage reduction (spec.dsred): the tree's values outside a passage.
+    rect_open = rectangle_distances(params.replace(security_distance_m=params.open_security_distance_m))
+    values["op1_open_m"] = rect_open.op1_m
+    values["op2_open_m"] = rect_open.op2_m
     return values
 
 

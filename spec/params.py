@@ -54,6 +54,11 @@ class Params:
     sector_width_rad: float = math.pi / 3  # the three 60 degree regions of Fig. 6
     sector_tol_rad: float = 1e-3  # Table 1 angles are rounded to 1e-3 rad
     lookahead_m: float = 1.0  # direction policy: distance of the steering point
+    # The run-time D_s reduction (spec.dsred): 0 is none. With a positive passage width w, D_s
+    # (security_distance_m, what every property is held to) is the reduced value in a passage
+    # and open_security_distance_m the value elsewhere.
+    passage_width_m: float = 0.0
+    open_security_distance_m: float = 0.0
 
     def __post_init__(self) -> None:
         check_fields(self, RANGES, ParameterError)
@@ -92,10 +97,19 @@ RANGES: dict[str, tuple[float, float]] = {
     "sector_width_rad": (0.01, math.pi),
     "sector_tol_rad": (0.0, 0.1),
     "lookahead_m": (0.01, 100.0),
+    "passage_width_m": (0.0, 100.0),
+    "open_security_distance_m": (0.0, 5.0),
 }
 
 #: The paper's configuration (Section 4.1, Table 1).
 PAPER = Params()
+
+#: The paper's configuration with its run-time D_s reduction for a narrow passage (line 252: "by
+#: reducing D_s to a small value"; spec.dsred), at navproof's reading: D_s = 0.1 m (the paper's)
+#: away from passages; in a passage D_s_min = 0.01 m, the largest with which the robot's centre
+#: line passes the narrowest generated doorway (0.46 m >= 2 (R + D_s_min)); the passage test's
+#: width w = 0.64 m = 2 (R + D_s), the widest gap the unreduced zone cannot pass.
+PAPER_DSRED = Params(security_distance_m=0.01, open_security_distance_m=0.1, passage_width_m=0.64)
 
 #: navproof's own configuration: R is raised to enclose the footprint's corners
 #: (half-diagonal 0.2907 m > 0.22 m, see GEOM-FOOTPRINT), everything else as in the paper.
@@ -147,4 +161,4 @@ def load_params(path: str | Path, base: Params = PAPER) -> Params:
     return params_from_dict(read_toml(path, "params", ParameterError), base)
 
 
-__all__ = ["CORRECTED", "PAPER", "RANGES", "Params", "load_params", "params_from_dict"]
+__all__ = ["CORRECTED", "PAPER", "PAPER_DSRED", "RANGES", "Params", "load_params", "params_from_dict"]

@@ -54,10 +54,25 @@ PARAM_SOURCES: dict[str, Source] = {
     "sector_width_rad": Source(PAPER_VALUE, "the three 60 degree regions of Fig. 6, Section 3.1"),
     "sector_tol_rad": Source(NAVPROOF, "Table 1 angles are rounded to 1e-3 rad, so region membership allows that much"),
     "lookahead_m": Source(NAVPROOF, "distance of the direction policy's steering point (the paper names no point)"),
+    "passage_width_m": Source(
+        NAVPROOF,
+        'the passage test of the run-time D_s reduction (spec.dsred); 0: none. The paper reduces D_s "for a narrow '
+        'passage" (line 252) with no test',
+    ),
+    "open_security_distance_m": Source(
+        NAVPROOF,
+        "D_s outside a passage when the reduction is in force (spec.dsred): the paper's 0.1 m; unused (0) otherwise",
+    ),
 }
 
-#: Why navproof's own configuration departs from the paper's value, per changed field.
+#: Why navproof's configurations depart from the paper's value, per changed field.
 CORRECTED_CHANGES: dict[str, str] = {
     "robot_radius_m": "raised to 0.30 m so the circle encloses the footprint's corners (half-diagonal "
     "0.2907 m > 0.22 m, see GEOM-FOOTPRINT)",
+    "security_distance_m": "corrected-dsred: D_s_min = 0.01 m, the reduced D_s in a narrow passage (spec.dsred) and the "
+    'value every property is held to; the paper reduces D_s "to a small value" (line 252) and gives none: 0.01 m is '
+    "the largest that puts the narrowest generated doorway (0.46 m) within 2 (R + D_s_min)",
+    "passage_width_m": "corrected-dsred: w = 0.64 m = 2 (R + D_s), the widest gap the paper's zone cannot pass: a "
+    "reading is a passage when both side regions are nearer than w and the centre is farther than either",
+    "open_security_distance_m": "corrected-dsred: the paper's D_s = 0.1 m (line 131), in force outside a passage",
 }

@@ -11,9 +11,10 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
+from spec.dsred import reduced
 from spec.errors import InputError
 from spec.params import Params
-from spec.regions import Regions
+from spec.regions import Regions, regions
 from spec.rules import Add, Branch, Dist, Invalid, Leaf, Min, Named, Or, Param, State, Tree
 from spec.substitution import replacement
 from spec.treefile import ControllerFile, load_controller
@@ -113,8 +114,10 @@ def variant_tree(variant: str, params: Params) -> Tree:
 
 
 def written_tree(variant: str, params: Params) -> Tree:
-    """The guarded tree as written here, ignoring any substitution: guard(variant_tree)."""
-    return guard(variant_tree(variant, params), len(params.sensors))
+    """The guarded tree as written here, ignoring any substitution: guard(variant_tree), with the
+    passage reduction of D_s (spec.dsred) when ``params`` asks for it."""
+    tree = reduced(variant_tree(variant, params), params, quantities(regions(params)))
+    return guard(tree, len(params.sensors))
 
 
 def supervisor_tree(variant: str, params: Params) -> Tree:

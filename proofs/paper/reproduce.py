@@ -1,6 +1,7 @@
 """Section 4 reproduced as a distribution: one configuration at each v_max reading over generated
 worlds that satisfy the paper's constraints, with the success rate's Wilson interval, times, final
-poses and the classified stop reasons.
+poses and the classified stop reasons, and whether the narrow passage was passed: in the full run
+and in the passage leg (proofs.paper.passage), each world started just east of its doorway.
 
 The simulator is one injected callable with ``nav_impl.sim.episode.run_episode``'s signature, so a
 faster drop-in (the compiled loop) replaces the reference one without other changes.
@@ -21,6 +22,7 @@ from nav_impl.sim.episode import Episode
 from nav_impl.sim.kinematics import Pose, wrap
 from nav_impl.sim.sonar import SonarModel, sonar_model
 from nav_impl.sim.world import World
+from proofs.paper.passage import LEG_LIMITS, doorway, leg_start
 from proofs.paper.stops import REACHED, stop_class
 from proofs.paper.worlds import PaperWorld
 from proofs.records import ReadingRun, Tally
@@ -101,7 +103,15 @@ def run_reading(
         runs.append(WorldRun(w, controller, ep, stop_class(ep, controller, sc.goal)))
         if progress is not None:
             progress()
+    legs = []
+    for w in worlds:
+        sc = w.scenario
+        start = leg_start(sc.world, params)
+        if start is not None:
+            ep = runner(controller, sc.world, start, sc.goal, sonar, seed=sc.seed, limits=LEG_LIMITS)
+            legs.append((doorway(sc.world).entered(ep.poses), stop_class(ep, controller, sc.goal)))
     ok = [r for r in runs if r.stop == REACHED]
+    leg_stops = Counter(stop for _, stop in legs if stop != REACHED)
     low, high = wilson(len(ok), len(runs))
     fx, fy, fth = paper.FINAL_POSE
     stops = Counter(r.stop for r in runs if r.stop != REACHED)
@@ -118,7 +128,16 @@ def run_reading(
         times_s=tuple(round(r.episode.time_s, 3) for r in ok),
         final_pose_errors_m=tuple(round(math.hypot(r.episode.final_pose[0] - fx, r.episode.final_pose[1] - fy), 4) for r in ok),
         final_heading_errors_rad=tuple(round(abs(wrap(r.episode.final_pose[2] - fth)), 4) for r in ok),
-        stops=tuple(Tally(k, v) for k, v in sorted(stops.items(), key=lambda kv: (-kv[1], kv[0]))),
+        stops=_tallies(stops),
         world_stops=tuple(r.stop for r in runs),
+        entered_pocket=sum(doorway(r.world.scenario.world).entered(r.episode.poses) for r in runs),
+        leg_runs=len(legs),
+        leg_entered=sum(entered for entered, _ in legs),
+        leg_reached=sum(stop == REACHED for _, stop in legs),
+        leg_stops=_tallies(leg_stops),
     )
     return summary, tuple(runs)
+
+
+def _tallies(counts: Counter[str]) -> tuple[Tally, ...]:
+    return tuple(Tally(k, v) for k, v in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0])))

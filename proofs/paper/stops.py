@@ -3,26 +3,50 @@ the controller's decisions replayed on the recorded readings, and the paper's Op
 
 The option of a decision is the prose's: Option 1 when the corners are clear (min(D_1, D_6) >=
 oP1) and the centre too (D^C >= oP2), Option 2 when the corners are clear and the centre is not,
-Option 3 when a corner is blocked.
+Option 3 when a corner is blocked. With the D_s reduction (spec.dsred) the options and the zone
+are those of the D_s the tree decided at.
 """
 
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Sequence
+from functools import cache
 
+from nav_impl.compile import CompiledTree, compile_tree
 from nav_impl.controller import Controller, Decision
 from nav_impl.sim.episode import Episode
 from spec.derived import rectangle_distances, zone_m
+from spec.dsred import in_force, passage
+from spec.params import Params
 from spec.regions import regions
+from spec.rules import Branch, Leaf, State
+from spec.supervisor import quantities
 
 REACHED = "reached"
 #: A cycle counts as alternation when at least this share of its ticks switch between the pair.
 _ALTERNATION_SHARE = 0.3
 
 
-def _option(controller: Controller, d: Decision) -> int:
-    reg = regions(controller.params)
-    rect = rectangle_distances(controller.params)
+@cache
+def _passage_test(params: Params) -> CompiledTree:
+    """spec.dsred's passage condition compiled alone (Pause leaf: in a passage)."""
+    return compile_tree(Branch(passage(quantities(regions(params))), Leaf(State.Pause), Leaf(State.Forward)), params)
+
+
+def _in_force(controller: Controller, readings: Sequence[float]) -> Params:
+    """The parameters the tree decided at: with the D_s reduction (spec.dsred), the open D_s
+    outside a passage."""
+    p = controller.params
+    if not in_force(p) or _passage_test(p).state(readings) is State.Pause:
+        return p
+    return p.replace(security_distance_m=p.open_security_distance_m)
+
+
+def _option(controller: Controller, d: Decision, readings: Sequence[float]) -> int:
+    params = _in_force(controller, readings)
+    reg = regions(params)
+    rect = rectangle_distances(params)
     corners = min(d.D[reg.corner_pair[0]], d.D[reg.corner_pair[1]])
     if corners < rect.op1_m:
         return 3
@@ -34,8 +58,9 @@ def _window(episode: Episode, controller: Controller) -> int:
     return max(1, min(episode.ticks, int(round(30.0 / controller.params.period_s))))
 
 
-def _replay(episode: Episode, controller: Controller, goal: tuple[float, float], k: int) -> Decision:
-    return controller.decide_pose(episode.readings[k].tolist(), tuple(episode.poses[k]), goal)
+def _replay(episode: Episode, controller: Controller, goal: tuple[float, float], k: int) -> tuple[Decision, list[float]]:
+    readings = episode.readings[k].tolist()
+    return controller.decide_pose(readings, tuple(episode.poses[k]), goal), readings
 
 
 def stop_class(episode: Episode, controller: Controller, goal: tuple[float, float]) -> str:
@@ -52,11 +77,11 @@ def stop_class(episode: Episode, controller: Controller, goal: tuple[float, floa
         start = len(states) - 1
         while start > 0 and states[start - 1] == last:
             start -= 1
-        d = _replay(episode, controller, goal, start)
+        d, readings = _replay(episode, controller, goal, start)
         if last == "NoRule":
-            return f"no rule (Option {_option(controller, d)})"
+            return f"no rule (Option {_option(controller, d, readings)})"
         before = states[start - 1] if start > 0 else "start"
-        zone = zone_m(controller.params)
+        zone = zone_m(_in_force(controller, readings))
         inside = [i for i, v in enumerate(d.D) if v < zone]
         reg = regions(controller.params)
         checked = {*reg.corner_pair, *reg.centre}
@@ -70,7 +95,7 @@ def stop_class(episode: Episode, controller: Controller, goal: tuple[float, floa
     turn, fb = frozenset(("TurnLeft", "TurnRight")), frozenset(("Forward", "Backward"))
     switches = max(1, len(tail) - 1)
     if pairs[turn] / switches >= _ALTERNATION_SHARE:
-        options = Counter(_option(controller, _replay(episode, controller, goal, len(states) - n + i)) for i in range(n))
+        options = Counter(_option(controller, *_replay(episode, controller, goal, len(states) - n + i)) for i in range(n))
         return f"TurnLeft/TurnRight flip-flop (Option {options.most_common(1)[0][0]})"
     if pairs[fb] / switches >= _ALTERNATION_SHARE:
         return "Forward/Backward alternation"

@@ -75,6 +75,7 @@ def _distribution(sims: Sequence[Result]) -> list[Block]:
                 "time of the runs that reached (s; paper 72)",
                 "final position error (m; paper's pose (5.466, 3.496))",
                 "how the others stopped (classified from each run's record)",
+                "narrow passage: runs through the doorway; passage leg entered / reached / legs (how legs stopped)",
             ),
             tuple(rows),
             caption="Section 4 as a distribution over generated worlds that satisfy every world constraint",
@@ -93,7 +94,13 @@ def _reading_row(name: str, rr: ReadingRun) -> tuple[Text, ...]:
         (_spread(rr.times_s),),
         (_spread(rr.final_pose_errors_m),),
         (stops,),
+        (_passage(rr),),
     )
+
+
+def _passage(rr: ReadingRun) -> str:
+    legs = "; ".join(f"{t.count} {t.name}" for t in rr.leg_stops) or "-"
+    return f"{rr.entered_pocket} / {rr.worlds}; leg {rr.leg_entered} / {rr.leg_reached} / {rr.leg_runs} ({legs})"
 
 
 def _checks_table(checks: Sequence[ConstraintCheck], caption: str) -> Table:
