@@ -31,7 +31,7 @@ def test_wilson_interval_of_all_successes() -> None:
 
 
 def test_runner_is_injected() -> None:
-    """run_reading runs every world through the callable it is given, not the reference simulator."""
+    """run_reading runs every world and its passage leg through the callable it is given, not the reference simulator."""
     calls: list[int] = []
 
     def runner(
@@ -48,7 +48,7 @@ def test_runner_is_injected() -> None:
         return run_episode(controller, world, start, goal_xy, sonar, seed=seed, limits=Limits(time_limit_s=0.2))
 
     summary, _ = run_reading(CONFIGS["corrected"], V_MAX_READINGS[0], [world_named("paper-s0-w000")], runner=runner)
-    assert calls == [1] and summary.world_stops == ("timeout: no outcome within 0.2 s (Forward)",)
+    assert calls == [1, 1] and summary.world_stops == ("timeout: no outcome within 0.2 s (Forward)",)
 
 
 def test_printed_flip_flops_in_option_1() -> None:
