@@ -55,9 +55,9 @@ def test_counterexample_without_save_dir_is_embedded() -> None:
 def test_obligations_per_configuration_and_sensor() -> None:
     """Two campaigns per (configuration, sonar model), kind fuzz, roles from the selection."""
     obs = obligations(select("all"), examples=5, seed=0, sensors=["ray", "cone"], save_dir=None)
-    assert len(obs) == 3 * 2 * 2 and {o.kind for o in obs} == {"fuzz"}
+    assert len(obs) == len(CONFIGS) * 2 * 2 and {o.kind for o in obs} == {"fuzz"}
     assert {o.id for o in obs} == {"SIM-NO-COLLISION-RAY", "SIM-NO-DEADLOCK-RAY", "SIM-NO-COLLISION-CONE", "SIM-NO-DEADLOCK-CONE"}
-    assert {(o.variant, o.role) for o in obs} == {("corrected", "requirement"), ("printed", "audit"), ("prose", "audit")}
+    assert {(o.variant, o.role) for o in obs} == {("corrected", "requirement")} | {(c, "audit") for c in CONFIGS if c != "corrected"}
 
 
 @pytest.mark.parametrize("kwargs", [{"examples": 0}, {"seed": -1}, {"sensors": ["lidar"]}])

@@ -46,6 +46,7 @@ def test_paper_variants_are_audits_beside_corrected(tmp_path: Path, capsys: pyte
         ("printed", "audit", "refuted"),
         ("prose", "audit", "refuted"),
         ("corrected", "requirement", "proved"),
+        ("corrected-dsred", "audit", "proved"),
     }
     assert "verdict matrix" in text and all(
         isinstance(x, float) for o in obs if o["witness"] for x in o["witness"]["inputs"]["ranges_m"]

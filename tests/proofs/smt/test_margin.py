@@ -33,7 +33,7 @@ def _witness(out: Outcome) -> SmtWitness:
 
 #: Refutations at the configuration's own parameters (SUP-PARAMETRIC's margin depends on the
 #: parameters its relaxed encoding chooses, so it is only held to an honest knife-edge mark).
-FIXED = [(v, i) for v, i in UNIVERSAL_REFUTATIONS if i != "SUP-PARAMETRIC"]
+FIXED = [(v, i) for v, i in UNIVERSAL_REFUTATIONS if i != "SUP-PARAMETRIC" and v in ("printed", "prose")]
 
 
 @pytest.mark.parametrize(("variant", "pid"), FIXED, ids=[f"{v}-{i}" for v, i in FIXED])

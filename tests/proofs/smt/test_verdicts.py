@@ -24,8 +24,9 @@ REFUTED = {
     "printed": {"SUP-NO-TURN-INTO-BLOCKED", "SUP-TURN-OPEN-SIDE", "SUP-MIRROR", "SUP-PARAMETRIC"},
     "prose": {"SUP-TOTAL", "SUP-BRANCH-COVERAGE", "SUP-MIRROR", "SUP-PARAMETRIC"},
     "corrected": set(),
-    # The D_s reduction held at D_s_min (README, "The run-time D_s reduction").
-    "corrected-dsred": {"SUP-PAUSE-CAUSE", "SUP-BACKWARD-BLOCKED", "SUP-PARAMETRIC"},
+    # The D_s reduction held at D_s_min (README, "The run-time D_s reduction"); inside a passage
+    # (a side nearer than w, the centre farther than both) two branches of the tree are dead.
+    "corrected-dsred": {"SUP-PAUSE-CAUSE", "SUP-BACKWARD-BLOCKED", "SUP-PARAMETRIC", "SUP-BRANCH-COVERAGE"},
 }
 CELLS = [(v, i) for v in CONFIGS for i in IDS]
 
