@@ -15,8 +15,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
-from hypothesis import HealthCheck, Phase, Verbosity, given, reject, settings
-from hypothesis import seed as hypothesis_seed
+from hypothesis import Phase, given, reject
 
 from nav_impl.sim.episode import Episode
 from nav_impl.sim.reachability import reachable
@@ -25,7 +24,7 @@ from proofs.blackbox.adapter import run_black_box
 from proofs.blackbox.evidence import BlackBoxResult, Witness
 from proofs.blackbox.function import BlackBox, ControllerFault
 from proofs.fuzz.campaign import FUZZ_LIMITS, PROPERTIES, Property
-from proofs.fuzz.seeding import campaign_seed, pinned_constants
+from proofs.fuzz.seeding import campaign_seed, pinned_constants, seeded_search
 from proofs.fuzz.worlds import FAMILIES, FuzzCase, fuzz_cases
 from proofs.results import Verdict
 from spec.derived import zone_m
@@ -74,18 +73,7 @@ def falsify_property(
     t_end = t0 + budget_s
     found = _Search()
 
-    @settings(
-        max_examples=examples,
-        database=None,
-        deadline=None,
-        derandomize=False,
-        print_blob=False,
-        report_multiple_bugs=False,
-        verbosity=Verbosity.quiet,
-        suppress_health_check=list(HealthCheck),
-        phases=[Phase.generate, Phase.shrink],
-    )
-    @hypothesis_seed(campaign_seed(seed, prop.id, box.name, sensor))
+    @seeded_search(examples, campaign_seed(seed, prop.id, box.name, sensor), [Phase.generate, Phase.shrink])
     @given(case=fuzz_cases(box.params, FAMILIES))
     def search(case: FuzzCase) -> None:
         key = repr((case.world.obstacles, case.start, case.goal))

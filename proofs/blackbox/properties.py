@@ -15,14 +15,13 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from hypothesis import HealthCheck, Phase, Verbosity, given, settings
-from hypothesis import seed as hypothesis_seed
+from hypothesis import Phase, given
 from hypothesis import strategies as st
 
 from proofs.blackbox.evidence import BlackBoxResult, Witness
 from proofs.blackbox.function import BlackBox, Call, ControllerFault, as_call
 from proofs.blackbox.judge import judge
-from proofs.fuzz.seeding import campaign_seed, pinned_constants
+from proofs.fuzz.seeding import campaign_seed, pinned_constants, seeded_search
 from proofs.fuzz.strategies import poses, reading_for_distance, sonar_vectors
 from proofs.results import Verdict
 from spec.commands import CommandProperty, Forbid
@@ -141,18 +140,7 @@ def check_property(box: BlackBox, prop: CommandProperty, *, examples: int = 500,
     t0 = time.monotonic()
     found = _Found()
 
-    @settings(
-        max_examples=examples,
-        database=None,
-        deadline=None,
-        derandomize=False,
-        print_blob=False,
-        report_multiple_bugs=False,
-        verbosity=Verbosity.quiet,
-        suppress_health_check=list(HealthCheck),
-        phases=[Phase.generate, Phase.shrink],
-    )
-    @hypothesis_seed(campaign_seed(seed, prop.id, box.name))
+    @seeded_search(examples, campaign_seed(seed, prop.id, box.name), [Phase.generate, Phase.shrink])
     @given(call=calls(box.params, prop.domain))
     def search(call: Call) -> None:
         bad = _fails(box, prop, call)

@@ -19,8 +19,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from hypothesis import HealthCheck, Phase, Verbosity, given, reject, settings, target
-from hypothesis import seed as hypothesis_seed
+from hypothesis import Phase, given, reject, target
 
 from nav_impl.controller import Controller
 from nav_impl.fast import run_episode
@@ -34,7 +33,7 @@ from nav_impl.sim.scenario import Scenario, loads_scenario
 from nav_impl.sim.sonar import sonar_model
 from proofs import __version__
 from proofs.fuzz.robustness import collision_robustness, deadlock_robustness
-from proofs.fuzz.seeding import campaign_seed, pinned_constants
+from proofs.fuzz.seeding import campaign_seed, pinned_constants, seeded_search
 from proofs.fuzz.worlds import FAMILIES, FuzzCase, fuzz_cases
 from proofs.obligation import Outcome
 from proofs.records import EpisodeLimits, FuzzDetails, FuzzWitness, SeedRun, SeedStability, SonarSetup, Tally
@@ -178,18 +177,7 @@ def _search(
     controller = Controller(config.variant, config.params, law=config.law, policy_name=config.policy)
     phases = [Phase.generate, *([Phase.target] if targeting else []), *([Phase.shrink] if shrink else [])]
 
-    @settings(
-        max_examples=examples,
-        database=None,
-        deadline=None,
-        derandomize=False,
-        print_blob=False,
-        report_multiple_bugs=False,
-        verbosity=Verbosity.quiet,
-        suppress_health_check=list(HealthCheck),
-        phases=phases,
-    )
-    @hypothesis_seed(campaign_seed(seed, prop.id, config.name, sensor))
+    @seeded_search(examples, campaign_seed(seed, prop.id, config.name, sensor), phases)
     @given(case=fuzz_cases(config.params, families))
     def search(case: FuzzCase) -> None:
         if time.monotonic() > t_end:

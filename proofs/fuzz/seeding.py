@@ -16,10 +16,15 @@ run: ``campaign_seed`` derives a per-campaign seed from the run's seed and the c
 from __future__ import annotations
 
 import hashlib
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
+from typing import TypeVar
 
+from hypothesis import HealthCheck, Phase, Verbosity, settings
+from hypothesis import seed as hypothesis_seed
 from hypothesis.internal.conjecture import providers
+
+_Test = TypeVar("_Test", bound=Callable[..., None])
 
 
 def campaign_seed(seed: int, *names: str) -> int:
@@ -48,4 +53,26 @@ def pinned_constants() -> Iterator[None]:
         providers.CONSTANTS_CACHE.cache.clear()
 
 
-__all__ = ["campaign_seed", "pinned_constants"]
+def seeded_search(examples: int, seed: int, phases: Sequence[Phase]) -> Callable[[_Test], _Test]:
+    """The settings of every campaign's search (apply over ``@given``): ``examples`` draws from
+    ``seed`` alone (no example database), quiet, with no deadline or health check (a slow or much
+    filtered world is still a world to try), and one failure reported."""
+
+    def apply(test: _Test) -> _Test:
+        pinned = settings(
+            max_examples=examples,
+            database=None,
+            deadline=None,
+            derandomize=False,
+            print_blob=False,
+            report_multiple_bugs=False,
+            verbosity=Verbosity.quiet,
+            suppress_health_check=list(HealthCheck),
+            phases=list(phases),
+        )
+        return pinned(hypothesis_seed(seed)(test))
+
+    return apply
+
+
+__all__ = ["campaign_seed", "pinned_constants", "seeded_search"]
