@@ -85,6 +85,29 @@ def selected_arg(args: argparse.Namespace) -> list[Selected]:
     return select_configs(args.variant, args.params)
 
 
+#: Most worker lanes ``--jobs`` may ask for: each lane is a process that forks one more per check,
+#: so a mistyped ``--jobs 100`` would fork far past any machine's cores instead of being refused.
+MAX_JOBS = 16
+
+
+def add_jobs_argument(p: argparse.ArgumentParser, default: int, why: str) -> None:
+    """``--jobs N``: the parallel worker lanes of a run of obligations (``why`` explains the default)."""
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=default,
+        metavar="N",
+        help=f"parallel worker lanes, 1 to {MAX_JOBS} (default: %(default)s, {why})",
+    )
+
+
+def jobs_arg(args: argparse.Namespace) -> int:
+    """``--jobs``, checked."""
+    if not 1 <= args.jobs <= MAX_JOBS:
+        raise InputError(f"jobs={args.jobs!r}: must be from 1 to {MAX_JOBS}")
+    return int(args.jobs)
+
+
 def add_properties_argument(p: argparse.ArgumentParser) -> None:
     """``--properties FILE``: the user's own properties (spec/propfile.py format)."""
     p.add_argument(

@@ -25,6 +25,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
+from proofs.cli.args import add_jobs_argument
 from proofs.run.acceptance import DEFAULT_FILE
 from spec.configs import SELECTIONS
 from spec.errors import InputError
@@ -37,9 +38,6 @@ if TYPE_CHECKING:
     from spec.configs import Selected
     from spec.propfile import PropertyFile
 
-#: Most worker lanes ``--jobs`` may ask for: each lane is a process that forks one more per check,
-#: so a mistyped ``--jobs 100`` would fork far past any machine's cores instead of being refused.
-MAX_JOBS = 16
 #: Seeds every campaign of check searches (``--seed`` .. ``--seed + SEEDS - 1``).
 SEEDS = 10
 
@@ -124,13 +122,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     p.add_argument("--only", nargs="+", default=[], metavar="PATTERN", help="only obligation ids matching a pattern")
     p.add_argument("--seed", type=int, default=0, help="seed of every falsification campaign")
-    p.add_argument(
-        "--jobs",
-        type=int,
-        default=min(os.cpu_count() or 1, 2),
-        metavar="N",
-        help=f"parallel worker lanes, 1 to {MAX_JOBS} (default: %(default)s, the cores up to 2)",
-    )
+    add_jobs_argument(p, min(os.cpu_count() or 1, 2), "the cores up to 2")
     p.set_defaults(func=run)
 
 
@@ -253,7 +245,7 @@ def _command(args: argparse.Namespace) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``check``."""
-    from proofs.cli.args import acceptances_arg, properties_arg
+    from proofs.cli.args import acceptances_arg, jobs_arg, properties_arg
     from proofs.cli.paths import output_dir
     from proofs.render.progress import clock
     from proofs.render.table import closing_lines, judged_summary_line
@@ -261,8 +253,7 @@ def run(args: argparse.Namespace) -> int:
     from proofs.results import KINDS
     from proofs.run.selection import select_configs, select_controller
 
-    if not 1 <= args.jobs <= MAX_JOBS:
-        raise InputError(f"jobs={args.jobs!r}: must be from 1 to {MAX_JOBS}")
+    jobs_arg(args)
     output_dir(args.out, "out")
     if args.controller and args.variant != "all":
         raise InputError(f"variant={args.variant!r}: --controller checks one controller file; drop --variant")

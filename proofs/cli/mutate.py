@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from proofs.cli import outputs
+from proofs.cli.args import add_jobs_argument, jobs_arg
 from spec.configs import CONFIGS
 from spec.errors import InputError
 
@@ -45,7 +46,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="fast: check --fast's budget, stop at the first kill; thorough: check's budget, every oracle",
     )
     p.add_argument("--only", nargs="+", default=[], metavar="PATTERN", help="only mutant ids matching a pattern")
-    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, metavar="N", help="parallel worker lanes (1 to 16)")
+    add_jobs_argument(p, os.cpu_count() or 1, "every core")
     outputs.add_arguments(p)
     p.set_defaults(func=run)
 
@@ -99,8 +100,7 @@ def run(args: argparse.Namespace) -> int:
     from spec.configs import select
     from spec.pipeline import pipeline
 
-    if not 1 <= args.jobs <= 16:
-        raise InputError(f"jobs={args.jobs!r}: must be from 1 to 16")
+    jobs_arg(args)
     outputs.validate(args)
     sel = select(args.variant)
     cfg = sel[0].config

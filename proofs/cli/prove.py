@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 
 from proofs.cli import outputs
-from proofs.cli.args import add_properties_argument, add_variant_or_controller
+from proofs.cli.args import add_jobs_argument, add_properties_argument, add_variant_or_controller, jobs_arg
 from spec.configs import SELECTIONS
 from spec.errors import InputError
 
@@ -24,6 +25,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--timeout", type=float, default=60.0, metavar="SECONDS", help="budget per obligation")
     p.add_argument("--params", metavar="FILE", help="TOML parameter file over each configuration's parameters")
     add_properties_argument(p)
+    add_jobs_argument(p, min(os.cpu_count() or 1, 2), "the cores up to 2")
     outputs.add_arguments(p)
     p.set_defaults(func=run)
 
@@ -40,6 +42,7 @@ def run(args: argparse.Namespace) -> int:
 
     if not args.timeout > 0 or not math.isfinite(args.timeout):
         raise InputError(f"timeout={args.timeout!r}: must be a positive number of seconds")
+    jobs = jobs_arg(args)
     outputs.validate(args)
     sel = selected_arg(args)
     props = properties_arg(args.properties, sel)
@@ -52,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     if not obligations:
         raise InputError(f"only={args.only!r}: no obligation matches")
     with Progress(sys.stderr, len(obligations)) as progress:
-        results = run_obligations(obligations, lambda _: args.timeout, display=progress)
+        results = run_obligations(obligations, lambda _: args.timeout, jobs=jobs, display=progress)
     record = run_record(results, sel)
     print(results_table(results))
     if args.variant == "all" and not args.controller:

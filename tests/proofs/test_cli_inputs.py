@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from proofs.cli import build_parser, main
-from proofs.cli.check import MAX_JOBS
+from proofs.cli.args import MAX_JOBS
 
 FREE = "4,4,4,4,4,4,4,4"
 
