@@ -44,7 +44,10 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message: str) -> NoReturn:
         command = f"navproof {self.prog.split()[-1]}" if " " in self.prog else "navproof"
-        self.exit(2, f"navproof: error: {message} (see '{command} --help')\n")
+        # argparse quotes the user's words as typed: a carriage return or line separator in one
+        # would break the one-line error, so unprintable characters are shown escaped.
+        shown = "".join(c if c.isprintable() else repr(c)[1:-1] for c in message)
+        self.exit(2, f"navproof: error: {shown} (see '{command} --help')\n")
 
 
 def build_parser() -> argparse.ArgumentParser:

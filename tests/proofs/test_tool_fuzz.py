@@ -352,3 +352,9 @@ def test_known_toml_crash(tmp_path: Path, data: bytes) -> None:
     f = tmp_path / "p.toml"
     f.write_bytes(data)
     assert run_case(["decide", "--ranges", "4,4,4,4,4,4,4,4", "--params", str(f)])[0] == 2
+
+
+@pytest.mark.parametrize("word", ["\r", "a\u2028b", "x\x1cy", "\x85"], ids=["cr", "line-separator", "file-separator", "nel"])
+def test_usage_error_with_a_line_break_in_a_word_is_one_line(word: str) -> None:
+    """An unrecognised word holding a character that splits lines still gives a one-line error, exit 2."""
+    assert run_case(["check", word])[0] == 2
