@@ -24,7 +24,7 @@ from proofs.blackbox.adapter import run_black_box
 from proofs.blackbox.evidence import BlackBoxResult, Witness
 from proofs.blackbox.function import BlackBox, ControllerFault
 from proofs.fuzz.campaign import FUZZ_LIMITS, PROPERTIES, Property
-from proofs.fuzz.seeding import campaign_seed, pinned_constants, seeded_search
+from proofs.fuzz.seeding import Refuted, campaign_seed, run_search, seeded_search
 from proofs.fuzz.worlds import FAMILIES, FuzzCase, fuzz_cases
 from proofs.results import Verdict
 from spec.derived import zone_m
@@ -82,7 +82,7 @@ def falsify_property(
                 found.out_of_time = True
                 reject()
             if key in found.failing_keys:  # out of time while shrinking: answer from memory
-                raise _Refuted
+                raise Refuted
             return
         ran = run_case(box, case, prop, sensor, seed)
         if not found.failing:
@@ -90,13 +90,9 @@ def falsify_property(
         if _fails(prop, ran):
             found.failing.append((case, ran))
             found.failing_keys.add(key)
-            raise _Refuted
+            raise Refuted
 
-    with pinned_constants():
-        try:
-            search()
-        except _Refuted:
-            pass
+    run_search(search)
     seconds = time.monotonic() - t0
     note = " (time budget reached)" if found.out_of_time else ""
     if not found.failing:
@@ -113,10 +109,6 @@ def falsify_property(
         )
     case, ran = found.failing[-1]  # hypothesis runs its shrunk example last
     return _refuted(box, prop, case, ran, sensor, seed, found.examples, seconds)
-
-
-class _Refuted(Exception):
-    """Marks an example as a counterexample inside the hypothesis test."""
 
 
 def _refuted(

@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 from proofs.blackbox.evidence import BlackBoxResult, Witness
 from proofs.blackbox.function import BlackBox, Call, ControllerFault, as_call
 from proofs.blackbox.judge import judge
-from proofs.fuzz.seeding import campaign_seed, pinned_constants, seeded_search
+from proofs.fuzz.seeding import Refuted, campaign_seed, run_search, seeded_search
 from proofs.fuzz.strategies import poses, reading_for_distance, sonar_vectors
 from proofs.results import Verdict
 from spec.commands import CommandProperty, Forbid
@@ -109,10 +109,6 @@ class _Found:
     failing: list[tuple[Forbid | None, Call, tuple[float, float] | None, str]] = field(default_factory=list)
 
 
-class _Refuted(Exception):
-    """Marks an example as a counterexample inside the hypothesis test."""
-
-
 def _fails(box: BlackBox, prop: CommandProperty, call: Call) -> tuple[Forbid | None, tuple[float, float] | None, str] | None:
     """The question ``call`` refutes, the command and the problem; None when it refutes none."""
     try:
@@ -149,15 +145,11 @@ def check_property(box: BlackBox, prop: CommandProperty, *, examples: int = 500,
         if bad is not None:
             forbid, cmd, problem = bad
             found.failing.append((forbid, call, cmd, problem))
-            raise _Refuted
+            raise Refuted
         if not found.failing:
             found.premise += _met(box, prop, call, box.command(call))
 
-    with pinned_constants():
-        try:
-            search()
-        except _Refuted:
-            pass
+    run_search(search)
     seconds = time.monotonic() - t0
     if not found.failing:
         return BlackBoxResult(

@@ -33,7 +33,7 @@ from nav_impl.sim.scenario import Scenario, loads_scenario
 from nav_impl.sim.sonar import sonar_model
 from proofs import __version__
 from proofs.fuzz.robustness import collision_robustness, deadlock_robustness
-from proofs.fuzz.seeding import campaign_seed, pinned_constants, seeded_search
+from proofs.fuzz.seeding import Refuted, campaign_seed, run_search, seeded_search
 from proofs.fuzz.worlds import FAMILIES, FuzzCase, fuzz_cases
 from proofs.obligation import Outcome
 from proofs.records import EpisodeLimits, FuzzDetails, FuzzWitness, SeedRun, SeedStability, SonarSetup, Tally
@@ -98,10 +98,6 @@ PROPERTIES = {
         _progress_robustness,
     ),
 }
-
-
-class _Refuted(Exception):
-    """Raised inside the hypothesis test to mark an example as a counterexample."""
 
 
 def ending(sc: Scenario, ep: Episode) -> tuple[str, str, tuple[float, float, float]]:
@@ -187,7 +183,7 @@ def _search(
             # Out of time while shrinking: answer from memory so that shrinking stops at once
             # and hypothesis's final replay of its best example still fails.
             if _key(case) in found.failing_keys:
-                raise _Refuted
+                raise Refuted
             return
         sc = scenario_for(case, config, sensor, seed)
         ep = runner(controller, sc.world, sc.start, sc.goal, sc.sonar, seed=sc.seed, limits=sc.limits)
@@ -207,13 +203,9 @@ def _search(
         if prop.fails(ep, feasible):
             found.failing.append((case, sc, ep, feasible))
             found.failing_keys.add(_key(case))
-            raise _Refuted
+            raise Refuted
 
-    with pinned_constants():
-        try:
-            search()
-        except _Refuted:
-            pass
+    run_search(search)
     return found
 
 

@@ -53,6 +53,20 @@ def pinned_constants() -> Iterator[None]:
         providers.CONSTANTS_CACHE.cache.clear()
 
 
+class Refuted(Exception):
+    """Raised inside a campaign's hypothesis test to mark its example a counterexample."""
+
+
+def run_search(search: Callable[[], None]) -> None:
+    """Run one seeded search with pinned constants; a counterexample (``Refuted``) ends it, and the
+    search's own record keeps what it found."""
+    with pinned_constants():
+        try:
+            search()
+        except Refuted:
+            pass
+
+
 def seeded_search(examples: int, seed: int, phases: Sequence[Phase]) -> Callable[[_Test], _Test]:
     """The settings of every campaign's search (apply over ``@given``): ``examples`` draws from
     ``seed`` alone (no example database), quiet, with no deadline or health check (a slow or much
@@ -75,4 +89,4 @@ def seeded_search(examples: int, seed: int, phases: Sequence[Phase]) -> Callable
     return apply
 
 
-__all__ = ["campaign_seed", "pinned_constants", "seeded_search"]
+__all__ = ["Refuted", "campaign_seed", "pinned_constants", "run_search", "seeded_search"]
