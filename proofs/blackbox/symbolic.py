@@ -37,6 +37,7 @@ from proofs.blackbox.evidence import BlackBoxResult
 from proofs.blackbox.function import BlackBox, Call, as_call
 from proofs.blackbox.properties import refuted_result
 from proofs.results import Verdict
+from proofs.smt.budget import Budget
 from proofs.smt.command import _Inputs, _libm_facts, _product_facts, _quotient_facts, _sum_facts, _Z3Face
 from proofs.smt.doubles import F64, RNE, Reading, fp, to_float
 from proofs.smt.interpret import Interpreter, UnsupportedCode, Value, merge
@@ -400,17 +401,16 @@ def prove_property(box: BlackBox, prop: CommandProperty, sym: Symbolic, *, check
     t0 = time.monotonic()
     face = _Z3Face(box.params)
     point = _Inputs(sym.d, None, None)
-    deadline = t0 + check_s
+    budget = Budget(check_s)
     for forbid in prop.forbids:
         s = z3.Solver()
         s.add(*_domain(sym, box.params, prop.domain), *sym.facts)
         s.add(*(face.premise(atom, point) for atom in forbid.premise))
         s.add(z3.Or(sym.raises, face.violation(forbid.violation, sym.v, sym.omega, fp(0.0), None)))
         for _ in range(ROUNDS):
-            s.set("timeout", max(1, int((deadline - time.monotonic()) * 1000)))
-            answer = s.check()
-            if answer == z3.unknown:
-                return f"z3 gave no answer within {check_s:g} s on question {forbid.label!r} ({s.reason_unknown()})"
+            answer = budget.check(s)
+            if answer is None or answer == z3.unknown:
+                return f"z3 gave no answer on question {forbid.label!r} ({budget.why(None if answer is None else s)})"
             if answer == z3.unsat:
                 break
             model = s.model()

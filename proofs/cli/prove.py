@@ -22,7 +22,13 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     add_variant_or_controller(p, choices=SELECTIONS, default="corrected", help="configurations")
     p.add_argument("--only", nargs="+", default=[], metavar="PATTERN", help="obligation id patterns, e.g. 'EQ-*'")
-    p.add_argument("--timeout", type=float, default=60.0, metavar="SECONDS", help="budget per obligation")
+    p.add_argument(
+        "--timeout",
+        type=float,
+        default=60.0,
+        metavar="SECONDS",
+        help="budget per obligation (z3 work at 2,000,000 units a second)",
+    )
     p.add_argument("--params", metavar="FILE", help="TOML parameter file over each configuration's parameters")
     add_properties_argument(p)
     add_jobs_argument(p, min(os.cpu_count() or 1, 2), "the cores up to 2")

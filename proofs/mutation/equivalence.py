@@ -14,7 +14,6 @@ rounds, is ``unknown``: such a mutant is never excluded from the score.
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -24,6 +23,7 @@ import z3
 from nav_impl.compile import CompiledPipeline, compile_pipeline
 from proofs.fuzz.strategies import random_batch
 from proofs.records import Decided, MutationWitness
+from proofs.smt.budget import Budget
 from proofs.smt.claims import Search
 from proofs.smt.doubles import DoubleArithmetic, DoubleEncoding, DoublePoint, fp, to_float
 from proofs.smt.term import TreeTerm, expr_term
@@ -113,7 +113,7 @@ def equivalence(original: Pipeline, mutant: Pipeline, params: Params, budget_s: 
     found = _sampled(original, mutant, params)
     if found is not None:
         return Equivalence(DIFFERENT, "a sampled input, replayed on both compiled pipelines", found)
-    deadline = time.monotonic() + budget_s
+    budget = Budget(budget_s)
     enc = DoubleEncoding(params, "nonfinite", exact=False)
     p = enc.point
     raw = DoubleArithmetic(DoublePoint(p.d, (), p.rho, p.xi, ()), enc.values, "python")
@@ -132,7 +132,7 @@ def equivalence(original: Pipeline, mutant: Pipeline, params: Params, budget_s: 
         v1, w1 = t1.chosen(lambda s: mutant.command(s).v), t1.chosen(lambda s: mutant.command(s).omega)
         questions.append(("command", z3.And(z3.Not(states_differ), z3.Or(_differ(v0, v1), _differ(w0, w1)))))
     for what, differs in questions:
-        got = _ask(original, mutant, params, enc, differs, changed, deadline, budget_s)
+        got = _ask(original, mutant, params, enc, differs, changed, budget)
         if got.status != EQUIVALENT:
             return got if got.status == DIFFERENT else Equivalence(UNKNOWN, f"{what}: {got.note}")
     return Equivalence(EQUIVALENT, "z3: no realisable input on which state, v or omega differ (doubles)")
@@ -145,8 +145,7 @@ def _ask(
     enc: DoubleEncoding,
     differs: z3.BoolRef,
     changed: list[int],
-    deadline: float,
-    budget_s: float,
+    budget: Budget,
 ) -> Equivalence:
     p = enc.point
     solver = z3.Solver()
@@ -155,17 +154,15 @@ def _ask(
     solver.add(differs)
     search = Search()
     for _ in range(MAX_ROUNDS):
-        left = deadline - time.monotonic()
-        if left <= 0:
-            return Equivalence(UNKNOWN, f"time budget of {budget_s:g} s spent")
-        solver.set("timeout", max(1, int(left * 1000)))
-        r = solver.check()
+        r = budget.check(solver)
+        if r is None:
+            return Equivalence(UNKNOWN, budget.why())
         if r == z3.unsat:
             if search.narrowed:
                 return Equivalence(UNKNOWN, "no replaying witness in the narrowed search")
             return Equivalence(EQUIVALENT)
         if r == z3.unknown:
-            return Equivalence(UNKNOWN, f"z3: {solver.reason_unknown()}")
+            return Equivalence(UNKNOWN, budget.why(solver))
         model = solver.model()
         w, refine = enc.concretize(model, search)
         assert w is not None

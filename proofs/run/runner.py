@@ -1,8 +1,10 @@
 """Run obligations under a time budget each, on one or more worker lanes, into Results.
 
 Each check runs in a forked child process, so a check that overruns its budget (a sympy
-simplification that never returns, a solver that ignores its timeout) is killed and reported
+simplification that never returns, a solver that ignores its limit) is killed and reported
 ``unknown`` with the time spent, and a crash is reported ``error``; the run itself goes on.
+Checks keep their budgets in work, not wall time (z3's resource units, CPU seconds), so the kill
+is only a backstop: ``WALL_FACTOR`` times the budget, as for a z3 check (proofs.smt.budget).
 
 The checks run on ``jobs`` lanes: forked processes that claim the next obligation from a shared
 counter (``jobs=1`` is the serial run). Lanes are forked from the single-threaded main process,
@@ -26,6 +28,7 @@ from typing import Protocol
 
 from proofs.obligation import Obligation, Outcome
 from proofs.results import SEARCH_KINDS, Result, Verdict
+from proofs.smt.budget import WALL_FACTOR
 
 #: A budget in seconds for each obligation.
 BudgetOf = Callable[[Obligation], float]
@@ -118,7 +121,7 @@ def run_one(ob: Obligation, budget_s: float, advanced: Callable[[int, int], None
     proc = ctx.Process(target=_child, args=(ob, budget_s, send), daemon=True)
     proc.start()
     send.close()
-    deadline = t0 + budget_s + GRACE_S
+    deadline = t0 + WALL_FACTOR * budget_s + GRACE_S
     msg: tuple[object, ...] | None = None
     while msg is None:
         left = deadline - time.perf_counter()
@@ -143,7 +146,10 @@ def run_one(ob: Obligation, budget_s: float, advanced: Callable[[int, int], None
     recv.close()
     if msg is None:
         if elapsed >= budget_s:
-            outcome = Outcome(Verdict.unknown, message=f"timeout after {elapsed:.2f} s (budget {budget_s:g} s)")
+            outcome = Outcome(
+                Verdict.unknown,
+                message=f"timeout: killed after {elapsed:.2f} s of wall time (budget {budget_s:g} s, backstop {WALL_FACTOR:g} x)",
+            )
         else:
             outcome = Outcome(Verdict.error, message=f"check process died (exit code {proc.exitcode})")
     elif msg[0] == "error":

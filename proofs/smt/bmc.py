@@ -20,6 +20,7 @@ from functools import partial
 import z3
 
 from proofs.results import Verdict
+from proofs.smt.budget import Budget
 from proofs.smt.reals import RealArithmetic, RealParams, RealPoint, fixed_params, rational, real_point
 from proofs.smt.term import TreeTerm
 from spec.derived import zone_m
@@ -116,14 +117,14 @@ def check(pipe: Pipeline, params: Params, name: str, ticks: int = DEFAULT_TICKS,
     t0 = time.perf_counter()
     u = unroll(pipe, params, ticks)
     s = z3.Solver()
-    s.set("timeout", int(budget_s * 1000))
     s.add(*u.constraints, _claim(name, u, pipe, params))
-    answer = s.check()
+    budget = Budget(budget_s)
+    answer = budget.check(s)
     elapsed = time.perf_counter() - t0
     if answer == z3.unsat:
         return BmcResult(name, Verdict.proved, ticks, elapsed, f"unsat over {ticks} ticks from every memory value")
-    if answer == z3.unknown:
-        return BmcResult(name, Verdict.unknown, ticks, elapsed, f"z3: {s.reason_unknown()}")
+    if answer is None or answer == z3.unknown:
+        return BmcResult(name, Verdict.unknown, ticks, elapsed, budget.why(None if answer is None else s))
     m = s.model()
     codes = [m.eval(x, model_completion=True).as_long() for x in u.states]
     trace = " -> ".join(State.from_code(c).value for c in codes)

@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import math
 import struct
-import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from functools import lru_cache
@@ -38,6 +37,7 @@ from nav_impl.compile import BatchRun, CompiledPipeline, compile_pipeline
 from proofs.obligation import Outcome
 from proofs.records import Behaviour, CommandReplay, Inputs, SmtDetails, SmtWitness
 from proofs.results import Verdict
+from proofs.smt.budget import Budget
 from proofs.smt.claims import Search
 from proofs.smt.doubles import F64, DoubleArithmetic, DoubleEncoding, DoublePoint, fp, to_float
 from proofs.smt.image import MAX_DOUBLE, monotone
@@ -777,10 +777,11 @@ class _Found:
 class _Asker:
     """The z3 side of one property at one configuration."""
 
-    def __init__(self, program: _Program, prop: CommandProperty, deadline: float) -> None:
+    def __init__(self, program: _Program, prop: CommandProperty, budget: Budget) -> None:
         self.program = program
         self.prop = prop
-        self.deadline = deadline
+        self.budget = budget
+        self.last = budget  # the budget of the last check: what ran out when it gave no answer
         self.params = program.params
         self.z3face = _Z3Face(program.params)
 
@@ -810,11 +811,8 @@ class _Asker:
         return out
 
     def _check(self, s: z3.Solver) -> z3.CheckSatResult | None:
-        left = self.deadline - time.monotonic()
-        if left <= 0:
-            return None
-        s.set("timeout", max(1, int(min(left, CHECK_S) * 1000)))
-        return s.check()
+        self.last = self.budget.part(CHECK_S)
+        return self.last.check(s)
 
     def ask(self, forbid: Forbid, flavour: str) -> tuple[str, _Found | None, str]:
         """("absent" | "found" | "unknown", witness, note) for one question in one form."""
@@ -895,7 +893,7 @@ class _Asker:
             if r == z3.unsat:
                 return "absent", None, ""
             if r != z3.sat:
-                return "unknown", None, "time budget spent" if r is None else f"z3: {s.reason_unknown()}"
+                return "unknown", None, self.last.why(None if r is None else s)
             m = s.model()
             found = self._replayed(forbid, enc, m, state, search)
             if found is not None:
@@ -924,12 +922,12 @@ def _seed(text: str) -> int:
 
 def decide_command(prop: CommandProperty, pipe: Pipeline, params: Params, budget_s: float) -> Outcome:
     """Decide ``prop`` for ``pipe`` compiled at ``params`` within ``budget_s``."""
-    deadline = time.monotonic() + min(budget_s, PROPERTY_S)
+    budget = Budget(min(budget_s, PROPERTY_S))
     if not all(monotone(params, i) for i in range(len(params.sensors))):
         return Outcome(Verdict.error, message="a sensor's Eq. 5 is not monotone: the premises' thresholds are undefined")
     program = _Program(pipe, params, compile_pipeline(pipe, params), _NumpyFace(params))
     flavours = ("python",) if prop.domain == "sonar" else ("python", "numpy")
-    asker = _Asker(program, prop, deadline)
+    asker = _Asker(program, prop, budget)
     label = prop.label
     details = SmtDetails(questions=len(prop.forbids), semantics=("double",), claim=label.claim, claim_reason=label.reason)
     unknown: list[str] = []

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from proofs.obligation import Outcome
 from proofs.records import NodeCoverage, SmtDetails, SmtWitness
 from proofs.results import Verdict
+from proofs.smt.budget import Budget
 from proofs.smt.claims import Encoding, takes
 from proofs.smt.solve import ABSENT, FOUND, UNKNOWN, Answer, ask
 from spec.rules import Tree, leaves, nodes
@@ -37,12 +38,12 @@ def _branch(path: str, below: Sequence[NodeCoverage]) -> NodeCoverage:
     return NodeCoverage(path, None if undecided else False)
 
 
-def coverage(tree: Tree, encs: Sequence[Encoding], deadline: float) -> Outcome:
+def coverage(tree: Tree, encs: Sequence[Encoding], budget: Budget) -> Outcome:
     """Decide reachability of every leaf and derive every branch; proved iff nothing is dead."""
     per_leaf: dict[str, NodeCoverage] = {}
     troubles: list[tuple[str, Answer]] = []  # leaves neither reached nor proved dead
     for path, leaf in leaves(tree):
-        a = ask(takes(tree, path), encs, deadline)
+        a = ask(takes(tree, path), encs, budget)
         per_leaf[path] = _leaf(path, leaf.state.value, a)
         if a.status not in (FOUND, ABSENT):
             troubles.append((path, a))

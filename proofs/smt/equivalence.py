@@ -29,6 +29,7 @@ from nav_impl.compile import CompiledPipeline, make_batch
 from proofs.obligation import Outcome
 from proofs.records import Distinguishing, Equivalence, EquivQuery, Output, SmtDetails, SmtWitness
 from proofs.results import Verdict
+from proofs.smt.budget import Budget
 from proofs.smt.claims import Search
 from proofs.smt.doubles import DoubleArithmetic, DoubleEncoding, PipelineTerms, fp, pipeline_terms, to_float
 from proofs.smt.image import distance
@@ -53,6 +54,8 @@ ASSUMPTIONS = (
 )
 #: Refinement rounds (true D_i of the chosen readings, trig pinned to the form's kernels) per question.
 MAX_ROUNDS = 40
+#: Budget of one check that two terms agree once their shared subterms are cut (seconds).
+MODULO_SHARED_S = 5.0
 
 
 @dataclass(frozen=True)
@@ -161,9 +164,8 @@ def _equal_modulo_shared(a: z3.ExprRef, b: z3.ExprRef) -> bool:
     pairs = [(x, z3.FreshConst(x.sort(), "cut")) for x in shared.values()]
     claim = z3.substitute(a == b, *pairs) if pairs else a == b
     s = z3.Solver()
-    s.set("timeout", 5000)
     s.add(z3.Not(claim))
-    return bool(s.check() == z3.unsat)
+    return bool(Budget(MODULO_SHARED_S).check(s) == z3.unsat)
 
 
 def _leaf_substitutions(pipe: Pipeline, params: Params, model: PipelineTerms, flavour: str) -> list[tuple[str, list]]:
@@ -270,7 +272,7 @@ def validate(form: str, cp: CompiledPipeline, pipe: Pipeline, params: Params, bu
     ``params`` within ``budget_s``: proved, refuted with a replayed distinguishing input,
     unknown on a timeout, error when the code cannot be interpreted or a model does not replay."""
     assert form in FORMS, form
-    deadline = time.monotonic() + budget_s
+    budget = Budget(budget_s)
     t0 = time.monotonic()
     flavour = "python" if form == "scalar" else "numpy"
     model = pipeline_terms(pipe, params, domain="double", flavour=flavour, exact=True)
@@ -314,7 +316,7 @@ def validate(form: str, cp: CompiledPipeline, pipe: Pipeline, params: Params, bu
     unknown: list[str] = []
     for output, paths in open_.items():
         t = time.monotonic()
-        answer, found = search.ask(output, paths, deadline)
+        answer, found = search.ask(output, paths, budget)
         queries.append(EquivQuery(output, ",".join(paths), answer, round(time.monotonic() - t, 3)))
         if isinstance(found, str):
             return Outcome(Verdict.error, message=f"{output}: {found}", details=details())
@@ -383,7 +385,7 @@ class _Search:
             return self.abstract.state_code()
         return self.abstract.chosen(lambda s: getattr(self.pipe.command(s), output))
 
-    def ask(self, output: str, paths: Sequence[str], deadline: float) -> tuple[str, Distinguishing | str | None]:
+    def ask(self, output: str, paths: Sequence[str], budget: Budget) -> tuple[str, Distinguishing | str | None]:
         """unsat, unknown, or sat with a replayed distinguishing input (or why none replays)."""
         c, m = self.code[output], self._model_output(output)
         if output == "state":  # state codes as 8-bit vectors: z3 mixes no integer arithmetic in
@@ -395,11 +397,9 @@ class _Search:
         p, q = self.model.point, self.enc.point
         search = Search()
         for _ in range(MAX_ROUNDS):
-            left = deadline - time.monotonic()
-            if left <= 0:
+            r = budget.check(s)
+            if r is None:
                 return "unknown", None
-            s.set("timeout", max(1, int(left * 1000)))
-            r = s.check()
             if r == z3.unsat:
                 return ("unknown" if search.narrowed else "unsat"), None
             if r == z3.unknown:

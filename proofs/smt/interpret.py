@@ -25,6 +25,7 @@ from typing import Any
 import z3
 
 from nav_impl.compile import SCALAR_NAMESPACE
+from proofs.smt.budget import Budget
 from proofs.smt.doubles import F64, RNE, fp
 from spec.errors import NavproofError
 
@@ -94,11 +95,14 @@ HELPERS: dict[str, Helper] = {
 }
 
 
+#: Budget of one lemma about a helper's model (seconds).
+HELPER_S = 60.0
+
+
 def _prove(claim: z3.BoolRef, hypotheses: Sequence[z3.BoolRef] = ()) -> bool:
     s = z3.Solver()
-    s.set("timeout", 60_000)
     s.add(*hypotheses, z3.Not(claim))
-    return bool(s.check() == z3.unsat)
+    return bool(Budget(HELPER_S).check(s) == z3.unsat)
 
 
 @cache

@@ -28,7 +28,7 @@ from spec.rules import Cmp, Tree, comparisons, cond_text
 LADDER = (0.10, 0.05, 0.025, 0.01, 0.001)
 #: Below this exact margin a witness is knife-edge.
 KNIFE_EDGE_M = 0.001
-#: Wall-clock budget of the whole margin search for one property (seconds), and of one rung.
+#: Budget of the whole margin search for one property (seconds, in z3 units: proofs.smt.budget), and of one rung.
 BUDGET_S = 6.0
 RUNG_S = 2.0
 

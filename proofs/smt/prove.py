@@ -9,13 +9,13 @@ that replays is ``refuted`` with its witness; a model that cannot be made to rep
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable, Sequence
 
 from proofs.obligation import Outcome
 from proofs.records import Margin, SmtDetails, SmtWitness
 from proofs.results import Verdict
 from proofs.smt import margin
+from proofs.smt.budget import Budget
 from proofs.smt.claims import Encoding, Question, questions, reaches
 from proofs.smt.coverage import coverage
 from proofs.smt.doubles import DoubleEncoding
@@ -49,8 +49,8 @@ def smt_witness(question: Question, a: Answer, margin: Margin | None = None) -> 
     return SmtWitness(a.witness.inputs(), question.describe(a.witness), a.semantics, margin=margin)
 
 
-#: Where a model did not replay: another way to ask the question (margin to keep, deadline).
-Fallback = Callable[[Question, Answer, float, float], Answer]
+#: Where a model did not replay: another way to ask the question (margin to keep, budget).
+Fallback = Callable[[Question, Answer, float, Budget], Answer]
 
 
 def _realisable(w: Witness) -> bool:
@@ -59,9 +59,9 @@ def _realisable(w: Witness) -> bool:
 
 
 def _widest(
-    qu: Question, a: Answer, encs: Sequence[Encoding], stop: float, fallback: Fallback | None = None
+    qu: Question, a: Answer, encs: Sequence[Encoding], stop: Budget, fallback: Fallback | None = None
 ) -> tuple[Answer, Margin | None]:
-    """The replaying witness of ``qu`` with the widest margin the solver gives before ``stop``:
+    """The replaying witness of ``qu`` with the widest margin the solver gives within ``stop``:
     rungs of ``margin.LADDER`` above the first witness's margin, widest first. A witness with
     chosen parameters is widened at those parameters (exact, linear and fast; the parameters'
     free encoding would need Eq. 11's nonlinear fallback for every rung)."""
@@ -74,11 +74,10 @@ def _widest(
     first = measure(qu.tree, a.witness, qu.mirrored)
     best, best_m, floor, absent = a, first, 0.0, not chosen
     for rung in margin.rungs(first[0]):
-        now = time.monotonic()
-        if now >= stop:
+        if stop.spent:
             absent = False
             break
-        until = min(stop, now + margin.RUNG_S)
+        until = stop.part(margin.RUNG_S)
         b = ask(qu, encs, until, margin_m=rung)
         if b.status == UNREALISABLE and fallback is not None:
             b = fallback(qu, b, rung, until)
@@ -105,7 +104,7 @@ def _universal(
     prop: Property,
     tree: Tree,
     params: Params,
-    deadline: float,
+    budget: Budget,
     encs: Sequence[Encoding] | None = None,
     fallback: Fallback | None = None,
 ) -> Outcome:
@@ -113,14 +112,14 @@ def _universal(
     encs = list(encs) if encs is not None else encodings(prop, params)
     unknown: list[str] = []
     found: list[tuple[Question, Answer, Margin | None]] = []
-    stop = deadline  # the margin search's budget is one for the whole property, from its first witness
+    stop = budget  # the margin search's budget is one for the whole property, from its first witness
     for qu in qs:
-        a = ask(qu, encs, deadline)
+        a = ask(qu, encs, budget)
         if a.status == UNREALISABLE and fallback is not None:
-            a = fallback(qu, a, 0.0, deadline)
+            a = fallback(qu, a, 0.0, budget)
         if a.status == FOUND:
             if not found:
-                stop = min(deadline, time.monotonic() + margin.BUDGET_S)
+                stop = budget.part(margin.BUDGET_S)
             wide, m = _widest(qu, a, encs, stop, fallback)
             found.append((qu, wide, m))
             if m is None or not m.knife_edge:
@@ -153,11 +152,11 @@ def _universal(
     return Outcome(Verdict.proved, message=f"unsat in {sem} ({len(qs)} question(s))", details=details)
 
 
-def _reach(prop: Property, tree: Tree, params: Params, deadline: float) -> Outcome:
+def _reach(prop: Property, tree: Tree, params: Params, budget: Budget) -> Outcome:
     assert prop.state is not None
     qu = reaches(tree, prop.state)
     encs = encodings(prop, params)
-    a = ask(qu, encs, deadline)
+    a = ask(qu, encs, budget)
     details = SmtDetails(
         questions=1, semantics=tuple(e.semantics for e in encs), unreplayed=a.unreplayed.inputs() if a.unreplayed else None
     )
@@ -175,8 +174,8 @@ def _reach(prop: Property, tree: Tree, params: Params, deadline: float) -> Outco
     return Outcome(Verdict.error, message=f"{a.note}; no witness replays (toolkit bug)", details=details)
 
 
-def _parametric(prop: Property, tree: Tree, params: Params, deadline: float) -> Outcome:
-    def fallback(qu: Question, a: Answer, margin_m: float, until: float) -> Answer:
+def _parametric(prop: Property, tree: Tree, params: Params, budget: Budget) -> Outcome:
+    def fallback(qu: Question, a: Answer, margin_m: float, until: Budget) -> Answer:
         # The relaxed model does not replay: its oP values are not Eq. 11's, or rounding its
         # parameters to doubles moved a threshold. Ask in double semantics at those parameters
         # (bit-exact, so its models replay), then with Eq. 11 exact (nonlinear, slower).
@@ -189,17 +188,17 @@ def _parametric(prop: Property, tree: Tree, params: Params, deadline: float) -> 
                 return Answer(FOUND, w, "double", "parameters chosen in real arithmetic")
         return ask(qu, [RealEncoding(params, free_params(params, PARAMETRIC_BOX, exact=True))], until, margin_m)
 
-    return _universal(prop, tree, params, deadline, [RealEncoding(params, free_params(params, PARAMETRIC_BOX))], fallback)
+    return _universal(prop, tree, params, budget, [RealEncoding(params, free_params(params, PARAMETRIC_BOX))], fallback)
 
 
 def decide(prop: Property, tree: Tree, params: Params, budget_s: float) -> Outcome:
     """Decide ``prop`` for ``tree`` (a guarded supervisor tree) at ``params`` within ``budget_s``."""
-    deadline = time.monotonic() + budget_s
+    budget = Budget(budget_s)
     match prop.kind:
         case "reach":
-            return _reach(prop, tree, params, deadline)
+            return _reach(prop, tree, params, budget)
         case "coverage":
-            return coverage(tree, encodings(prop, params), deadline)
+            return coverage(tree, encodings(prop, params), budget)
         case "parametric":
-            return _parametric(prop, tree, params, deadline)
-    return _universal(prop, tree, params, deadline)
+            return _parametric(prop, tree, params, budget)
+    return _universal(prop, tree, params, budget)

@@ -24,6 +24,7 @@ from fractions import Fraction
 
 import z3
 
+from proofs.smt.budget import Budget
 from proofs.smt.claims import Search
 from proofs.smt.replay import Witness
 from proofs.smt.term import TreeTerm
@@ -32,6 +33,9 @@ from spec.errors import ParameterError
 from spec.params import Params
 from spec.regions import regions
 from spec.rules import Tree
+
+#: Budget of the lemma that oP1 <= oP2 over a range of zones (seconds).
+ORDER_LEMMA_S = 10.0
 
 _OPS = {"<": lambda a, b: a < b, "<=": lambda a, b: a <= b, ">": lambda a, b: a > b, ">=": lambda a, b: a >= b}
 
@@ -79,13 +83,12 @@ def _order_lemma(params: Params, lo: float, hi: float) -> bool:
     reg = regions(params)
     z = z3.Real("zone")
     s = z3.Solver()
-    s.set("timeout", 10_000)
     s.add(
         z >= rational(lo),
         z <= rational(hi),
         _eq11_square(params, reg.corner_pair[0], z) > _eq11_square(params, reg.edge_pair[0], z),
     )
-    return s.check() == z3.unsat
+    return Budget(ORDER_LEMMA_S).check(s) == z3.unsat
 
 
 def free_params(params: Params, box: Mapping[str, tuple[float, float]], exact: bool = False) -> RealParams:

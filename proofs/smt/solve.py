@@ -1,4 +1,4 @@
-"""Ask z3 one question under a deadline, in one semantics after another, until a witness replays.
+"""Ask z3 one question within a budget, in one semantics after another, until a witness replays.
 
 In each semantics: sat gives a model, the encoding turns it into raw readings, and the replay on
 the compiled controller decides. A model that does not replay is either refined away (the double
@@ -9,12 +9,12 @@ rounded to doubles), handed to the next semantics. Only unsat in every semantics
 
 from __future__ import annotations
 
-import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import z3
 
+from proofs.smt.budget import Budget
 from proofs.smt.claims import Encoding, Question, Search
 from proofs.smt.margin import keeps
 from proofs.smt.replay import Witness
@@ -36,7 +36,7 @@ class Answer:
     unreplayed: Witness | None = None  # the last model that did not replay, for a fallback
 
 
-def _ask_one(question: Question, enc: Encoding, deadline: float, margin_m: float = 0.0) -> Answer:
+def _ask_one(question: Question, enc: Encoding, budget: Budget, margin_m: float = 0.0) -> Answer:
     formula = question.formula(enc)  # before the constraints: it may create the mirror point
     s = z3.Solver()
     s.add(*enc.constraints())
@@ -46,17 +46,15 @@ def _ask_one(question: Question, enc: Encoding, deadline: float, margin_m: float
     last: Witness | None = None
     search = Search()
     for _ in range(MAX_ROUNDS):
-        left = deadline - time.monotonic()
-        if left <= 0:
-            return Answer(UNKNOWN, semantics=enc.semantics, note="time budget spent")
-        s.set("timeout", max(1, int(left * 1000)))
-        r = s.check()
+        r = budget.check(s)
+        if r is None:
+            return Answer(UNKNOWN, semantics=enc.semantics, note=budget.why())
         if r == z3.unsat:
             if search.narrowed:
                 return Answer(UNKNOWN, semantics=enc.semantics, note="no replaying witness in the narrowed search")
             return Answer(ABSENT, semantics=enc.semantics)
         if r == z3.unknown:
-            return Answer(UNKNOWN, semantics=enc.semantics, note=f"z3: {s.reason_unknown()}")
+            return Answer(UNKNOWN, semantics=enc.semantics, note=budget.why(s))
         w, refine = enc.concretize(s.model(), search)
         if w is not None and question.shows(w):
             return Answer(FOUND, w, enc.semantics)
@@ -72,12 +70,12 @@ def _ask_one(question: Question, enc: Encoding, deadline: float, margin_m: float
     return Answer(UNKNOWN, semantics=enc.semantics, note=f"no replaying witness after {MAX_ROUNDS} refinements")
 
 
-def ask(question: Question, encodings: Sequence[Encoding], deadline: float, margin_m: float = 0.0) -> Answer:
+def ask(question: Question, encodings: Sequence[Encoding], budget: Budget, margin_m: float = 0.0) -> Answer:
     """Ask ``question`` in each encoding in turn (with every comparison of its tree at least
     ``margin_m`` from equality, when positive); the first replaying witness wins."""
     answers: list[Answer] = []
     for enc in encodings:
-        a = _ask_one(question, enc, deadline, margin_m)
+        a = _ask_one(question, enc, budget, margin_m)
         if a.status == FOUND:
             earlier = [b for b in answers if b.status == UNREALISABLE]
             note = "; ".join(f"{b.note}, witness found in {enc.semantics} semantics" for b in earlier)

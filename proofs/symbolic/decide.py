@@ -3,7 +3,8 @@
 ``proved`` comes only from sympy (a difference simplifying to 0, an empty solution set of the
 violated inequality); ``refuted`` only from a point where the claim is evaluated to 40 digits and
 fails by far more than the working precision; everything else is ``unknown``. Checks run under
-a time budget: they call ``Deadline.check`` between steps and report ``unknown`` when it runs out.
+a CPU-time budget: they call ``Deadline.check`` between steps and report ``unknown`` when it runs
+out. CPU time, not wall time, so a loaded machine that shares the CPU does not cut a check short.
 """
 
 from __future__ import annotations
@@ -32,21 +33,21 @@ class BudgetExceeded(Exception):
 
 
 class Deadline:
-    """Wall-clock budget of one check."""
+    """CPU-time budget of one check (this process's CPU seconds, z3's included)."""
 
     def __init__(self, budget_s: float) -> None:
         self.budget_s = budget_s
-        self._start = time.monotonic()
+        self._start = time.process_time()
 
     @property
     def elapsed_s(self) -> float:
-        """Seconds since the check started."""
-        return time.monotonic() - self._start
+        """CPU seconds since the check started."""
+        return time.process_time() - self._start
 
     def check(self) -> None:
         """Raise BudgetExceeded once the budget is spent."""
         if self.elapsed_s > self.budget_s:
-            raise BudgetExceeded(f"after {self.elapsed_s:.2f} s")
+            raise BudgetExceeded(f"after {self.elapsed_s:.2f} s of CPU")
 
 
 def budgeted(fn: Callable[..., Outcome]) -> Callable[..., Outcome]:

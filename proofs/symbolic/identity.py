@@ -20,10 +20,11 @@ from typing import Any
 import sympy as sp
 import z3
 
+from proofs.smt.budget import Budget
 from proofs.symbolic.decide import Deadline
 
-#: Per-query z3 budget (ms): each question is a small quantifier-free formula.
-QUERY_MS = 2000
+#: Per-query z3 budget (seconds, in z3 units: proofs.smt.budget): each question is a small quantifier-free formula.
+QUERY_S = 2.0
 #: More cases than this on one side is no longer a proof worth attempting in a check's budget.
 MAX_CASES = 400
 
@@ -211,9 +212,8 @@ def _unsat(formula: sp.Basic, deadline: Deadline) -> bool | None:
     except Unsupported:
         return None
     s = z3.Solver()
-    s.set("timeout", QUERY_MS)
     s.add(*tr.facts, f)
-    return s.check() == z3.unsat
+    return Budget(QUERY_S).check(s) == z3.unsat
 
 
 def _same(a: sp.Expr, b: sp.Expr, where: sp.Basic, deadline: Deadline) -> bool:
