@@ -52,11 +52,13 @@ class Budget:
         self.parent = parent
         self.backstop_hit = False
         if parent is not None:
+            # A part caps the units only: its wall backstop is its parent's, so a loaded machine
+            # that slows every check alike does not cut a short part before the whole is spent.
             self.left = min(self.left, parent.left)
-            self.wall_deadline = min(self.wall_deadline, parent.wall_deadline)
+            self.wall_deadline = parent.wall_deadline
 
     def part(self, seconds: float) -> Budget:
-        """A share of at most ``seconds`` of this budget: what it uses is drawn from this one too."""
+        """A share of at most ``seconds`` of this budget's units: what it uses is drawn from this one too."""
         return Budget(seconds, parent=self)
 
     @property
@@ -100,7 +102,10 @@ class Budget:
     def why(self, s: z3.Solver | z3.Optimize | None = None) -> str:
         """Why a check gave no answer, in words: the budget, the wall backstop, or z3's own reason."""
         if self.backstop_hit:
-            return f"wall backstop reached ({WALL_FACTOR:g} x the {self.seconds:g} s budget: a machine far slower than expected)"
+            top = self
+            while top.parent is not None:
+                top = top.parent
+            return f"wall backstop reached ({WALL_FACTOR:g} x the {top.seconds:g} s budget: a machine far slower than expected)"
         if s is None or s.reason_unknown() in _LIMIT_REASONS or self.left <= 0:
             outer: Budget = self  # the widest budget that ran out is the one to name
             b = self.parent

@@ -80,3 +80,9 @@ def test_waiting_for_the_cpu_does_not_spend_a_sympy_budget() -> None:
     time.sleep(0.2)
     d.check()  # raises BudgetExceeded if the wait counted
     assert d.elapsed_s < 0.05
+
+
+def test_a_part_keeps_its_parents_wall_backstop() -> None:
+    """A short part of a budget is stopped by its units, not by a wall backstop of its own."""
+    whole = Budget(100.0)
+    assert whole.part(0.001).wall_deadline == whole.wall_deadline
