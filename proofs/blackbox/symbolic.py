@@ -9,7 +9,7 @@ fabs/sqrt/hypot/atan2/sin/cos/tan``, ``len``, ``min``/``max`` of a tuple, ``%``,
 without a ``return`` merged into one state instead of forking the rest of the function.
 
 Sums, products, quotients, remainders and libm calls of a non-constant operand are fresh doubles
-tied to their operands only by IEEE facts (``proofs.smt.command``'s: NaN, sign and zero rules,
+tied to their operands only by IEEE facts (``proofs.smt.ieee``: NaN, sign and zero rules,
 monotone growth, bounds), so z3 never bit-blasts an adder or a multiplier, only comparisons: an
 over-approximation, so unsat is a proof for the function,
 while a model is only a candidate: it is replayed on the function and counts only if it refutes
@@ -37,9 +37,10 @@ from proofs.blackbox.evidence import BlackBoxResult
 from proofs.blackbox.function import BlackBox, Call, as_call
 from proofs.blackbox.properties import refuted_result
 from proofs.results import Verdict
-from proofs.smt.command import _Inputs, _libm_facts, _product_facts, _quotient_facts, _sum_facts, _Z3Face
 from proofs.smt.doubles import F64, RNE, Reading, fp, to_float
+from proofs.smt.ieee import libm_facts, product_facts, quotient_facts, sum_facts
 from proofs.smt.interpret import Interpreter, UnsupportedCode, Value, merge
+from proofs.smt.judge import Point, Z3Atoms
 from spec.commands import CommandProperty
 from spec.params import Params
 
@@ -177,8 +178,8 @@ class _Symbolic(Interpreter):
                 if _is_const(x) and _is_const(y):
                     return z3.simplify(exact)
                 if isinstance(op, ast.Mult):
-                    return self._fresh("*", lambda s, r: _product_facts(s[0], s[1], r), (x, y))
-                return self._fresh("/", lambda s, r: _quotient_facts(s[0], s[1], r), (x, y))
+                    return self._fresh("*", lambda s, r: product_facts(s[0], s[1], r), (x, y))
+                return self._fresh("/", lambda s, r: quotient_facts(s[0], s[1], r), (x, y))
             case ast.BinOp(left=a, op=ast.Add() | ast.Sub() as op, right=b):
                 x, y = self.expr(a, env, pc), self.expr(b, env, pc)
                 if isinstance(x, int) and isinstance(y, int):
@@ -187,7 +188,7 @@ class _Symbolic(Interpreter):
                 y = y if isinstance(op, ast.Add) else z3.fpNeg(y)  # a - b is a + (-b) exactly in IEEE
                 if _is_const(x) and _is_const(y):
                     return z3.simplify(z3.fpAdd(RNE, x, y))
-                return self._fresh("+", lambda s, r: _sum_facts(s[0], s[1], r), (x, y))
+                return self._fresh("+", lambda s, r: sum_facts(s[0], s[1], r), (x, y))
             case ast.Call(func=ast.Attribute() as f, args=args, keywords=[]):
                 fn = self.expr(f, env, pc)
                 return self._math(node, fn, [self.expr(a, env, pc) for a in args], pc)
@@ -245,9 +246,9 @@ class _Symbolic(Interpreter):
             case "hypot":
                 return self._fresh("hypot", _hypot_facts, tuple(xs))
             case "atan2":
-                return self._fresh("atan2", lambda s, r: _libm_facts("atan2", tuple(s), r), tuple(xs))
+                return self._fresh("atan2", lambda s, r: libm_facts("atan2", tuple(s), r), tuple(xs))
         self.raises.append(z3.And(pc, z3.fpIsInf(x)))  # math.sin(inf) raises ValueError
-        return self._fresh(name, lambda s, r: _libm_facts(name, tuple(s), r), (x,))
+        return self._fresh(name, lambda s, r: libm_facts(name, tuple(s), r), (x,))
 
 
 def _float(node: ast.AST, v: Value) -> z3.FPRef:
@@ -398,8 +399,8 @@ def true_values(sym: Symbolic, model: z3.ModelRef) -> list[z3.BoolRef]:
 def prove_property(box: BlackBox, prop: CommandProperty, sym: Symbolic, *, check_s: float = CHECK_S) -> BlackBoxResult | str:
     """``proved`` or a replayed ``refuted`` from z3, or why z3 did not settle it (a string: test it)."""
     t0 = time.monotonic()
-    face = _Z3Face(box.params)
-    point = _Inputs(sym.d, None, None)
+    face = Z3Atoms(box.params)
+    point = Point(sym.d, None, None)
     deadline = t0 + check_s
     for forbid in prop.forbids:
         s = z3.Solver()

@@ -27,9 +27,8 @@ from __future__ import annotations
 import math
 import struct
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from functools import lru_cache
 
 import numpy as np
 import z3
@@ -40,10 +39,12 @@ from proofs.records import Behaviour, CommandReplay, Inputs, SmtDetails, SmtWitn
 from proofs.results import Verdict
 from proofs.smt.claims import Search
 from proofs.smt.doubles import F64, DoubleArithmetic, DoubleEncoding, DoublePoint, fp, to_float
-from proofs.smt.image import MAX_DOUBLE, monotone
+from proofs.smt.ieee import libm_facts, product_facts, quotient_facts, sum_facts
+from proofs.smt.image import monotone
+from proofs.smt.judge import Judged, NumpyAtoms, Point, Z3Atoms, judge, threshold_reading
 from proofs.smt.term import TreeTerm, expr_term
 from spec.commands import CommandProperty, Forbid
-from spec.derived import eq5_constants, param_values, zone_m
+from spec.derived import param_values, zone_m
 from spec.params import Params
 from spec.pipeline import Pipeline, eq5_distance
 from spec.regions import regions
@@ -61,243 +62,7 @@ ROUNDS = 25
 SAMPLE_ROWS = 8192
 
 _INF = math.inf
-
-
-# ---- the reference echo distance and its thresholds on raw readings ---------------------------
-
-
-def reference_distance(params: Params, i: int, d: float) -> float:
-    """Eq. 5 of reading ``d`` of sensor i clipped at R_th, as spec.pipeline writes it, in doubles."""
-    k, c = eq5_constants(params)
-    x = (d * d + k[i]) + (2.0 * d) * c[i]
-    return min(math.sqrt(x) if x >= 0.0 else math.nan, params.threshold_m)
-
-
-def _bits(x: float) -> int:
-    return int(struct.unpack("<q", struct.pack("<d", x))[0])
-
-
-def _float(b: int) -> float:
-    return float(struct.unpack("<d", struct.pack("<q", b))[0])
-
-
-@lru_cache(maxsize=4096)
-def threshold_reading(params: Params, i: int, distance: float) -> float:
-    """The smallest reading d >= 0 whose reference echo distance is >= ``distance`` (inf if none):
-    for a valid reading, echo < distance exactly when d < this (Eq. 5 is monotone for the sensor)."""
-    assert monotone(params, i), i
-    if reference_distance(params, i, MAX_DOUBLE) < distance:
-        return _INF
-    a, b = 0, _bits(MAX_DOUBLE)
-    while a < b:
-        m = (a + b) // 2
-        if reference_distance(params, i, _float(m)) < distance:
-            a = m + 1
-        else:
-            b = m
-    return _float(a)
-
-
-# ---- premises and violations: a z3 face and a numpy face each ----------------------------------
-
-
-@dataclass(frozen=True)
-class _Inputs:
-    """The inputs as z3 doubles (one point) or as numpy columns (a batch)."""
-
-    d: Sequence[object]
-    rho: object
-    xi: object
-
-
-class _Face:
-    """The atoms of ``spec.commands`` over one kind of value (z3 terms or numpy arrays)."""
-
-    def __init__(self, params: Params) -> None:
-        self.params = params
-        self.values = param_values(params)
-        reg = regions(params)
-        self.left, self.right, self.centre = reg.left, reg.right, reg.centre
-        self.corners = reg.corner_pair
-        self.n = len(params.sensors)
-
-    def t(self, i: int, distance: float) -> float:
-        return threshold_reading(self.params, i, distance)
-
-
-class _Z3Face(_Face):
-    def valid(self, x: z3.FPRef) -> z3.BoolRef:
-        return z3.And(z3.fpLEQ(fp(0.0), x), z3.fpLT(x, z3.fpPlusInfinity(F64)))
-
-    def below(self, x: z3.FPRef, i: int, distance: float) -> z3.BoolRef:
-        return z3.And(self.valid(x), z3.fpLT(x, fp(self.t(i, distance))))
-
-    def at_least(self, x: z3.FPRef, i: int, distance: float) -> z3.BoolRef:
-        return z3.And(self.valid(x), z3.fpGEQ(x, fp(self.t(i, distance))))
-
-    def premise(self, atom: str, p: _Inputs) -> z3.BoolRef:
-        d, rho, xi = p.d, p.rho, p.xi
-        op1, op2, zone, rth = self.values["op1_m"], self.values["op2_m"], zone_m(self.params), self.params.threshold_m
-        c1, c6 = self.corners
-        blocked_ahead = z3.Or(
-            self.below(d[c1], c1, op1), self.below(d[c6], c6, op1), *(self.below(d[j], j, op2) for j in self.centre)
-        )
-
-        def side(blocked: Sequence[int], open_: Sequence[int]) -> z3.BoolRef:
-            return z3.And(
-                z3.Or([self.below(d[j], j, op1) for j in blocked]),
-                z3.And([self.at_least(d[j], j, op1) for j in open_]),
-                blocked_ahead,
-            )
-
-        match atom:
-            case "invalid-reading":
-                return z3.Or([z3.Not(self.valid(x)) for x in d])
-            case "echo-in-zone":
-                return z3.Or([self.below(x, i, zone) for i, x in enumerate(d)])
-            case "free-space":
-                return z3.And([self.at_least(x, i, rth) for i, x in enumerate(d)])
-            case "goal-open":
-                return z3.fpGT(rho, fp(self.params.goal_tol_m))
-            case "zone-clear":
-                return z3.And([self.at_least(x, i, zone) for i, x in enumerate(d)])
-            case "left-blocked":
-                return side(self.left, self.right)
-            case "right-blocked":
-                return side(self.right, self.left)
-            case "way-ahead-free":
-                ahead = [self.at_least(d[j], j, op2) for j in self.centre]
-                return z3.And(self.at_least(d[c1], c1, op1), self.at_least(d[c6], c6, op1), *ahead)
-            case "invalid-goal":
-                return z3.Or(z3.fpIsNaN(rho), z3.fpLT(rho, fp(0.0)), z3.fpIsNaN(xi), z3.fpIsInf(xi))
-        raise AssertionError(atom)
-
-    def violation(self, name: str, v: z3.FPRef, w: z3.FPRef, xi: z3.FPRef, bound: z3.FPRef | None) -> z3.BoolRef:
-        zero, vm, wm = fp(0.0), fp(self.params.v_max_mps), fp(self.params.omega_max_radps)
-        match name:
-            case "moves-forward":
-                return z3.fpGT(v, zero)
-            case "moves":
-                return z3.Not(z3.And(z3.fpEQ(v, zero), z3.fpEQ(w, zero)))
-            case "v-over-max":
-                return z3.Not(z3.fpLEQ(z3.fpAbs(v), vm))
-            case "omega-over-max":
-                return z3.Not(z3.fpLEQ(z3.fpAbs(w), wm))
-            case "v-not-finite":
-                return z3.Or(z3.fpIsNaN(v), z3.fpIsInf(v))
-            case "omega-not-finite":
-                return z3.Or(z3.fpIsNaN(w), z3.fpIsInf(w))
-            case "v-over-scaled":
-                assert bound is not None
-                return z3.Not(z3.fpLEQ(z3.fpAbs(v), bound))
-            case "rotates-left":
-                return z3.fpGT(w, zero)
-            case "rotates-right":
-                return z3.fpLT(w, zero)
-            case "turns-from-goal":
-                return z3.Or(z3.And(z3.fpGT(w, zero), z3.fpLT(xi, zero)), z3.And(z3.fpLT(w, zero), z3.fpGT(xi, zero)))
-            case "reverses":
-                return z3.fpLT(v, zero)
-        raise AssertionError(name)
-
-
 _Array = np.ndarray
-
-
-class _NumpyFace(_Face):
-    def valid(self, x: _Array) -> _Array:
-        return (x >= 0.0) & (x < _INF)
-
-    def below(self, x: _Array, i: int, distance: float) -> _Array:
-        return self.valid(x) & (x < self.t(i, distance))
-
-    def at_least(self, x: _Array, i: int, distance: float) -> _Array:
-        return self.valid(x) & (x >= self.t(i, distance))
-
-    def premise(self, atom: str, d: _Array, rho: _Array, xi: _Array) -> _Array:
-        op1, op2, zone, rth = self.values["op1_m"], self.values["op2_m"], zone_m(self.params), self.params.threshold_m
-        c1, c6 = self.corners
-        col = [d[:, i] for i in range(self.n)]
-        blocked_ahead = self.below(col[c1], c1, op1) | self.below(col[c6], c6, op1)
-        for j in self.centre:
-            blocked_ahead = blocked_ahead | self.below(col[j], j, op2)
-
-        def side(blocked: Sequence[int], open_: Sequence[int]) -> _Array:
-            out = np.zeros(len(rho), dtype=bool)
-            for j in blocked:
-                out |= self.below(col[j], j, op1)
-            for j in open_:
-                out &= self.at_least(col[j], j, op1)
-            return out & blocked_ahead
-
-        def every(f: Callable[[int], _Array]) -> _Array:
-            return np.logical_and.reduce([f(i) for i in range(self.n)])
-
-        def some(f: Callable[[int], _Array]) -> _Array:
-            return np.logical_or.reduce([f(i) for i in range(self.n)])
-
-        with np.errstate(invalid="ignore"):
-            match atom:
-                case "invalid-reading":
-                    return some(lambda i: ~self.valid(col[i]))
-                case "echo-in-zone":
-                    return some(lambda i: self.below(col[i], i, zone))
-                case "free-space":
-                    return every(lambda i: self.at_least(col[i], i, rth))
-                case "goal-open":
-                    return rho > self.params.goal_tol_m
-                case "zone-clear":
-                    return every(lambda i: self.at_least(col[i], i, zone))
-                case "left-blocked":
-                    return side(self.left, self.right)
-                case "right-blocked":
-                    return side(self.right, self.left)
-                case "way-ahead-free":
-                    out = self.at_least(col[c1], c1, op1) & self.at_least(col[c6], c6, op1)
-                    for j in self.centre:
-                        out &= self.at_least(col[j], j, op2)
-                    return out
-                case "invalid-goal":
-                    return np.isnan(rho) | (rho < 0.0) | np.isnan(xi) | np.isinf(xi)
-        raise AssertionError(atom)
-
-    def bound(self, d: _Array) -> _Array:
-        """v_max * min(1, D / d-bar_min) in doubles, D the nearest reference echo."""
-        dist = np.array([[reference_distance(self.params, i, float(x)) for i, x in enumerate(row)] for row in d])
-        nearest = dist.min(axis=1)
-        dbar = self.params.dmin_bar_m
-        with np.errstate(all="ignore"):
-            mu = np.where(nearest >= dbar, 1.0, nearest / dbar)
-            return mu * self.params.v_max_mps
-
-    def violation(self, name: str, v: _Array, w: _Array, xi: _Array, bound: _Array | None) -> _Array:
-        vm, wm = self.params.v_max_mps, self.params.omega_max_radps
-        with np.errstate(invalid="ignore"):
-            match name:
-                case "moves-forward":
-                    return v > 0.0
-                case "moves":
-                    return ~((v == 0.0) & (w == 0.0))
-                case "v-over-max":
-                    return ~(np.abs(v) <= vm)
-                case "omega-over-max":
-                    return ~(np.abs(w) <= wm)
-                case "v-not-finite":
-                    return ~np.isfinite(v)
-                case "omega-not-finite":
-                    return ~np.isfinite(w)
-                case "v-over-scaled":
-                    assert bound is not None
-                    return ~(np.abs(v) <= bound)
-                case "rotates-left":
-                    return w > 0.0
-                case "rotates-right":
-                    return w < 0.0
-                case "turns-from-goal":
-                    return ((w > 0.0) & (xi < 0.0)) | ((w < 0.0) & (xi > 0.0))
-                case "reverses":
-                    return v < 0.0
-        raise AssertionError(name)
 
 
 # ---- the replay ---------------------------------------------------------------------------------
@@ -310,40 +75,25 @@ class _Program:
     pipe: Pipeline
     params: Params
     compiled: CompiledPipeline
-    face: _NumpyFace
+    face: NumpyAtoms
 
-    def premise(self, forbid: Forbid, d: _Array, rho: _Array, xi: _Array) -> _Array:
-        """Per row: the premise's atoms about the inputs (``pause``, about a form's state, left out)."""
-        prem = np.ones(len(rho), dtype=bool)
-        for atom in forbid.premise:
-            if atom != "pause":
-                prem &= self.face.premise(atom, d, rho, xi)
-        return prem
-
-    def judge(self, forbid: Forbid, d: _Array, rho: _Array, xi: _Array) -> tuple[_Array, _Array, BatchRun, _Array | None]:
-        """Per row: premise and violation by the numpy form, the batch run and the speed bound."""
+    def judge(self, forbid: Forbid, d: _Array, rho: _Array, xi: _Array) -> tuple[Judged, BatchRun]:
+        """Per row: the numpy form's run and its judgement."""
         with np.errstate(all="ignore"):
             run = self.compiled.batch(d, rho, xi)
-        prem = self.premise(forbid, d, rho, xi)
-        if "pause" in forbid.premise:
-            prem &= self.compiled.tree.leaf_codes[run.leaf] == State.Pause.code
-        bound = self.face.bound(d) if forbid.violation == "v-over-scaled" else None
-        bad = self.face.violation(forbid.violation, run.v_mps, run.omega_radps, xi, bound)
-        return prem, bad, run, bound
+        pause = self.compiled.tree.leaf_codes[run.leaf] == State.Pause.code
+        return judge(self.face, forbid, d, rho, xi, run.v_mps, run.omega_radps, pause), run
 
     def replay(self, forbid: Forbid, ranges: Sequence[float], rho: float, xi: float) -> CommandReplay | None:
         """Both forms on one input; the record if the premise holds and some form commits the violation."""
-        d = np.array([list(ranges)], dtype=float)
-        x = np.array([xi])
-        prem, bad_numpy, run, bound = self.judge(forbid, d, np.array([rho]), x)
+        d, r, x = np.array([list(ranges)], dtype=float), np.array([rho]), np.array([xi])
+        numpy_form, run = self.judge(forbid, d, r, x)
         s = self.compiled.run(list(ranges), rho, xi)
         tree = self.compiled.tree
         scalar_state = tree.leaf_states[s.leaf]
-        prem_scalar = bool(self.premise(forbid, d, np.array([rho]), x)[0])
-        if "pause" in forbid.premise:
-            prem_scalar = prem_scalar and scalar_state is State.Pause
-        bad_scalar = bool(self.face.violation(forbid.violation, np.array([s.v_mps]), np.array([s.omega_radps]), x, bound)[0])
-        forms = tuple(f for f, ok in (("scalar", prem_scalar and bad_scalar), ("numpy", bool(prem[0] and bad_numpy[0]))) if ok)
+        pause = np.array([scalar_state is State.Pause])
+        scalar_form = judge(self.face, forbid, d, r, x, np.array([s.v_mps]), np.array([s.omega_radps]), pause)
+        forms = tuple(f for f, j in (("scalar", scalar_form), ("numpy", numpy_form)) if j.violated[0])
         if not forms:
             return None
         leaf = int(run.leaf[0])
@@ -408,9 +158,9 @@ _Sampled = tuple[tuple[float, ...], float, float, CommandReplay]
 
 def _sampled(program: _Program, forbid: Forbid, domain: str, seed: int) -> _Sampled | None:
     d, rho, xi = _sample(program, domain, seed)
-    prem, bad, _, _ = program.judge(forbid, d, rho, xi)
+    j, _ = program.judge(forbid, d, rho, xi)
     # The numpy form's verdict picks candidates; the scalar form is tried on the rest too (it may differ).
-    order = list(np.flatnonzero(prem & bad)) + list(np.flatnonzero(prem & ~bad))[:256]
+    order = list(np.flatnonzero(j.violated)) + list(np.flatnonzero(j.premise & ~j.violated))[:256]
     for row in order:
         ranges, r, x = tuple(float(a) for a in d[row]), float(rho[row]), float(xi[row])
         rec = program.replay(forbid, ranges, r, x)
@@ -477,7 +227,7 @@ class _Lazy(DoubleArithmetic):
             return fp(_evaluate("add", self.flavour, [to_float(a), to_float(b)]))
         r, new = self._fresh("add", (a, b))
         if new:
-            self._fact(r, _sum_facts(a, b, r))
+            self._fact(r, sum_facts(a, b, r))
         return r
 
     def sub(self, a: z3.FPRef, b: z3.FPRef) -> z3.FPRef:
@@ -488,7 +238,7 @@ class _Lazy(DoubleArithmetic):
             return fp(to_float(a) * to_float(b))
         r, new = self._fresh("mul", (a, b))
         if new:
-            self._fact(r, _product_facts(a, b, r))
+            self._fact(r, product_facts(a, b, r))
             if self.pairwise:
                 self._monotone(r, a, b)
         return r
@@ -498,7 +248,7 @@ class _Lazy(DoubleArithmetic):
             return fp(_ieee_div(to_float(a), to_float(b)))
         r, new = self._fresh("div", (a, b))
         if new:
-            self._fact(r, _quotient_facts(a, b, r))
+            self._fact(r, quotient_facts(a, b, r))
         return r
 
     def _monotone(self, r: z3.FPRef, a: z3.FPRef, b: z3.FPRef) -> None:
@@ -524,7 +274,7 @@ class _Lazy(DoubleArithmetic):
             return fp(_libm(name, self.flavour, [to_float(a) for a in args]))
         r, new = self._fresh(name, tuple(args))
         if new:
-            self._fact(r, _libm_facts(name, tuple(args), r))
+            self._fact(r, libm_facts(name, tuple(args), r))
         return r
 
     def refine(self, model: z3.ModelRef, ops: Sequence[tuple[str, tuple[z3.FPRef, ...], z3.FPRef]]) -> list[z3.BoolRef]:
@@ -640,7 +390,7 @@ def _resolved(e: z3.ExprRef, assign: dict[int, bool]) -> z3.ExprRef:
 
 
 def _same_double(a: float, b: float) -> bool:
-    return (math.isnan(a) and math.isnan(b)) or _bits(a) == _bits(b)
+    return (math.isnan(a) and math.isnan(b)) or struct.pack("<d", a) == struct.pack("<d", b)
 
 
 def _is(x: z3.FPRef, value: float) -> z3.BoolRef:
@@ -676,92 +426,6 @@ def _evaluate(op: str, flavour: str, vals: Sequence[float]) -> float:
     return _libm(op, flavour, vals)
 
 
-_TINY, _HUGE = 2.0**-500, 2.0**500
-
-
-def _sum_facts(a: z3.FPRef, b: z3.FPRef, r: z3.FPRef) -> list[z3.BoolRef]:
-    """IEEE facts of r = a + b: NaN, infinities, zero operands, monotone growth away from 0."""
-    inf = z3.fpPlusInfinity(F64)
-    nan = z3.Or(z3.fpIsNaN(a), z3.fpIsNaN(b), z3.And(z3.fpIsInf(a), z3.fpIsInf(b), z3.fpIsNegative(a) != z3.fpIsNegative(b)))
-    zero = fp(0.0)
-    big = fp(2.0**1000)
-    return [
-        nan == z3.fpIsNaN(r),
-        z3.Implies(z3.fpIsZero(a), z3.Or(z3.fpIsNaN(b), z3.fpEQ(r, b))),
-        z3.Implies(z3.fpIsZero(b), z3.Or(z3.fpIsNaN(a), z3.fpEQ(r, a))),
-        z3.Implies(z3.And(z3.fpGEQ(a, zero), z3.fpGEQ(b, zero)), z3.And(z3.fpGEQ(r, a), z3.fpGEQ(r, b))),
-        z3.Implies(z3.And(z3.fpLEQ(a, zero), z3.fpLEQ(b, zero)), z3.And(z3.fpLEQ(r, a), z3.fpLEQ(r, b))),
-        z3.Implies(z3.Or(a == inf, b == inf), z3.Or(z3.fpIsNaN(r), r == inf)),
-        z3.Implies(z3.And(z3.fpLEQ(z3.fpAbs(a), big), z3.fpLEQ(z3.fpAbs(b), big)), z3.Not(z3.fpIsInf(r))),
-    ]
-
-
-def _product_facts(a: z3.FPRef, b: z3.FPRef, r: z3.FPRef) -> list[z3.BoolRef]:
-    """IEEE facts of r = a * b (round to nearest): NaN, signs, zeros, exact unit factors, bounds."""
-    nan = z3.Or(z3.fpIsNaN(a), z3.fpIsNaN(b), z3.And(z3.fpIsInf(a), z3.fpIsZero(b)), z3.And(z3.fpIsZero(a), z3.fpIsInf(b)))
-    one, minus = fp(1.0), fp(-1.0)
-    return [
-        nan == z3.fpIsNaN(r),
-        z3.Implies(z3.Not(nan), z3.fpIsNegative(r) == z3.Xor(z3.fpIsNegative(a), z3.fpIsNegative(b))),
-        z3.Implies(z3.And(z3.Not(nan), z3.Or(z3.fpIsZero(a), z3.fpIsZero(b))), z3.fpIsZero(r)),
-        z3.Implies(z3.And(z3.Not(nan), z3.Or(z3.fpIsInf(a), z3.fpIsInf(b))), z3.fpIsInf(r)),
-        z3.Implies(a == one, r == b),
-        z3.Implies(b == one, r == a),
-        z3.Implies(a == minus, r == z3.fpNeg(b)),
-        z3.Implies(b == minus, r == z3.fpNeg(a)),
-        # |a| <= 1 gives |ab| <= |b| (rounding is monotone and |b| is a double); likewise for b.
-        z3.Implies(z3.And(z3.Not(nan), z3.fpLEQ(z3.fpAbs(a), one)), z3.fpLEQ(z3.fpAbs(r), z3.fpAbs(b))),
-        z3.Implies(z3.And(z3.Not(nan), z3.fpLEQ(z3.fpAbs(b), one)), z3.fpLEQ(z3.fpAbs(r), z3.fpAbs(a))),
-        # Products of doubles in [2^-500, 2^500] in magnitude neither underflow to 0 nor overflow.
-        z3.Implies(
-            z3.And(*(z3.And(z3.fpGEQ(z3.fpAbs(x), fp(_TINY)), z3.fpLEQ(z3.fpAbs(x), fp(_HUGE))) for x in (a, b))),
-            z3.And(z3.Not(z3.fpIsZero(r)), z3.Not(z3.fpIsInf(r))),
-        ),
-    ]
-
-
-def _quotient_facts(a: z3.FPRef, b: z3.FPRef, r: z3.FPRef) -> list[z3.BoolRef]:
-    """IEEE facts of r = a / b: NaN, signs, zeros, infinities, |a| <= |b| gives |r| <= 1."""
-    nan = z3.Or(z3.fpIsNaN(a), z3.fpIsNaN(b), z3.And(z3.fpIsZero(a), z3.fpIsZero(b)), z3.And(z3.fpIsInf(a), z3.fpIsInf(b)))
-    return [
-        nan == z3.fpIsNaN(r),
-        z3.Implies(z3.Not(nan), z3.fpIsNegative(r) == z3.Xor(z3.fpIsNegative(a), z3.fpIsNegative(b))),
-        z3.Implies(z3.And(z3.Not(nan), z3.Or(z3.fpIsZero(a), z3.fpIsInf(b))), z3.fpIsZero(r)),
-        z3.Implies(z3.And(z3.Not(nan), z3.Or(z3.fpIsInf(a), z3.fpIsZero(b))), z3.fpIsInf(r)),
-        z3.Implies(b == fp(1.0), r == a),
-        z3.Implies(z3.And(z3.Not(nan), z3.fpLEQ(z3.fpAbs(a), z3.fpAbs(b))), z3.fpLEQ(z3.fpAbs(r), fp(1.0))),
-        z3.Implies(
-            z3.And(*(z3.And(z3.fpGEQ(z3.fpAbs(x), fp(_TINY)), z3.fpLEQ(z3.fpAbs(x), fp(_HUGE))) for x in (a, b))),
-            z3.And(z3.Not(z3.fpIsZero(r)), z3.Not(z3.fpIsInf(r))),
-        ),
-    ]
-
-
-def _libm_facts(name: str, args: tuple[z3.FPRef, ...], r: z3.FPRef) -> list[z3.BoolRef]:
-    """What every libm within an ulp gives: NaN off the finite doubles (the scalar form's rule,
-    numpy's too), sin and cos in [-1, 1] with the signs they have near 0, atan2 within [-pi, pi]."""
-    x = args[0]
-    finite = z3.Not(z3.Or(z3.fpIsNaN(x), z3.fpIsInf(x)))
-    one = fp(1.0)
-    if name == "atan2":
-        y, xx = args
-        nan = z3.Or(z3.fpIsNaN(y), z3.fpIsNaN(xx))
-        return [nan == z3.fpIsNaN(r), z3.Implies(z3.Not(nan), z3.fpLEQ(z3.fpAbs(r), fp(math.pi)))]
-    out = [z3.fpIsNaN(r) == z3.Not(finite)]
-    if name in ("sin", "cos"):
-        out.append(z3.Implies(finite, z3.fpLEQ(z3.fpAbs(r), one)))
-    if name == "cos":
-        out.append(z3.Implies(z3.fpLEQ(z3.fpAbs(x), fp(1.5)), z3.fpGT(r, fp(0.0))))
-    if name in ("sin", "tan"):
-        small = z3.fpLEQ(z3.fpAbs(x), fp(1.5))
-        out += [
-            z3.Implies(z3.And(small, z3.fpGT(x, fp(0.0))), z3.fpGT(r, fp(0.0))),
-            z3.Implies(z3.And(small, z3.fpLT(x, fp(0.0))), z3.fpLT(r, fp(0.0))),
-            z3.Implies(z3.fpIsZero(x), r == x),
-        ]
-    return out
-
-
 # ---- one question --------------------------------------------------------------------------------
 
 
@@ -782,7 +446,7 @@ class _Asker:
         self.prop = prop
         self.deadline = deadline
         self.params = program.params
-        self.z3face = _Z3Face(program.params)
+        self.z3face = Z3Atoms(program.params)
 
     def _encoding(self) -> DoubleEncoding:
         return DoubleEncoding(self.params, self.prop.domain)
@@ -832,7 +496,7 @@ class _Asker:
         cons = list(enc.constraints()) + self._links(enc)
         if self.prop.domain != "double":
             cons += [z3.Not(z3.fpIsNaN(p.xi)), z3.fpLEQ(z3.fpAbs(p.xi), fp(math.pi))]
-        premise = [self.z3face.premise(a, _Inputs(p.d, p.rho, p.xi)) for a in forbid.premise if a != "pause"]
+        premise = [self.z3face.premise(a, Point(p.d, p.rho, p.xi)) for a in forbid.premise if a != "pause"]
         states = [State.Pause] if "pause" in forbid.premise else list(State)
         if scaled and any(e != eq5_distance(self.params, i) for i, e in enumerate(self.program.pipe.distances)):
             return "unknown", None, "the pipeline's D_i are not Eq. 5 as written (no reference to bound the speed by)"
@@ -927,7 +591,7 @@ def decide_command(prop: CommandProperty, pipe: Pipeline, params: Params, budget
     deadline = time.monotonic() + min(budget_s, PROPERTY_S)
     if not all(monotone(params, i) for i in range(len(params.sensors))):
         return Outcome(Verdict.error, message="a sensor's Eq. 5 is not monotone: the premises' thresholds are undefined")
-    program = _Program(pipe, params, compile_pipeline(pipe, params), _NumpyFace(params))
+    program = _Program(pipe, params, compile_pipeline(pipe, params), NumpyAtoms(params))
     flavours = ("python",) if prop.domain == "sonar" else ("python", "numpy")
     asker = _Asker(program, prop, deadline)
     label = prop.label
@@ -970,4 +634,4 @@ def _refuted(
     return Outcome(Verdict.refuted, witness, msg, details)
 
 
-__all__ = ["decide_command", "reference_distance", "threshold_reading"]
+__all__ = ["decide_command"]

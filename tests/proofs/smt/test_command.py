@@ -14,7 +14,8 @@ from proofs.cli import main
 from proofs.records import SmtDetails, SmtWitness
 from proofs.results import Verdict
 from proofs.smt import obligations
-from proofs.smt.command import decide_command, reference_distance, threshold_reading
+from proofs.smt.command import decide_command
+from proofs.smt.judge import reference_distance, threshold_reading
 from proofs.smt.prove import decide
 from spec.commands import BY_ID, CATALOGUE
 from spec.configs import CONFIGS, select
