@@ -90,7 +90,7 @@ def takes(tree: Tree, path: str) -> Question:
         r = replay(tree, w)
         return r.scalar_leaf.startswith(path) and r.batch_leaf.startswith(path)
 
-    return Question(path or "root", formula, shows, lambda w: _states(tree, w))
+    return Question(path or "root", formula, shows, lambda w: _states(tree, w), tree)
 
 
 class _Atoms:

@@ -14,7 +14,7 @@ from proofs.obligation import Outcome
 from proofs.records import NodeCoverage, SmtDetails, SmtWitness
 from proofs.results import Verdict
 from proofs.smt.claims import Encoding, takes
-from proofs.smt.solve import ABSENT, FOUND, UNKNOWN, Answer, ask
+from proofs.smt.solve import ABSENT, FOUND, UNKNOWN, Answer, ask_witness
 from spec.rules import Tree, leaves, nodes
 
 
@@ -42,7 +42,7 @@ def coverage(tree: Tree, encs: Sequence[Encoding], deadline: float) -> Outcome:
     per_leaf: dict[str, NodeCoverage] = {}
     troubles: list[tuple[str, Answer]] = []  # leaves neither reached nor proved dead
     for path, leaf in leaves(tree):
-        a = ask(takes(tree, path), encs, deadline)
+        a = ask_witness(takes(tree, path), encs, deadline)
         per_leaf[path] = _leaf(path, leaf.state.value, a)
         if a.status not in (FOUND, ABSENT):
             troubles.append((path, a))

@@ -22,7 +22,7 @@ from proofs.smt.doubles import DoubleEncoding
 from proofs.smt.margin import measure
 from proofs.smt.reals import RealEncoding, free_params
 from proofs.smt.replay import Witness
-from proofs.smt.solve import ABSENT, FOUND, UNKNOWN, UNREALISABLE, Answer, ask
+from proofs.smt.solve import ABSENT, FOUND, UNKNOWN, UNREALISABLE, Answer, ask, ask_witness
 from spec.params import Params
 from spec.properties import PARAMETRIC_BOX, Property
 from spec.regions import regions
@@ -157,7 +157,7 @@ def _reach(prop: Property, tree: Tree, params: Params, deadline: float) -> Outco
     assert prop.state is not None
     qu = reaches(tree, prop.state)
     encs = encodings(prop, params)
-    a = ask(qu, encs, deadline)
+    a = ask_witness(qu, encs, deadline)
     details = SmtDetails(
         questions=1, semantics=tuple(e.semantics for e in encs), unreplayed=a.unreplayed.inputs() if a.unreplayed else None
     )

@@ -21,6 +21,11 @@ from proofs.smt.replay import Witness
 
 #: Refinement rounds in one semantics before giving up on a question (answer ``unknown``).
 MAX_ROUNDS = 60
+#: Where a witness is the proof: how far (metres) every comparison of its real model is asked to
+#: stay from equality, so the readings rounded to doubles take the same branches; and the most
+#: time (seconds) that first question may take before the ordinary ``ask``.
+CLEAR_M = 1e-9
+CLEAR_S = 5.0
 
 FOUND, ABSENT, UNREALISABLE, UNKNOWN = "found", "absent", "unrealisable", "unknown"
 
@@ -88,3 +93,18 @@ def ask(question: Question, encodings: Sequence[Encoding], deadline: float, marg
         if hit:
             return Answer(status, semantics=hit[0].semantics, note=hit[0].note, unreplayed=hit[0].unreplayed)
     return Answer(ABSENT, semantics="+".join(e.semantics for e in encodings))
+
+
+def ask_witness(question: Question, encodings: Sequence[Encoding], deadline: float) -> Answer:
+    """Ask a question whose witness is the proof (reachability, coverage): first, in real
+    arithmetic, for a witness that keeps ``CLEAR_M`` from every threshold of the question's tree,
+    then as ``ask``. A real model left free sits on a threshold (D^C = oP2 exactly) and rounding
+    its readings to doubles moves it across, so it does not replay, and the IEEE search that
+    follows is slow for a large array (16 sonars: minutes); the clear model replays at once.
+    Only a found witness is taken from the first question: unsat there proves nothing."""
+    real = [e for e in encodings if e.semantics == "real"]
+    if question.tree is not None and real:
+        a = _ask_one(question, real[0], min(deadline, time.monotonic() + CLEAR_S), CLEAR_M)
+        if a.status == FOUND:
+            return a
+    return ask(question, encodings, deadline)
