@@ -23,8 +23,20 @@ goal quantities ``rho`` and ``xi`` and the leaf states::
     statement = "Some input makes the robot back up."
     reach = "Backward"               # some realisable input yields this state
 
+    [[property]]
+    id = "USER-SLOW-NEAR"
+    statement = "An echo ahead nearer than oP2 keeps the speed at or below 0.1 m/s."
+    when = { lt = ["DC", "op2_m"] }  # a condition ...
+    command = { speed_at_most = 0.1 }  # ... under which the command (v, omega) keeps this
+    # command = { turn_rate_at_most = 0.5 }            |omega| <= 0.5 rad/s
+    # command = { forbid = ["reverses"] }               no v < 0 (and moves-forward, rotates-left/right)
+    # domain = "sonar"                                  sonar (default), nonfinite or double
+
 Each becomes one SMT obligation per configuration, decided by z3 like the catalogue's ``never``
-and ``reach`` properties (witnesses replayed on the compiled controller). Every malformed file is
+and ``reach`` properties (witnesses replayed on the compiled controller); a ``command`` property
+like the command-level catalogue (``spec.commands``), over the whole pipeline's (v, omega) in IEEE
+doubles. A bound is any expression of the rule language (a number, a parameter, a quantity); a
+NaN command exceeds no bound (CMD-FINITE is about NaN). Every malformed file is
 one InputError naming the path inside the file. JSON Schema: proofs/properties.schema.json
 (``python -m spec.propfile > proofs/properties.schema.json``).
 """
@@ -42,7 +54,7 @@ from typing import Any, NoReturn
 from spec.errors import InputError, VersionError
 from spec.params import Params
 from spec.properties import BY_ID, DOMAINS, SEMANTICS, Claims, Label, Never, Property
-from spec.rules import Cond, State
+from spec.rules import Abs, Cmp, Cond, Const, Expr, Or, State
 from spec.tomlfile import read_toml
 from spec.treefile import Builder, ControllerFile, parse_source
 from spec.treefile import schema as tree_schema
@@ -51,7 +63,11 @@ FORMAT = "navproof-properties"
 #: Version of the file format; a reader refuses any other (VersionError).
 VERSION = 1
 TOP_KEYS = ("format", "version", "description", "quantities", "conditions", "property")
-PROPERTY_KEYS = ("id", "statement", "when", "never", "reach", "domain", "semantics")
+PROPERTY_KEYS = ("id", "statement", "when", "never", "reach", "command", "domain", "semantics")
+#: What a ``command`` table may require of (v, omega): a bound on |v| or |omega|, or forbidden motions.
+COMMAND_KEYS = ("speed_at_most", "turn_rate_at_most", "forbid")
+#: Forbidden motions, as ``spec.commands``' violations: v > 0, v < 0, omega > 0, omega < 0.
+MOTIONS = ("moves-forward", "reverses", "rotates-left", "rotates-right")
 #: A property id: upper-case words and digits joined by hyphens, as the catalogue's.
 ID = re.compile(r"[A-Z][A-Z0-9]*(-[A-Z0-9]+)*")
 STATES = tuple(s.value for s in State)
@@ -64,10 +80,41 @@ class UserProperty:
     id: str
     statement: str
     index: int  # its place in the file's ``property`` list
-    kind: str  # never or reach
+    kind: str  # never, reach or command
     states: tuple[str, ...]
     domain: str
     semantics: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class UserCommand:
+    """A ``command`` property built against one controller: when ``when`` holds, (v, omega) keeps its bound."""
+
+    id: str
+    statement: str
+    domain: str
+    when: Cond
+    requirement: str  # the file's words: "|v| <= ...", "no reverses", ...
+    speed_at_most: Expr | None = None
+    turn_rate_at_most: Expr | None = None
+    forbid: tuple[str, ...] = ()
+
+    def violated(self, v: Expr, omega: Expr) -> Cond:
+        """The command (v, omega) breaks the requirement (comparisons are false on NaN)."""
+        zero = Const(0.0)
+        parts: list[Cond] = []
+        if self.speed_at_most is not None:
+            parts.append(Cmp(">", Abs(v), self.speed_at_most))
+        if self.turn_rate_at_most is not None:
+            parts.append(Cmp(">", Abs(omega), self.turn_rate_at_most))
+        motion = {
+            "moves-forward": Cmp(">", v, zero),
+            "reverses": Cmp("<", v, zero),
+            "rotates-left": Cmp(">", omega, zero),
+            "rotates-right": Cmp("<", omega, zero),
+        }
+        parts += [motion[m] for m in self.forbid]
+        return parts[0] if len(parts) == 1 else Or(tuple(parts))
 
 
 @dataclass(frozen=True)
@@ -83,6 +130,8 @@ class PropertyFile:
         b = _builder(self, controller, params)
         out = []
         for p in self.properties:
+            if p.kind == "command":
+                continue
             label = Label(
                 "consequence", f"written by the user in {self.origin}; navproof does not judge whether it restates a rule"
             )
@@ -96,6 +145,55 @@ class PropertyFile:
                 Property(p.id, p.statement, "never", label, domain=p.domain, semantics=p.semantics, claims=_claims(p, when))
             )
         return tuple(out)
+
+    def commands(self, controller: ControllerFile, params: Params) -> tuple[UserCommand, ...]:
+        """The file's ``command`` properties about ``controller`` on the array of ``params``."""
+        b = _builder(self, controller, params)
+        rows = _data(self)["property"]
+        return tuple(_command(b, rows[p.index], p) for p in self.properties if p.kind == "command")
+
+
+def _command(b: Builder, row: Mapping[str, Any], p: UserProperty) -> UserCommand:
+    """One ``command`` row built (the row was checked at load: paths only for what the array decides)."""
+    at = f"property[{p.index}]"
+    when = b.cond(row["when"], f"{at}.when")
+    table = row["command"]
+    bound = {k: b.expr(table[k], f"{at}.command.{k}") for k in ("speed_at_most", "turn_rate_at_most") if k in table}
+    words = [f"|v| <= {table['speed_at_most']!r}"] if "speed_at_most" in table else []
+    words += [f"|omega| <= {table['turn_rate_at_most']!r}"] if "turn_rate_at_most" in table else []
+    words += [f"never {m}" for m in table.get("forbid", ())]
+    return UserCommand(
+        p.id,
+        p.statement,
+        p.domain,
+        when,
+        ", ".join(words),
+        bound.get("speed_at_most"),
+        bound.get("turn_rate_at_most"),
+        tuple(table.get("forbid", ())),
+    )
+
+
+def _check_command(b: Builder, row: Mapping[str, Any], at: str, fail: Any) -> None:
+    """A ``command`` table: one or more of COMMAND_KEYS, bounds as expressions, motions by name."""
+    table = row["command"]
+    if not isinstance(table, Mapping) or not table:
+        fail(f"{at}.command", f"expected a table of {', '.join(COMMAND_KEYS)}, got {table!r}")
+    for key in table:
+        if key not in COMMAND_KEYS:
+            fail(f"{at}.command.{key}", f"unknown key (allowed: {', '.join(COMMAND_KEYS)})")
+    for key in ("speed_at_most", "turn_rate_at_most"):
+        if key in table:
+            if isinstance(table[key], bool) or (isinstance(table[key], int | float) and not table[key] >= 0):
+                fail(f"{at}.command.{key}", f"expected a bound >= 0, got {table[key]!r}")
+            b.expr(table[key], f"{at}.command.{key}")
+    if "forbid" in table:
+        motions = table["forbid"]
+        if not isinstance(motions, list) or not motions:
+            fail(f"{at}.command.forbid", f"expected a list of motions, got {motions!r}")
+        for j, m in enumerate(motions):
+            if m not in MOTIONS:
+                fail(f"{at}.command.forbid[{j}]", f"unknown motion {m!r} (motions: {', '.join(MOTIONS)})")
 
 
 def _claims(p: UserProperty, when: Cond) -> Claims:
@@ -174,9 +272,17 @@ def properties_from_data(data: Any, origin: str, source: str, controller: Contro
             fail(f"{at}.id", f"{pid!r} is already a property's id")
         if not isinstance(statement, str) or not statement.strip():
             fail(f"{at}.statement", f"expected the sentence the property claims, got {statement!r}")
-        if ("never" in row) == ("reach" in row):
-            fail(at, "expected exactly one of never (with when) or reach")
-        if "reach" in row:
+        if sum(k in row for k in ("never", "reach", "command")) != 1:
+            fail(at, "expected exactly one of never (with when), reach or command (with when)")
+        if "command" in row:
+            if "when" not in row:
+                fail(f"{at}.when", "missing: a command property needs its premise")
+            if "semantics" in row:
+                fail(f"{at}.semantics", "a command property is decided in IEEE doubles only")
+            b.cond(row["when"], f"{at}.when")
+            _check_command(b, row, at, fail)
+            kind, states, where = "command", [], f"{at}.command"
+        elif "reach" in row:
             if "when" in row:
                 fail(f"{at}.when", "a reach property has no premise")
             kind, states = "reach", [row["reach"]]
@@ -194,7 +300,7 @@ def properties_from_data(data: Any, origin: str, source: str, controller: Contro
         domain = row.get("domain", "sonar")
         if domain not in DOMAINS:
             fail(f"{at}.domain", f"{domain!r}: expected one of {', '.join(DOMAINS)}")
-        semantics = row.get("semantics", list(SEMANTICS))
+        semantics = row.get("semantics", ["double"] if kind == "command" else list(SEMANTICS))
         if not isinstance(semantics, list) or not semantics or any(s not in SEMANTICS for s in semantics):
             fail(f"{at}.semantics", f"expected a list of {', '.join(SEMANTICS)}, got {semantics!r}")
         out.append(UserProperty(pid, statement.strip(), i, kind, tuple(states), domain, tuple(dict.fromkeys(semantics))))
@@ -227,13 +333,30 @@ def schema() -> dict[str, Any]:
                         "when": {"$ref": "#/$defs/cond"},
                         "never": {"type": "array", "items": state, "minItems": 1},
                         "reach": state,
+                        "command": {
+                            "type": "object",
+                            "properties": {
+                                "speed_at_most": {"$ref": "#/$defs/expr"},
+                                "turn_rate_at_most": {"$ref": "#/$defs/expr"},
+                                "forbid": {"type": "array", "items": {"enum": list(MOTIONS)}, "minItems": 1},
+                            },
+                            "minProperties": 1,
+                            "additionalProperties": False,
+                        },
                         "domain": {"enum": list(DOMAINS)},
                         "semantics": {"type": "array", "items": {"enum": list(SEMANTICS)}, "minItems": 1},
                     },
                     "required": ["id", "statement"],
                     "oneOf": [
-                        {"required": ["never", "when"], "not": {"required": ["reach"]}},
-                        {"required": ["reach"], "not": {"anyOf": [{"required": ["when"]}, {"required": ["never"]}]}},
+                        {"required": ["never", "when"], "not": {"anyOf": [{"required": ["reach"]}, {"required": ["command"]}]}},
+                        {
+                            "required": ["reach"],
+                            "not": {"anyOf": [{"required": ["when"]}, {"required": ["never"]}, {"required": ["command"]}]},
+                        },
+                        {
+                            "required": ["command", "when"],
+                            "not": {"anyOf": [{"required": ["never"]}, {"required": ["reach"]}, {"required": ["semantics"]}]},
+                        },
                     ],
                     "additionalProperties": False,
                 },
@@ -249,4 +372,14 @@ if __name__ == "__main__":
     sys.stdout.write(json.dumps(schema(), indent=2) + "\n")
 
 
-__all__ = ["FORMAT", "VERSION", "PropertyFile", "UserProperty", "load_properties", "properties_from_data", "schema"]
+__all__ = [
+    "FORMAT",
+    "MOTIONS",
+    "VERSION",
+    "PropertyFile",
+    "UserCommand",
+    "UserProperty",
+    "load_properties",
+    "properties_from_data",
+    "schema",
+]

@@ -46,6 +46,27 @@ def _load(tmp_path: Path, text: str) -> PropertyFile:
         ('"USER-NO-FORWARD-NEAR"', '"user-x"', r"property\[0\]\.id: expected an upper-case id"),
         ("front = {", "DL = {", r"quantities\.DL: already defined by the controller corrected\.toml"),
         ("when = {", "if = {", r"property\[0\]\.if: unknown key"),
+        (
+            'never = ["Forward"]',
+            'command = { forbid = ["reverse"] }',
+            r"property\[0\]\.command\.forbid\[0\]: unknown motion 'reverse'",
+        ),
+        (
+            'never = ["Forward"]',
+            "command = { speed_at_most = -1 }",
+            r"property\[0\]\.command\.speed_at_most: expected a bound >= 0",
+        ),
+        (
+            'never = ["Forward"]',
+            'command = { speed_at_most = "fast" }',
+            r"property\[0\]\.command\.speed_at_most: unknown quantity 'fast'",
+        ),
+        ('never = ["Forward"]', "command = { stop = true }", r"property\[0\]\.command\.stop: unknown key"),
+        (
+            'never = ["Forward"]',
+            'command = { forbid = ["reverses"] }\nsemantics = ["real"]',
+            r"property\[0\]\.semantics: a command",
+        ),
     ],
 )
 def test_malformed_file_is_one_line_naming_the_path(tmp_path: Path, old: str, new: str, where: str) -> None:
@@ -65,6 +86,15 @@ def test_other_version_is_a_version_error(tmp_path: Path) -> None:
 def test_shipped_schema_is_the_generated_one() -> None:
     """proofs/properties.schema.json is what ``python -m spec.propfile`` prints."""
     assert json.loads((ROOT / "proofs" / "properties.schema.json").read_text(encoding="utf-8")) == schema()
+
+
+def test_schema_accepts_a_command_property_and_refuses_one_without_premise() -> None:
+    """The schema takes a command property with its premise and, like the loader, refuses one without."""
+    row = {"id": "USER-X", "statement": "s", "when": "c", "command": {"speed_at_most": 0.1, "forbid": ["reverses"]}}
+    jsonschema.validate({"format": "navproof-properties", "version": 1, "property": [row]}, schema())
+    del row["when"]
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate({"format": "navproof-properties", "version": 1, "property": [row]}, schema())
 
 
 def test_ring_example_properties_validate_against_the_schema() -> None:
