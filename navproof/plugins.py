@@ -1,5 +1,5 @@
-"""The ``navproof.plugins`` entry-point group: packages add sonar presets, direction policies, world
-families and properties files without editing navproof.
+"""The ``navproof.plugins`` entry-point group: packages add sonar presets, direction policies,
+velocity laws, world families and properties files without editing navproof.
 
 A plugin package names a function in its metadata::
 
@@ -11,12 +11,15 @@ and the function adds its contributions by kind::
     def register(plugin):
         plugin.add("sonar_models", "wide-cone", SonarModel("cone", aperture_rad=0.7))
         plugin.add("direction_policies", "cautious", Steering("cautious", turn_bearing_rad=0.5))
+        plugin.add("velocity_laws", "creep", creep)  # (x_k, y_k, d_obs, tag) -> (v, omega), rule-language Exprs
         plugin.add("world_families", "doors", doors)  # a hypothesis composite: (params) -> FuzzCase strategy
         plugin.add("properties", "my-robot", Path(__file__).with_name("props.toml"))
 
 ``install()`` loads every entry point once per process (the CLI, the API and the pytest plugin
 call it) and puts each contribution where its consumer looks it up: a sonar preset runs as
-``--sensor wide-cone``, a policy as a controller file's ``policy``, a family as ``campaign
+``--sensor wide-cone``, a policy as a controller file's ``policy``, a velocity law as its ``law``
+(a function building (v, omega) in the rule language, so every backend compiles it and the CMD-*
+properties are proved of it like of a built-in law), a family as ``campaign
 --family doors``, a properties file as ``--properties my-robot``. A name already taken (built in,
 or by another plugin), an object of the wrong type, an unknown kind or an entry point that does
 not load is one PluginError line naming the entry point.
@@ -34,7 +37,7 @@ from typing import Any
 from spec.errors import NavproofError
 
 GROUP = "navproof.plugins"
-KINDS = ("sonar_models", "direction_policies", "world_families", "properties")
+KINDS = ("sonar_models", "direction_policies", "velocity_laws", "world_families", "properties")
 
 #: Properties files plugins added, by name (``--properties NAME``).
 PROPERTY_FILES: dict[str, str] = {}
@@ -94,6 +97,19 @@ def collect(eps: Iterable[EntryPoint]) -> list[Contribution]:
     return out
 
 
+def _is_law(obj: Any) -> bool:
+    """Whether ``obj`` builds a velocity law: a function returning (v, omega) as rule-language expressions."""
+    from spec.rules import Const, Expr
+
+    if not callable(obj):
+        return False
+    try:
+        out = obj(Const(1.0), Const(0.5), Const(1.0), "plugin-check")
+    except Exception:  # a law that cannot build its expressions is the wrong object, reported as one line
+        return False
+    return isinstance(out, tuple) and len(out) == 2 and all(isinstance(x, Expr) for x in out)
+
+
 @cache
 def _targets() -> dict[str, tuple[dict[str, Any], tuple[str, ...], Callable[[Any], bool], str]]:
     """Per kind: the registry it goes into, the built-in names (read before any plugin is installed),
@@ -109,6 +125,12 @@ def _targets() -> dict[str, tuple[dict[str, Any], tuple[str, ...], Callable[[Any
             tuple(pipeline.STEERING),
             lambda o: isinstance(o, pipeline.Steering),
             "a spec.pipeline.Steering",
+        ),
+        "velocity_laws": (
+            pipeline.LAWS,
+            tuple(pipeline.LAWS),
+            _is_law,
+            "a function (x_k, y_k, d_obs, tag) -> (v, omega) of spec.rules expressions",
         ),
         "world_families": (
             worlds._BUILDERS,

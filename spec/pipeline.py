@@ -20,6 +20,7 @@ input of the decision and one more output, so every backend gets it from this on
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from spec.derived import eq5_constants
@@ -63,8 +64,6 @@ from spec.rules import (
 from spec.substitution import replacement
 from spec.supervisor import controller, quantities, written_tree
 from spec.treefile import MemorySlot
-
-LAWS = ("eq16", "arc")
 
 _NAN, _INF = Const(math.nan), Const(math.inf)
 
@@ -197,6 +196,13 @@ def _law_arc(xk: Expr, yk: Expr, d_obs: Expr, tag: str) -> tuple[Expr, Expr]:
     return v, Mul(v, kappa)
 
 
+#: A velocity law: (x_k, y_k) the steering point in the body frame, d_obs the distance Eq. 15 scales
+#: by, a tag naming the state in its Named nodes -> (v, omega), in the rule language, so that every
+#: backend compiles it. The built-in ones; a plugin adds its own (``navproof.plugins``).
+VelocityLaw = Callable[[Expr, Expr, Expr, str], tuple[Expr, Expr]]
+LAWS: dict[str, VelocityLaw] = {"eq16": _law_eq16, "arc": _law_arc}
+
+
 def _constant_point(angle: float, reach: float) -> tuple[Expr, Expr]:
     if angle == math.pi:  # exactly behind: sin(pi) = 1.2e-16 would leave the x-axis
         return Const(-reach), Const(0.0)
@@ -232,7 +238,7 @@ def _command(state: State, steer: Steering, law: str, params: Params, d_obs: Exp
     if point is None:
         return Command(state, Const(0.0), Const(0.0))
     xk, yk = Named(f"x_k[{state.value}]", point[0]), Named(f"y_k[{state.value}]", point[1])
-    v, w = (_law_eq16 if law == "eq16" else _law_arc)(xk, yk, d_obs, state.value)
+    v, w = LAWS[law](xk, yk, d_obs, state.value)
     # A non-finite nearest distance or goal bearing (broken sonars or localisation) stops the robot
     # in every state (CMD-INVALID-GOAL-STOP): steering from a NaN bearing would pick a direction.
     ok = And((_finite(d_obs), _finite(Bearing())))

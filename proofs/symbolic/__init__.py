@@ -24,7 +24,9 @@ def obligations(selected: Sequence[Selected]) -> list[Obligation]:
     """The symbolic obligations for the selected configurations."""
     out = [*sensing.audits(), *partition.audits(), *motion.audits(), *eq16_law.audits()]
     for sel in selected:
-        law = eq16_law.requirements(sel) if sel.config.law == "eq16" else arc_law.requirements(sel)
+        # A plugin's velocity law has no derivation here to check: its commands are proved like any law's (CMD-*).
+        laws = {"eq16": eq16_law.requirements, "arc": arc_law.requirements}
+        law = laws[sel.config.law](sel) if sel.config.law in laws else []
         out += [*law, *clearance.requirements(sel), *blind.requirements(sel)]
     out += agreement.requirements({s.config.name: s.config.params for s in selected})
     return out

@@ -21,6 +21,12 @@ from nav_impl.sim.sonar import SonarModel
 from proofs.fuzz.worlds import FuzzCase
 from nav_impl.sim.world import Circle, World
 from spec.pipeline import Steering
+from spec.rules import Const, Mul, Param, Select, ge
+
+
+def creep(xk, yk, d_obs, tag):
+    slow = Mul(Const(0.25), Param("v_max_mps"))
+    return Select(ge(xk, Const(0.0)), slow, Mul(Const(-1.0), slow)), Const(0.0)
 
 
 @st.composite
@@ -32,6 +38,7 @@ def one_pole(draw, params):
 def register(plugin):
     plugin.add("sonar_models", "wide-cone", SonarModel("cone", aperture_rad=0.7))
     plugin.add("direction_policies", "gentle", Steering("gentle", turn_bearing_rad=0.3))
+    plugin.add("velocity_laws", "creep", creep)
     plugin.add("world_families", "one_pole", one_pole)
     plugin.add("properties", "sample-props", Path(__file__).with_name("sample_props.toml"))
 """
@@ -64,7 +71,13 @@ def site(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Path]:
     from spec import pipeline
 
     plugins._targets()  # built-in names read before any test adds one
-    registries: list[dict[str, Any]] = [sonar.PLUGIN_PRESETS, pipeline.STEERING, worlds._BUILDERS, plugins.PROPERTY_FILES]
+    registries: list[dict[str, Any]] = [
+        sonar.PLUGIN_PRESETS,
+        pipeline.STEERING,
+        pipeline.LAWS,
+        worlds._BUILDERS,
+        plugins.PROPERTY_FILES,
+    ]
     saved = [dict(r) for r in registries]
     monkeypatch.syspath_prepend(str(tmp_path))
     yield tmp_path
@@ -84,12 +97,13 @@ def test_sample_plugin_adds_every_kind_where_its_consumer_looks(site: Path) -> N
     """After install, the plugin's sonar preset, policy, world family and properties file are usable by name."""
     from nav_impl.sim.sonar import sonar_model
     from proofs.fuzz.worlds import families
-    from spec.pipeline import STEERING
+    from spec.pipeline import LAWS, STEERING
 
     _sample(site)
     plugins.apply(plugins.collect(entry_points(group=plugins.GROUP)))
     assert sonar_model("wide-cone").aperture_rad == 0.7
     assert STEERING["gentle"].turn_bearing_rad == 0.3
+    assert "creep" in LAWS
     assert "one_pole" in families()
     assert Path(plugins.PROPERTY_FILES["sample-props"]).name == "sample_props.toml"
 
@@ -119,7 +133,9 @@ def test_plugin_world_family_draws_cases(site: Path) -> None:
     [
         ('plugin.add("sonar_models", "ray", SonarModel("cone"))', r"sonar_models 'ray': a built-in name"),
         ('plugin.add("direction_policies", "bent", 3)', r"direction_policies 'bent': expected a spec.pipeline.Steering, got 3"),
-        ('plugin.add("velocity_law", "x", 1)', r"kind='velocity_law': expected one of"),
+        ('plugin.add("sensor_arrays", "x", 1)', r"kind='sensor_arrays': expected one of"),
+        ('plugin.add("velocity_laws", "eq16", lambda *a: None)', r"velocity_laws 'eq16': a built-in name"),
+        ('plugin.add("velocity_laws", "flat", lambda x, y, d, t: (1.0, 0.0))', r"velocity_laws 'flat': expected a function"),
         ('plugin.add("properties", "p", "/nonexistent/props.toml")', r"properties 'p': expected the path of a properties file"),
     ],
 )
@@ -165,3 +181,29 @@ def test_controller_file_may_name_a_plugin_policy(site: Path, tmp_path: Path) ->
     _sample(site)
     plugins.apply(plugins.collect(entry_points(group=plugins.GROUP)))
     assert load_controller(tree).policy == "gentle"
+
+
+def test_plugin_velocity_law_commands_the_compiled_pipeline(site: Path) -> None:
+    """A pipeline built with the plugin's law compiles, and Forward in free space commands the law's v."""
+    from nav_impl.compile import compile_pipeline
+    from spec.params import CORRECTED
+    from spec.pipeline import pipeline
+
+    _sample(site)
+    plugins.apply(plugins.collect(entry_points(group=plugins.GROUP)))
+    run = compile_pipeline(pipeline("corrected", CORRECTED, "creep"), CORRECTED).run([CORRECTED.range_max_m] * 8, 3.0, 0.0)
+    assert (run.v_mps, run.omega_radps) == (0.25 * CORRECTED.v_max_mps, 0.0)
+
+
+def test_controller_file_may_name_a_plugin_law(site: Path, tmp_path: Path) -> None:
+    """A controller file naming the plugin's velocity law loads once the plugin is installed, not before."""
+    from spec.errors import InputError
+    from spec.treefile import load_controller
+
+    tree = tmp_path / "tree.toml"
+    tree.write_text('format = "navproof-tree"\nversion = 1\nname = "creeper"\nlaw = "creep"\nrules = "Pause"\n', encoding="utf-8")
+    with pytest.raises(InputError, match="law: 'creep'"):
+        load_controller(tree)
+    _sample(site)
+    plugins.apply(plugins.collect(entry_points(group=plugins.GROUP)))
+    assert load_controller(tree).law == "creep"
