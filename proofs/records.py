@@ -1008,8 +1008,44 @@ class Judged:
     findings: tuple[FindingRecord, ...]
 
 
-Details = SymbolicDetails | SmtDetails | FuzzDetails | SimDetails | CampaignDetails | MutationDetails
-Witness = Point | SmtWitness | FuzzWitness | SimWitness | MutationWitness
+# --- black box (``navproof blackbox``) -----------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class BlackBoxDetails:
+    """How a black-box controller's property was decided: ``z3`` (proof), ``hypothesis`` or
+    ``simulation`` (testing, never proved), on how many examples or episodes."""
+
+    method: str
+    evidence: str  # "proof" or "testing"
+    examples: int
+    controller: str  # MODULE:FUNCTION or the function's name
+
+
+@dataclass(frozen=True)
+class BlackBoxWitness:
+    """A counterexample replayed on the function: its input and command, or its episode (JSON text)."""
+
+    problem: str
+    readings: tuple[float, ...] = ()
+    goal: tuple[float, ...] = ()
+    pose: tuple[float, ...] = ()
+    command: tuple[float, ...] = ()
+    rho_m: float | None = None
+    xi_rad: float | None = None
+    episode: str = ""
+    replayed: bool = False
+
+    def line(self) -> str:
+        """The witness in one line."""
+        if self.episode:
+            return f"{self.problem}; episode {self.episode}"
+        out = f"{self.problem}; readings={list(self.readings)!r} goal={list(self.goal)!r} pose={list(self.pose)!r}"
+        return out + (f" -> (v, omega)={list(self.command)!r}" if self.command else "")
+
+
+Details = SymbolicDetails | SmtDetails | FuzzDetails | SimDetails | CampaignDetails | MutationDetails | BlackBoxDetails
+Witness = Point | SmtWitness | FuzzWitness | SimWitness | MutationWitness | BlackBoxWitness
 
 #: The details and witness class of each kind of obligation.
 DETAILS: dict[str, type] = {
@@ -1019,6 +1055,7 @@ DETAILS: dict[str, type] = {
     "sim": SimDetails,
     "campaign": CampaignDetails,
     "mutation": MutationDetails,
+    "blackbox": BlackBoxDetails,
 }
 WITNESSES: dict[str, type] = {
     "symbolic": Point,
@@ -1027,4 +1064,5 @@ WITNESSES: dict[str, type] = {
     "sim": SimWitness,
     "campaign": FuzzWitness,
     "mutation": MutationWitness,
+    "blackbox": BlackBoxWitness,
 }

@@ -39,8 +39,10 @@ KINDS = ("symbolic", "smt", "fuzz", "sim", "campaign")
 SEARCH_KINDS = ("fuzz", "sim", "campaign")
 #: A mutant's result: how the obligations above judged one mutated controller.
 MUTATION = "mutation"
+#: A black-box controller's property (``navproof blackbox``): proved by z3 or tested (details.evidence).
+BLACKBOX = "blackbox"
 #: Every kind a result may have.
-RESULT_KINDS = (*KINDS, MUTATION)
+RESULT_KINDS = (*KINDS, MUTATION, BLACKBOX)
 #: The verdicts of a mutant, and those only a mutant has.
 MUTATION_VERDICTS = (Verdict.killed, Verdict.survived, Verdict.equivalent, Verdict.unknown, Verdict.error)
 _MUTANT_ONLY = (Verdict.killed, Verdict.survived, Verdict.equivalent)
@@ -74,6 +76,8 @@ class Result:
         # Falsification can fail to refute, never prove; z3 proofs never merely "not refute".
         assert not (self.kind in SEARCH_KINDS and self.verdict is Verdict.proved), self.id
         assert not (self.kind == "smt" and self.verdict is Verdict.not_refuted), self.id
+        evidence = getattr(self.details, "evidence", "") if self.kind == BLACKBOX else ""
+        assert not (evidence == "testing" and self.verdict is Verdict.proved), self.id
         assert not (self.verdict is Verdict.refuted and self.witness is None), self.id
         # A mutant is killed, survives or is equivalent; an obligation never is.
         assert (self.verdict in MUTATION_VERDICTS) if self.kind == MUTATION else (self.verdict not in _MUTANT_ONLY), self.id

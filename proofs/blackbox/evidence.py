@@ -5,41 +5,20 @@ means for every input of the domain), ``hypothesis`` (property-based tests: ``no
 the number of examples, never ``proved``) or ``simulation`` (falsification campaigns in the
 reference simulator: ``not_refuted`` with the episodes run). A ``refuted`` result carries the
 witness that was replayed on the function before it was reported.
+
+Each result is also a shared ``proofs.results.Result`` of kind ``blackbox`` (``result``), so the
+JSON (the results schema, proofs/results.schema.json), JUnit and the report render the same objects.
 """
 
 from __future__ import annotations
 
-import json
-import math
-from dataclasses import asdict, dataclass, field
-from typing import Any
+from dataclasses import dataclass
 
-from proofs.results import Verdict
+from proofs.records import BlackBoxDetails, BlackBoxWitness
+from proofs.results import BLACKBOX, Result, RunResults, Verdict
 
 #: How a result was decided, and which kind of evidence that is.
 METHODS = {"z3": "proof", "hypothesis": "testing", "simulation": "testing"}
-
-
-@dataclass(frozen=True)
-class Witness:
-    """A replayed counterexample: the input (readings, goal, pose) or the episode, and what went wrong."""
-
-    problem: str
-    readings: tuple[float, ...] = ()
-    goal: tuple[float, ...] = ()
-    pose: tuple[float, ...] = ()
-    command: tuple[float, ...] = ()
-    rho_m: float | None = None
-    xi_rad: float | None = None
-    episode: dict[str, Any] = field(default_factory=dict)
-    replayed: bool = False
-
-    def line(self) -> str:
-        """The witness in one line."""
-        if self.episode:
-            return f"{self.problem}; episode {self.episode}"
-        out = f"{self.problem}; readings={list(self.readings)!r} goal={list(self.goal)!r} pose={list(self.pose)!r}"
-        return out + (f" -> (v, omega)={list(self.command)!r}" if self.command else "")
 
 
 @dataclass(frozen=True)
@@ -53,7 +32,7 @@ class BlackBoxResult:
     examples: int
     message: str
     seconds: float
-    witness: Witness | None = None
+    witness: BlackBoxWitness | None = None
 
     def __post_init__(self) -> None:
         assert self.method in METHODS, self.method
@@ -70,6 +49,22 @@ class BlackBoxResult:
     def passes(self) -> bool:
         """Proved, or tested without a counterexample."""
         return self.verdict in (Verdict.proved, Verdict.not_refuted)
+
+    def result(self, controller: str) -> Result:
+        """This result as the shared record (kind ``blackbox``, a requirement of ``controller``)."""
+        details = BlackBoxDetails(self.method, self.evidence, self.examples, controller)
+        return Result(
+            self.id,
+            BLACKBOX,
+            controller,
+            "requirement",
+            self.verdict,
+            self.seconds,
+            self.statement,
+            self.witness,
+            self.message,
+            details,
+        )
 
 
 @dataclass(frozen=True)
@@ -90,20 +85,19 @@ class BlackBoxReport:
         """The results that are ``proof`` or ``testing``."""
         return tuple(r for r in self.results if r.evidence == kind)
 
-    def to_json(self) -> dict[str, Any]:
-        """A JSON-ready document (non-finite floats as strings)."""
-        return _jsonable(
-            {
-                "controller": self.controller,
-                "results": [{**asdict(r), "evidence": r.evidence} for r in self.results],
-                "not_applicable": [{"id": i, "reason": why} for i, why in self.not_applicable],
-                "notes": list(self.notes),
-            }
-        )
+    def run_results(self) -> RunResults:
+        """The report as a results document: each result a shared record; what did not apply and
+        the notes in its environment, beside the versions that produced the evidence."""
+        from proofs import __version__
+        from proofs.run.record import environment
 
-    def dumps(self) -> str:
-        """JSON text of ``to_json``."""
-        return json.dumps(self.to_json(), indent=2, allow_nan=False) + "\n"
+        env = {
+            **environment(),
+            "controller": self.controller,
+            "not_applicable": "; ".join(f"{i}: {why}" for i, why in self.not_applicable),
+            "notes": "; ".join(self.notes),
+        }
+        return RunResults(tuple(r.result(self.controller) for r in self.results), {}, __version__, env)
 
     def markdown(self) -> str:
         """The report: a proof section and a testing section, never one table for both."""
@@ -152,16 +146,4 @@ def _count(results: tuple[BlackBoxResult, ...]) -> str:
     return ", ".join(f"{k} {v.value}" for v, k in n.items() if k) or "no results"
 
 
-def _jsonable(x: Any) -> Any:
-    if isinstance(x, float) and not math.isfinite(x):
-        return repr(x)
-    if isinstance(x, dict):
-        return {k: _jsonable(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, Verdict):
-        return x.value
-    return x
-
-
-__all__ = ["METHODS", "BlackBoxReport", "BlackBoxResult", "Witness"]
+__all__ = ["METHODS", "BlackBoxReport", "BlackBoxResult"]

@@ -12,6 +12,7 @@ says how many ran.
 
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import dataclass, field
 
@@ -21,11 +22,12 @@ from nav_impl.sim.episode import Episode
 from nav_impl.sim.reachability import reachable
 from nav_impl.sim.sonar import sonar_model
 from proofs.blackbox.adapter import run_black_box
-from proofs.blackbox.evidence import BlackBoxResult, Witness
+from proofs.blackbox.evidence import BlackBoxResult
 from proofs.blackbox.function import BlackBox, ControllerFault
 from proofs.fuzz.campaign import FUZZ_LIMITS, PROPERTIES, Property
 from proofs.fuzz.seeding import Refuted, campaign_seed, run_search, seeded_search
 from proofs.fuzz.worlds import FAMILIES, FuzzCase, fuzz_cases
+from proofs.records import BlackBoxWitness
 from proofs.results import Verdict
 from spec.derived import zone_m
 
@@ -127,8 +129,13 @@ def _refuted(
         fault = ran.fault
         replayed = again.fault is not None and again.fault.problem == fault.problem
         c = fault.call
-        witness = Witness(
-            f"the function {fault.problem} inside an episode", c.readings, c.goal, c.pose, episode=world, replayed=replayed
+        witness = BlackBoxWitness(
+            f"the function {fault.problem} inside an episode",
+            c.readings,
+            c.goal,
+            c.pose,
+            episode=json.dumps(world),
+            replayed=replayed,
         )
         message = f"the function failed inside an episode of a shrunk {case.family} world after {examples} episodes"
     else:
@@ -136,7 +143,7 @@ def _refuted(
         assert ep is not None
         replayed = again.episode is not None and again.episode.digest() == ep.digest()
         world |= {"outcome": ep.outcome, "time_s": round(ep.time_s, 4), "reason": ep.reason, "digest": ep.digest()}
-        witness = Witness(f"{ep.outcome}: {ep.reason}", episode=world, replayed=replayed)
+        witness = BlackBoxWitness(f"{ep.outcome}: {ep.reason}", episode=json.dumps(world), replayed=replayed)
         obstacles = len(case.world.obstacles)
         message = f"{ep.outcome} after {ep.time_s:.1f} s in a shrunk {case.family} world of {obstacles} obstacle(s)"
         message += f", found within {examples} episodes"

@@ -18,11 +18,12 @@ from dataclasses import dataclass, field
 from hypothesis import Phase, given
 from hypothesis import strategies as st
 
-from proofs.blackbox.evidence import BlackBoxResult, Witness
+from proofs.blackbox.evidence import BlackBoxResult
 from proofs.blackbox.function import BlackBox, Call, ControllerFault, as_call
 from proofs.blackbox.judge import judge
 from proofs.fuzz.seeding import Refuted, campaign_seed, run_search, seeded_search
 from proofs.fuzz.strategies import poses, reading_for_distance, sonar_vectors
+from proofs.records import BlackBoxWitness
 from proofs.results import Verdict
 from spec.commands import CommandProperty, Forbid
 from spec.derived import param_values, zone_m
@@ -179,7 +180,7 @@ def refuted_result(
     if forbid is not None and cmd is not None:
         j = judge(box.params, forbid, call, cmd)
         rho, xi = j.rho_m, j.xi_rad
-    witness = Witness(problem, call.readings, call.goal, call.pose, cmd or (), rho, xi, replayed=True)
+    witness = BlackBoxWitness(problem, call.readings, call.goal, call.pose, cmd or (), rho, xi, replayed=True)
     where = "the function raised or returned no pair" if forbid is None else f"question {forbid.label!r}"
     return BlackBoxResult(
         prop.id,

@@ -23,7 +23,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the tests and campaigns")
     p.add_argument("--no-symbolic", action="store_true", help="test every property, prove none")
     p.add_argument("--z3-seconds", type=float, default=30.0, metavar="SECONDS", help="z3 time per property before testing it")
-    p.add_argument("--out", metavar="DIR", help="write blackbox.md and blackbox.json there")
+    p.add_argument("--out", metavar="DIR", help="write blackbox.md, results.json and junit.xml there")
+    p.add_argument("--json", metavar="FILE", help="write the results as JSON (the results schema, proofs/results.schema.json)")
+    p.add_argument("--junit", metavar="FILE", help="write the results as JUnit XML")
     p.set_defaults(func=run)
 
 
@@ -34,6 +36,7 @@ def run(args: argparse.Namespace) -> int:
     from proofs.cli.args import params_arg
     from proofs.cli.paths import output_dir
     from proofs.render.atomic import write_text_atomic
+    from proofs.render.junit import junit_xml
     from spec.errors import InputError
     from spec.params import CORRECTED
 
@@ -55,7 +58,15 @@ def run(args: argparse.Namespace) -> int:
         progress=lambda pid: print(f"checking {pid} ...", file=sys.stderr),
     )
     print(report.table())
-    if args.out is not None:
-        write_text_atomic(Path(args.out) / "blackbox.md", report.markdown())
-        write_text_atomic(Path(args.out) / "blackbox.json", report.dumps())
+    run = report.run_results()
+    out = Path(args.out) if args.out is not None else None
+    for path, text in (
+        (out and out / "blackbox.md", report.markdown),
+        (out and out / "results.json", run.dumps),
+        (out and out / "junit.xml", lambda: junit_xml(run.results)),
+        (args.json and Path(args.json), run.dumps),
+        (args.junit and Path(args.junit), lambda: junit_xml(run.results)),
+    ):
+        if path:
+            write_text_atomic(path, text())
     return report.exit_code

@@ -42,9 +42,23 @@ def test_bugged_copy_fails_with_sections(tmp_path: Path, capsys: pytest.CaptureF
     f.write_text(EXAMPLE.read_text().replace(shipped, broken))
     out = tmp_path / "out"
     assert main(["blackbox", f"{f}:decide", "--examples", "20", "--episodes", "0", "--z3-seconds", "5", "--out", str(out)]) == 1
-    doc = json.loads((out / "blackbox.json").read_text())
-    invalid = next(r for r in doc["results"] if r["id"] == "CMD-INVALID-STOP")
-    assert invalid["verdict"] == "refuted" and invalid["evidence"] == "proof" and invalid["witness"]["replayed"]
+    doc = json.loads((out / "results.json").read_text())
+    invalid = next(r for r in doc["obligations"] if r["id"] == "CMD-INVALID-STOP")
+    assert invalid["verdict"] == "refuted" and invalid["details"]["evidence"] == "proof" and invalid["witness"]["replayed"]
     md = (out / "blackbox.md").read_text()
     assert md.index("## Proof") < md.index("CMD-INVALID-STOP") < md.index("## Testing")
-    assert all(r["verdict"] != "proved" for r in doc["results"] if r["evidence"] == "testing")
+    assert all(r["verdict"] != "proved" for r in doc["obligations"] if r["details"]["evidence"] == "testing")
+
+
+def test_json_is_the_shared_results_schema(tmp_path: Path) -> None:
+    """``blackbox --json`` writes a results document that validates and reads back as the same records."""
+    from proofs.results import RunResults
+
+    shipped, broken = BUGS["creeping-stop"]
+    f = tmp_path / "creeping.py"
+    f.write_text(EXAMPLE.read_text().replace(shipped, broken))
+    args = ["blackbox", f"{f}:decide", "--examples", "20", "--episodes", "0", "--z3-seconds", "5"]
+    assert main([*args, "--json", str(tmp_path / "r.json"), "--junit", str(tmp_path / "j.xml")]) == 1
+    run = RunResults.from_json(json.loads((tmp_path / "r.json").read_text()))
+    assert {r.kind for r in run.results} == {"blackbox"} and any(r.verdict.value == "refuted" for r in run.results)
+    assert 'name="CMD-INVALID-STOP' in (tmp_path / "j.xml").read_text()

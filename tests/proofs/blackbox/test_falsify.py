@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 from nav_impl.sim.episode import run_episode
 from nav_impl.sim.kinematics import Pose
 from nav_impl.sim.sonar import sonar_model
@@ -35,7 +37,7 @@ def test_blind_driver_is_refuted_with_a_replayed_collision() -> None:
     """A function that ignores its sonar collides in some generated world, and the episode replays."""
     r = falsify_property(black_box(straight, CORRECTED, "straight"), "SIM-NO-COLLISION", examples=20)
     assert r.verdict is Verdict.refuted and r.witness is not None and r.witness.replayed
-    assert r.witness.episode["outcome"] == "collision"
+    assert json.loads(r.witness.episode)["outcome"] == "collision"
 
 
 def test_exception_inside_an_episode_is_a_finding() -> None:
