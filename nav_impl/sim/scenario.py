@@ -160,7 +160,8 @@ class Scenario:
                 "outcome": e.outcome,
                 "time_s": e.time_s,
                 "final_pose": list(e.final_pose),
-                "min_clearance_m": e.min_clearance_m,
+                # An obstacle-free world has no clearance to record (inf): JSON has no infinity.
+                "min_clearance_m": e.min_clearance_m if e.min_clearance_m < float("inf") else None,
                 "digest": e.digest,
             }
         return out
@@ -368,7 +369,9 @@ def scenario_from_dict(
             outcome,
             checked("expected.time_s", _require("expected", e, "time_s"), 0.0, error=InputError),
             _pose("expected.final_pose", _require("expected", e, "final_pose")),
-            checked("expected.min_clearance_m", _require("expected", e, "min_clearance_m"), 0.0, error=InputError),
+            float("inf")
+            if _require("expected", e, "min_clearance_m") is None
+            else checked("expected.min_clearance_m", e["min_clearance_m"], 0.0, error=InputError),
             digest,
         )
     for key in ("name", "notes", "navproof_version"):

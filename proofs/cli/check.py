@@ -130,12 +130,20 @@ def obligations(
     sel: Sequence[Selected], budget: Budget, save_dir: Path, properties: PropertyFile | None = None
 ) -> list[Obligation]:
     """Every obligation of the selected configurations, from every backend, and of the user's properties."""
+    from proofs.fuzz.monitor import obligations as user_campaigns
     from proofs.run.catalogue import montecarlo_obligations, proof_obligations, search_obligations
     from proofs.smt.userprops import obligations as user_obligations
 
     return [
         *proof_obligations(sel),
         *(user_obligations(sel, properties) if properties is not None else []),
+        *(
+            user_campaigns(
+                sel, properties, examples=budget.examples, seed=budget.seed, sensors=budget.sensors, save_dir=str(save_dir)
+            )
+            if properties is not None
+            else []
+        ),
         *search_obligations(
             sel,
             examples=budget.examples,
