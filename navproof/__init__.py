@@ -92,17 +92,24 @@ def falsify(
     examples: int = 50,
     seed: int = 0,
     sensors: Sequence[str] = ("ray",),
+    properties: str | Path | None = None,
     only: Sequence[str] = (),
     timeout_s: float = 120.0,
     jobs: int = 1,
 ) -> RunResults:
-    """Falsification campaigns (collisions, deadlocks) and the paper's experiment; a campaign that
-    finds nothing is ``not_refuted``, never ``proved``."""
+    """Falsification campaigns (collisions, deadlocks), the paper's experiment and, with a
+    ``properties`` file, each of its never and command properties monitored on every control
+    period (``<ID>-SIM-<SENSOR>``); a campaign that finds nothing is ``not_refuted``, never ``proved``."""
+    from proofs.fuzz.monitor import obligations as user_campaigns
     from proofs.obligation import select_obligations
     from proofs.run.catalogue import search_obligations
+    from spec.propfile import load_properties
 
     sel = _selected(controller, robot)
     obs = search_obligations(sel, examples=examples, seed=seed, sensors=sensors, save_dir=None)
+    if properties is not None:
+        pf = load_properties(properties, controller)
+        obs += user_campaigns(sel, pf, examples=examples, seed=seed, sensors=sensors, save_dir=None)
     return _run(sel, select_obligations(obs, only), timeout_s, jobs)
 
 

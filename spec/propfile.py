@@ -146,6 +146,12 @@ class PropertyFile:
             )
         return tuple(out)
 
+    def premise(self, pid: str, controller: ControllerFile, params: Params) -> Cond:
+        """The ``when`` of the never or command property ``pid``, about ``controller`` on the array of ``params``."""
+        (p,) = [p for p in self.properties if p.id == pid]
+        assert p.kind != "reach", pid
+        return _builder(self, controller, params).cond(_data(self)["property"][p.index]["when"], f"property[{p.index}].when")
+
     def commands(self, controller: ControllerFile, params: Params) -> tuple[UserCommand, ...]:
         """The file's ``command`` properties about ``controller`` on the array of ``params``."""
         b = _builder(self, controller, params)

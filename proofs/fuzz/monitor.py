@@ -30,7 +30,7 @@ from proofs.smt.userprops import monitor
 from spec.configs import Config, Selected
 from spec.pipeline import Pipeline, pipeline
 from spec.propfile import PropertyFile, UserProperty
-from spec.rules import Const, Select
+from spec.rules import Const, Select, State
 from spec.supervisor import controller
 
 #: The property kinds that are run-time requirements (a ``reach`` is about some input, not every tick).
@@ -39,13 +39,10 @@ RUN_TIME = ("never", "command")
 
 def _never_monitor(pipe: Pipeline, pf: PropertyFile, p: UserProperty, config: Config) -> Pipeline:
     """``pipe`` commanding (1, 0) where the premise holds in one of ``p``'s states, else (0, 0)."""
-    (claim,) = [c for c in pf.catalogue(controller(config.variant), config.params) if c.id == p.id]
-    assert claim.claims is not None
-    (never,) = claim.claims(None, len(config.params.sensors))  # type: ignore[arg-type]
+    when = pf.premise(p.id, controller(config.variant), config.params)
+    states = {State(s) for s in p.states}
     one, zero = Const(1.0), Const(0.0)
-    commands = tuple(
-        replace(c, v=Select(never.when, one, zero) if c.state in never.states else zero, omega=zero) for c in pipe.commands
-    )
+    commands = tuple(replace(c, v=Select(when, one, zero) if c.state in states else zero, omega=zero) for c in pipe.commands)
     return replace(pipe, commands=commands)
 
 

@@ -69,3 +69,11 @@ def test_check_controller_runs_the_ring_and_writes_the_report(tmp_path: Path) ->
         ("SUP-PAUSE-ZONE", "ring360", "proved"),
     }
     assert (out / "report.html").exists()
+
+
+def test_falsify_monitors_a_properties_file_on_every_tick() -> None:
+    """navproof.falsify with the ring's props.toml runs its never properties as closed-loop campaigns."""
+    ctl = navproof.load_controller(RING / "tree.toml")
+    run = navproof.falsify(ctl, RING / "robot.toml", examples=3, properties=RING / "props.toml", only=["RING-*-SIM-RAY"])
+    assert sorted(r.id for r in run.results) == ["RING-REAR-ARC-ZONE-SIM-RAY", "RING-REAR-ZONE-SIM-RAY"]
+    assert all(r.verdict.value in ("not_refuted", "refuted") and r.kind == "fuzz" for r in run.results)
