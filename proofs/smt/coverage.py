@@ -15,7 +15,7 @@ from proofs.records import NodeCoverage, SmtDetails, SmtWitness
 from proofs.results import Verdict
 from proofs.smt.budget import Budget
 from proofs.smt.claims import Encoding, takes
-from proofs.smt.solve import ABSENT, FOUND, UNKNOWN, Answer, ask
+from proofs.smt.solve import ABSENT, FOUND, UNKNOWN, Answer, ask_witness
 from spec.rules import Tree, leaves, nodes
 
 
@@ -43,7 +43,7 @@ def coverage(tree: Tree, encs: Sequence[Encoding], budget: Budget) -> Outcome:
     per_leaf: dict[str, NodeCoverage] = {}
     troubles: list[tuple[str, Answer]] = []  # leaves neither reached nor proved dead
     for path, leaf in leaves(tree):
-        a = ask(takes(tree, path), encs, budget)
+        a = ask_witness(takes(tree, path), encs, budget)
         per_leaf[path] = _leaf(path, leaf.state.value, a)
         if a.status not in (FOUND, ABSENT):
             troubles.append((path, a))
