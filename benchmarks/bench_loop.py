@@ -169,7 +169,7 @@ def main() -> None:
     mount = loop._mount(params)
     rays_poses = np.array(starts)
     rays_out = np.empty((len(starts), 8))
-    mod.ray_kernel(rays_poses, pw.segs, pw.circ, mount, RANGE_M, rays_out)
+    mod.ray_kernel(rays_poses, pw.segs, pw.circ, mount, rays_out)
     track = np.concatenate([loop.run_episode(ctl, world, s, goal, sonar, limits=LIMITS).poses for s in starts[:16]])
     track_out = np.empty((len(track), 8))
     ring = float(np.hypot(mount[:, 0], mount[:, 1]).max())
@@ -202,7 +202,7 @@ def main() -> None:
         reps = 50
         t0 = time.perf_counter()
         for _ in range(reps):
-            mod.ray_kernel(rays_poses, pw.segs, pw.circ, mount, RANGE_M, rays_out)
+            mod.ray_kernel(rays_poses, pw.segs, pw.circ, mount, rays_out)
         return (time.perf_counter() - t0) / (reps * len(starts))
 
     def indexed_rays() -> float:

@@ -97,48 +97,28 @@ def _clip01(x: float) -> float:
 # ---- sonar -------------------------------------------------------------------------------------------
 
 
-_FAR = 2.0**900  # |n| * _FAR >= |d| keeps n / d away from underflow, so its sign is n's sign times d's
-
-
-def _seg_t(ox: float, oy: float, ux: float, uy: float, segs: Any, i: int, far: float) -> float:
-    """World.ray_cast's t for segment row i, or inf where its test fails.
-
-    The segment is skipped without dividing when the reference's test would fail anyway (behind the
-    ray, off the wall's ends, beyond ``far``, by sign and magnitude arguments that are exact in IEEE
-    arithmetic), so every hit within range is the reference's to the bit.
-    """
-    ax, ay, ex, ey = segs[i, 0], segs[i, 1], segs[i, 2], segs[i, 3]
+def _seg_t(ox: float, oy: float, ux: float, uy: float, segs: Any, i: int) -> float:
+    """World.ray_cast's t for segment row i, or inf where its test fails: the reference's formulas,
+    without branches (a parallel wall divides by zero into +-inf or NaN, which the test rejects)."""
+    ex, ey = segs[i, 2], segs[i, 3]
     denom = ux * ey - uy * ex
-    wx, wy = ax - ox, ay - oy
-    nt = wx * ey - wy * ex
-    ns = wx * uy - wy * ux
-    if denom == 0.0:
-        return _INF  # s = ns / 0 is +-inf or NaN: never in [0, 1]
-    an, asn, ad = (nt, ns, denom) if denom > 0.0 else (-nt, -ns, -denom)
-    if (an < 0.0 and -an * _FAR >= ad) or (asn < 0.0 and -asn * _FAR >= ad) or asn > 2.0 * ad or an > far * ad:
-        return _INF  # t < 0, s < 0, s > 1 or t > rmax
-    t = nt / denom
-    s = ns / denom
-    if not ((t >= 0.0) and (s >= 0.0) and (s <= 1.0)):
-        return _INF
-    return t
+    wx, wy = segs[i, 0] - ox, segs[i, 1] - oy
+    t = (wx * ey - wy * ex) / denom
+    s = (wx * uy - wy * ux) / denom
+    return t if (t >= 0.0) & (s >= 0.0) & (s <= 1.0) else _INF
 
 
-def _circ_t(ox: float, oy: float, ux: float, uy: float, circ: Any, i: int, far: float) -> float:
-    """World.ray_cast's t for circle row i, or inf where it is missed (or wholly beyond ``far``)."""
+def _circ_t(ox: float, oy: float, ux: float, uy: float, circ: Any, i: int) -> float:
+    """World.ray_cast's t for circle row i, or inf where it is missed: the reference's formulas,
+    without branches (the square root of a negative discriminant is never taken)."""
     qx, qy = ox - circ[i, 0], oy - circ[i, 1]
     b = ux * qx + uy * qy
     r = circ[i, 2]
     cc = qx * qx + qy * qy - r * r
-    if cc <= 0.0:
-        return 0.0
-    if b > 0.0 or -b > far + r:
-        return _INF  # outside and moving away (t < 0), or every point beyond rmax
     disc = b * b - cc
-    if not (disc >= 0.0):
-        return _INF
-    t = -b - math.sqrt(disc)
-    return t if t >= 0.0 else _INF
+    t = -b - math.sqrt(disc if disc >= 0.0 else 0.0)
+    t = t if (disc >= 0.0) & (t >= 0.0) else _INF
+    return 0.0 if cc <= 0.0 else t
 
 
 def _seg_cos(ux: float, uy: float, segs: Any, j: int) -> float:
@@ -151,22 +131,19 @@ def _circ_cos(ox: float, oy: float, ux: float, uy: float, circ: Any, j: int, t: 
     return abs(ux * nx + uy * ny) / circ[j, 2] if t > 0.0 else 1.0
 
 
-def _ray(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, rmax: float) -> tuple[float, float]:
-    """World.ray_cast for one ray against every obstacle: (distance or inf, |cos| of the incidence),
-    where only a hit within ``rmax`` matters (every caller loses a farther echo; a farther nearest
-    hit may be replaced by another farther one or inf). Ties go to the reference's first minimum:
-    the lowest segment row, segments before circles."""
-    far = rmax * (1.0 + 1e-9)
+def _ray(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any) -> tuple[float, float]:
+    """World.ray_cast for one ray against every obstacle: (distance or inf, |cos| of the incidence).
+    Ties go to the reference's first minimum: the lowest segment row, segments before circles."""
     best, cos_inc, j = _INF, 1.0, -1
     for i in range(segs.shape[0]):
-        t = _seg_t(ox, oy, ux, uy, segs, i, far)
+        t = _seg_t(ox, oy, ux, uy, segs, i)
         if t < best:
             best, j = t, i
     if j >= 0:
         cos_inc = _seg_cos(ux, uy, segs, j)
     tb, j = _INF, -1
     for i in range(circ.shape[0]):
-        t = _circ_t(ox, oy, ux, uy, circ, i, far)
+        t = _circ_t(ox, oy, ux, uy, circ, i)
         if t < tb:
             tb, j = t, i
     if tb < best:
@@ -175,13 +152,11 @@ def _ray(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, rmax:
     return best, _npmin(cos_inc, 1.0)
 
 
-def _ray_in(
-    ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, rmax: float, tab: Any, cnt: Any
-) -> tuple[float, float]:
+def _ray_in(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, tab: Any, cnt: Any) -> tuple[float, float]:
     """``_ray`` over the obstacles the sector index lists for this ray's direction (``_index``):
     every obstacle it can hit within range is listed, segments before circles, each in row order,
-    so the nearest hit and its tie-break are ``_ray``'s."""
-    far = rmax * (1.0 + 1e-9)
+    so a nearest hit within range and its tie-break are ``_ray``'s (a farther one may differ; every
+    caller loses an echo beyond range)."""
     s = _sector(ux, uy)
     m = segs.shape[0]
     n = cnt[s]
@@ -189,7 +164,7 @@ def _ray_in(
     k = 0
     while k < n and tab[s, k] < m:
         i = tab[s, k]
-        t = _seg_t(ox, oy, ux, uy, segs, i, far)
+        t = _seg_t(ox, oy, ux, uy, segs, i)
         if t < best:
             best, j = t, i
         k += 1
@@ -198,7 +173,7 @@ def _ray_in(
     tb, j = _INF, -1
     while k < n:
         i = tab[s, k] - m
-        t = _circ_t(ox, oy, ux, uy, circ, i, far)
+        t = _circ_t(ox, oy, ux, uy, circ, i)
         if t < tb:
             tb, j = t, i
         k += 1
@@ -342,16 +317,14 @@ def _echo_circle(i: int, ox: float, oy: float, ux: float, uy: float, circ: Any, 
 def _beam(
     ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, son: Any, rmax: float, tab: Any, cnt: Any, seen: Any
 ) -> float:
-    """The nearest echo that is not lost of one transducer (inf for none): sonar.scan's minimum.
+    """The nearest echo that is not lost of one transducer's beam (inf for none): sonar.scan's minimum
+    for an aperture (a single ray is ``scan``'s own loop).
 
     A beam reads the obstacles the sector index lists for the sectors its directions span, each
     once (``seen[j]`` holds the stamp of the last beam that read obstacle j, ``seen[-1]`` the current
     stamp); a beam wider than about 140 degrees reads every obstacle.
     """
     cos_crit, min_range = son[3], son[4]
-    if son[0] <= 0.0:
-        dist, ci = _ray_in(ox, oy, ux, uy, segs, circ, rmax, tab, cnt)
-        return _keep(dist, ci, _INF, cos_crit, min_range, rmax)
     cos_a, sin_a = son[1], son[2]
     rx, ry = ux * cos_a + uy * sin_a, uy * cos_a - ux * sin_a  # the axis turned by -half aperture
     lx, ly = ux * cos_a - uy * sin_a, uy * cos_a + ux * sin_a  # and by +half aperture
@@ -378,9 +351,9 @@ def _beam(
             best = _echo_segment(i, ox, oy, ux, uy, segs, son, rmax, best)
         for i in range(circ.shape[0]):
             best = _echo_circle(i, ox, oy, ux, uy, circ, son, rmax, best)
-    dist, ci = _ray_in(ox, oy, rx, ry, segs, circ, rmax, tab, cnt)
+    dist, ci = _ray_in(ox, oy, rx, ry, segs, circ, tab, cnt)
     best = _keep(dist, ci, best, cos_crit, min_range, rmax)
-    dist, ci = _ray_in(ox, oy, lx, ly, segs, circ, rmax, tab, cnt)
+    dist, ci = _ray_in(ox, oy, lx, ly, segs, circ, tab, cnt)
     return _keep(dist, ci, best, cos_crit, min_range, rmax)
 
 
@@ -414,11 +387,19 @@ def scan(
         centre[0], centre[1] = X, Y
         _index(X, Y, ring * (1.0 + 1e-9) + _SLACK_M + 1e-9, rmax, segs, circ, tab, cnt)
     n = mount.shape[0]
-    for k in range(n):
-        bx, by, bc, bs = mount[k, 0], mount[k, 1], mount[k, 2], mount[k, 3]
-        out[k] = _beam(
-            X + c * bx - s * by, Y + s * bx + c * by, c * bc - s * bs, s * bc + c * bs, segs, circ, son, rmax, tab, cnt, seen
-        )
+    if son[0] <= 0.0:
+        # one ray a transducer: cast here rather than through _beam (a call that passes eleven arrays)
+        cos_crit, min_range = son[3], son[4]
+        for k in range(n):
+            bx, by, bc, bs = mount[k, 0], mount[k, 1], mount[k, 2], mount[k, 3]
+            dist, ci = _ray_in(X + c * bx - s * by, Y + s * bx + c * by, c * bc - s * bs, s * bc + c * bs, segs, circ, tab, cnt)
+            out[k] = _keep(dist, ci, _INF, cos_crit, min_range, rmax)
+    else:
+        for k in range(n):
+            bx, by, bc, bs = mount[k, 0], mount[k, 1], mount[k, 2], mount[k, 3]
+            out[k] = _beam(
+                X + c * bx - s * by, Y + s * bx + c * by, c * bc - s * bs, s * bc + c * bs, segs, circ, son, rmax, tab, cnt, seen
+            )
     if son[8] > 0.0:
         # the reference draws n normals (noise on echoes only), then n uniforms for dropouts, then n for invalid readings
         for k in range(n):
@@ -686,7 +667,9 @@ def first_contact(
 
 
 def _wrap_angle(a: float) -> float:
-    w = (a + math.pi) % (2 * math.pi) - math.pi
+    u = a + math.pi
+    # u % 2pi is u itself on [0, 2pi) (fmod is exact), so the remainder is taken only outside it
+    w = (u if (u >= 0.0) & (u < 2 * math.pi) else u % (2 * math.pi)) - math.pi
     return math.pi if w == -math.pi else w
 
 
@@ -711,11 +694,13 @@ def episode(
     reads: Any,
     record: bool,
 ) -> tuple[int, int, float, float, float, float, float, int, float, int, float, float, float, float, int, float]:
-    """episode.run_episode's loop. ``cfg`` = (rmax, goal_tol, dt, offset, half length, half width,
+    """episode.run_episode's loop. ``c0`` the start's clearance (NaN: computed here, for a world
+    without polygons); ``cfg`` = (rmax, goal_tol, dt, offset, half length, half width,
     reach, contact tol); ``lim`` = (last tick, stall ticks, still v, still omega, window ticks,
     progress m, max evaluations); ``codes[leaf]`` the state code of each leaf.
 
-    Returns (outcome 0 reached 1 collision 2 deadlock 3 timeout 4 contact-search error, ticks run,
+    Returns (outcome 0 reached 1 collision 2 deadlock 3 timeout 4 contact-search error 5 the start
+    touches obstacle (its index in the obstacle slot), ticks run,
     t_end, final x, y, th, min clearance, last leaf, monitor best, why (deadlock: 1 stall 2 no
     progress; error: first_contact's status), contact t, x, y, th, obstacle (an error: its t and
     clearance in t, x), stagnation seconds) and, with
@@ -723,6 +708,10 @@ def episode(
     """
     segs, seg_own, circ, circ_own = world
     rmax, goal_tol, dt, tol = cfg[0], cfg[1], cfg[2], cfg[7]
+    if c0 != c0:
+        c0, touched = clearance(x0, y0, th0, segs, seg_own, circ, circ_own, cfg[3], cfg[4], cfg[5])
+        if c0 <= tol:
+            return 5, 0, 0.0, x0, y0, th0, c0, -1, 0.0, 0, 0.0, 0.0, 0.0, 0.0, touched, 0.0
     fp = cfg[3:7]
     last, stall_ticks, still_v, still_w = int(lim[0]), int(lim[1]), lim[2], lim[3]
     window_ticks, progress_m, max_evals = int(lim[4]), lim[5], int(lim[6])
@@ -808,6 +797,34 @@ def episode(
     return outcome, k_run, t_end, x, y, th, min_c, leaf, best, why, ct, cx, cy, cth, cobs, longest * dt
 
 
+def episode_of(
+    x0: float,
+    y0: float,
+    th0: float,
+    c0: float,
+    gx: float,
+    gy: float,
+    world: tuple[Any, Any, Any, Any],
+    mount: Any,
+    son: Any,
+    cfg: Any,
+    lim: Any,
+    codes: Any,
+    rngs: Any,
+    poses: Any,
+    clear: Any,
+    cmds: Any,
+    leaves: Any,
+    reads: Any,
+    record: bool,
+) -> tuple[int, int, float, float, float, float, float, int, float, int, float, float, float, float, int, float]:
+    """``episode`` with the generator ``rngs[0]`` of a typed list: the dispatcher types a list by
+    its tag, a bare Generator argument through a slow path (about 30 us a call)."""
+    return episode(
+        x0, y0, th0, c0, gx, gy, world, mount, son, cfg, lim, codes, rngs[0], poses, clear, cmds, leaves, reads, record
+    )
+
+
 def batch(
     x0: Any,
     c0: Any,
@@ -849,7 +866,7 @@ def batch(
         out[e, 8], out[e, 9], out[e, 10], out[e, 11], out[e, 12], out[e, 13], out[e, 14], out[e, 15] = r[8:]
 
 
-def ray_kernel(x: Any, segs: Any, circ: Any, mount: Any, rmax: float, out: Any) -> None:
+def ray_kernel(x: Any, segs: Any, circ: Any, mount: Any, out: Any) -> None:
     """The bare ray-cast kernel of the benchmarks: every sensor's ray from every pose x[B, 3], each
     against every obstacle (no broad phase)."""
     for b in range(x.shape[0]):
@@ -857,7 +874,7 @@ def ray_kernel(x: Any, segs: Any, circ: Any, mount: Any, rmax: float, out: Any) 
         for k in range(mount.shape[0]):
             bx, by, bc, bs = mount[k, 0], mount[k, 1], mount[k, 2], mount[k, 3]
             ox, oy = x[b, 0] + c * bx - s * by, x[b, 1] + s * bx + c * by
-            out[b, k] = _ray(ox, oy, c * bc - s * bs, s * bc + c * bs, segs, circ, rmax)[0]
+            out[b, k] = _ray(ox, oy, c * bc - s * bs, s * bc + c * bs, segs, circ)[0]
 
 
 def ray_track(
@@ -876,12 +893,12 @@ def ray_track(
         for k in range(mount.shape[0]):
             bx, by, bc, bs = mount[k, 0], mount[k, 1], mount[k, 2], mount[k, 3]
             ox, oy = X + c * bx - s * by, Y + s * bx + c * by
-            out[b, k] = _ray_in(ox, oy, c * bc - s * bs, s * bc + c * bs, segs, circ, rmax, tab, cnt)[0]
+            out[b, k] = _ray_in(ox, oy, c * bc - s * bs, s * bc + c * bs, segs, circ, tab, cnt)[0]
 
 
 #: The functions that allocate arrays, so need numba's reference counting; the others are compiled
 #: without it (each array handed to a counted function costs atomic increments, about half a beam's time).
-ALLOCATING = ("episode", "batch", "initial_memory")
+ALLOCATING = ("episode", "episode_of", "batch", "initial_memory")
 
 #: The functions the generated module compiles (every function above, and the pipeline's ``run``).
 KERNELS = (
@@ -890,5 +907,5 @@ KERNELS = (
     "_seg_cos", "_circ_cos", "_ray", "_ray_in", "_pseudo", "_sector", "_widen", "_put", "_index", "_keep", "_inside",
     "_echo_segment", "_echo_circle", "_beam", "scan", "_box_distance", "_cross_box", "_clearance_of", "clearance",
     "_near", "near_clearance", "arc", "first_contact",
-    "_wrap_angle", "episode", "batch", "ray_kernel", "ray_track",
+    "_wrap_angle", "episode", "episode_of", "batch", "ray_kernel", "ray_track",
 )  # fmt: skip

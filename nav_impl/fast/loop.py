@@ -8,6 +8,7 @@
 from __future__ import annotations
 
 import math
+import threading
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -30,6 +31,7 @@ from spec.errors import InputError
 from spec.params import Params
 
 _ERROR = 4  # the kernels' outcome code for a contact search that could not settle
+_TOUCHING = 5  # and for a start whose footprint touches an obstacle
 
 
 @dataclass(frozen=True)
@@ -40,6 +42,7 @@ class PackedWorld:
     seg_own: NDArray[np.int64]
     circ: Array
     circ_own: NDArray[np.int64]
+    solid: bool  # whether the world has polygons (the start's clearance then needs the inside test)
 
     @staticmethod
     def of(world: World) -> PackedWorld:
@@ -59,7 +62,8 @@ class PackedWorld:
         ax, ay, ex, ey, inv = world.segment_columns
         seg = world.segments
         segs = np.ascontiguousarray(np.stack([ax, ay, ex, ey, inv, seg[:, 2], seg[:, 3]], axis=1).reshape(-1, 7))
-        return PackedWorld(segs, world.segment_owner.copy(), np.ascontiguousarray(world.circles), world.circle_owner.copy())
+        circ = np.ascontiguousarray(world.circles)
+        return PackedWorld(segs, world.segment_owner.copy(), circ, world.circle_owner.copy(), bool(world.polygon_edges.any()))
 
     def arrays(self) -> tuple[Array, NDArray[np.int64], Array, NDArray[np.int64]]:
         """The tuple the kernels take."""
@@ -155,6 +159,34 @@ class _Compiled:
 _IDLE_RNG = np.random.default_rng(0)
 
 
+class _Generators(threading.local):
+    """Typed one-element lists of generators for ``episode_of`` (a list is cheap to pass, a bare
+    Generator is not, and building a list costs more than reseeding the one it holds), per thread."""
+
+    idle: Any = None
+    seeded: Any = None
+    held: np.random.Generator | None = None
+
+    def of(self, sonar: SonarModel, seed: int) -> Any:
+        """The list for an episode: the idle generator, or this thread's generator reseeded to ``seed``."""
+        from numba.typed import List
+
+        if not sonar.random:
+            if self.idle is None:
+                self.idle = List([_IDLE_RNG])
+            return self.idle
+        if self.seeded is None:
+            self.held = np.random.default_rng(seed)
+            self.seeded = List([self.held])
+        else:
+            assert self.held is not None
+            self.held.bit_generator.state = np.random.default_rng(seed).bit_generator.state
+        return self.seeded
+
+
+_GENERATORS = _Generators()
+
+
 _BY_CONTROLLER: dict[int, tuple[Controller, _Compiled]] = {}
 
 
@@ -195,7 +227,7 @@ def _warm(mod: ModuleType, controller: Controller) -> None:
     codes = controller.tree.leaf_codes.astype(np.int64)
     rec = _records(ticks(lim.time_limit_s, params.period_s), len(params.sensors))
     args = (w.arrays(), _mount(params), sonar_row(SonarModel()), _cfg(params, lim), _lim(params, lim), codes)
-    mod.episode(0.0, 0.0, 0.0, math.inf, 1.0, 0.0, *args, np.random.default_rng(0), *rec, True)
+    mod.episode_of(0.0, 0.0, 0.0, math.inf, 1.0, 0.0, *args, _GENERATORS.of(SonarModel(), 0), *rec, True)
 
 
 def _records(last: int, n: int) -> tuple[Array, Array, Array, NDArray[np.int64], Array]:
@@ -210,8 +242,11 @@ def _records(last: int, n: int) -> tuple[Array, Array, Array, NDArray[np.int64],
 
 def _start(mod: ModuleType, world: World, params: Params, start: Sequence[float]) -> tuple[Pose, float]:
     """The start pose and its clearance (``collision.clearance`` with solid=True: the kernel's
-    clearance, then the reference's inside-a-polygon test)."""
+    clearance, then the reference's inside-a-polygon test); NaN, which the kernel computes itself,
+    for a world without polygons."""
     pose = (float(start[0]), float(start[1]), float(start[2]))
+    if not PackedWorld.of(world).solid:
+        return pose, math.nan
     fp = Footprint.of(params)
     c = float(mod.clearance(*pose, *PackedWorld.of(world).arrays(), fp.offset_x_m, fp.half_length_m, fp.half_width_m)[0])
     if c > 0.0 and world.polygon_edges.any():
@@ -240,17 +275,17 @@ def run_episode(
     gx, gy = float(goal_xy[0]), float(goal_xy[1])
     pose, c0 = _start(mod, world, params, start)
     if c0 <= limits.contact_tol_m:
-        raise InputError(
-            f"start={list(pose)!r}: the footprint touches obstacle {clearance(world, Footprint.of(params), pose)[1]}"
-        )
+        _touching(world, params, pose)
     last = ticks(limits.time_limit_s, dt)
     poses, clear, cmds, leaves, reads = _records(last, len(params.sensors))
-    rng = np.random.default_rng(seed) if sonar.random else _IDLE_RNG
     args = (PackedWorld.of(world).arrays(), comp.mount, sonar_row(sonar), *comp.tables(limits))
-    r = mod.episode(*pose, c0, gx, gy, *args, comp.codes, rng, poses, clear, cmds, leaves, reads, True)
+    rngs = _GENERATORS.of(sonar, seed)
+    r = mod.episode_of(*pose, c0, gx, gy, *args, comp.codes, rngs, poses, clear, cmds, leaves, reads, True)
     outcome, n = int(r[0]), int(r[1])
     if outcome == _ERROR:
         _raise(r, pose)
+    if outcome == _TOUCHING:
+        _touching(world, params, pose)
     names = comp.names
     states = tuple(map(names.__getitem__, leaves[:n].tolist()))
     rows = n + 1
@@ -275,6 +310,10 @@ def run_episode(
         states=states,
         readings=reads[:n].copy(),
     )
+
+
+def _touching(world: World, params: Params, pose: Pose) -> None:
+    raise InputError(f"start={list(pose)!r}: the footprint touches obstacle {clearance(world, Footprint.of(params), pose)[1]}")
 
 
 def _raise(r: Any, pose: Pose) -> None:
@@ -359,6 +398,10 @@ def run_batch(
     mod.batch(
         x0, c0, g, segs, seg_own, seg_off, circ, circ_own, circ_off, comp.mount, sonar_row(sonar), cfg, lim, codes, rngs, out
     )
+    touching = np.flatnonzero(out[:, 0] == _TOUCHING)
+    if touching.size:
+        i = int(touching[0])
+        raise InputError(f"starts[{i}]={list(map(float, x0[i]))!r}: the footprint touches an obstacle")
     bad = np.flatnonzero(out[:, 0] == _ERROR)
     if bad.size:
         _raise(out[int(bad[0])], tuple(x0[int(bad[0])]))
