@@ -8,8 +8,9 @@ when it cannot be written the module compiles in memory, once per process.
 
 Each module's first line stamps the kernels it was made from (``prune``): when a process builds its
 module it deletes the modules of other kernels (edits, mutants, other checkouts) that no process has
-used for ``STALE_AFTER_S``, with their numba files. Use is marked in a ``.used`` file beside each
-module (touching the module itself would change numba's source stamp and void its cache).
+used for ``STALE_AFTER_S`` (``UNMARKED_AFTER_S`` for a module without a use mark), with their numba
+files. Use is marked in a ``.used`` file beside each module (touching the module itself would
+change numba's source stamp and void its cache).
 """
 
 from __future__ import annotations
@@ -44,6 +45,8 @@ _GENERATED = "# ---- generated: the compiled pipeline (nav_impl.compile) ----"
 _STAMP = "# navproof loop kernels "
 #: A module of other kernels is deleted once no process has used it for this long.
 STALE_AFTER_S = 3600.0
+#: The grace period of a module without a ``.used`` mark, whose use cannot be seen.
+UNMARKED_AFTER_S = 7 * 86400.0
 
 _MODULES: dict[str, ModuleType] = {}
 #: Seconds each pipeline's first episode spent compiling (or loading the cache), by module name.
@@ -135,7 +138,7 @@ def prune(directory: Path, current: str, *, keep: str = "", now: float | None = 
     pruned: list[str] = []
     for path in sorted(directory.glob("navproof_loop_*.py")):
         name = path.stem
-        if name == keep or _last_use(path) > now - STALE_AFTER_S or _first_line(path) == current:
+        if name == keep or _recent(path, now) or _first_line(path) == current:
             continue
         for f in sorted((directory / "__pycache__").glob(f"{name}.*")):
             if f.suffix in (".nbi", ".nbc", ".pyc"):
@@ -146,14 +149,18 @@ def prune(directory: Path, current: str, *, keep: str = "", now: float | None = 
     return pruned
 
 
-def _last_use(path: Path) -> float:
-    """When the module was last built or loaded (a module from before ``.used`` files: its mtime)."""
-    for p in (path.with_suffix(".used"), path):
-        try:
-            return p.stat().st_mtime
-        except OSError:
-            continue
-    return time.time()  # gone meanwhile: another process pruned it
+def _recent(path: Path, now: float) -> bool:
+    """Whether the module was used within the grace period: STALE_AFTER_S since its ``.used`` mark,
+    or UNMARKED_AFTER_S since it was written when it has none (a checkout from before the marks may
+    be using it unseen)."""
+    try:
+        return path.with_suffix(".used").stat().st_mtime > now - STALE_AFTER_S
+    except FileNotFoundError:
+        pass
+    try:
+        return path.stat().st_mtime > now - UNMARKED_AFTER_S
+    except FileNotFoundError:
+        return True  # gone meanwhile: another process pruned it
 
 
 def _first_line(path: Path) -> str:

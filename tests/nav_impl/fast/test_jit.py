@@ -57,6 +57,14 @@ def test_a_recent_use_mark_keeps_an_old_module_file(tmp_path: Path) -> None:
     assert jit.prune(tmp_path, CURRENT, now=NOW) == []
 
 
+def test_a_module_without_a_use_mark_has_the_long_grace_period(tmp_path: Path) -> None:
+    """A module of a checkout that marks no use is kept for UNMARKED_AFTER_S after it was written."""
+    files = _module(tmp_path, "d", "# navproof loop kernels other", OLD)
+    files[1].unlink()
+    assert jit.prune(tmp_path, CURRENT, now=NOW) == []
+    assert jit.prune(tmp_path, CURRENT, now=OLD + jit.UNMARKED_AFTER_S + 1.0) == ["navproof_loop_d"]
+
+
 def test_another_process_s_temporary_files_are_left_alone(tmp_path: Path) -> None:
     """A numba cache file being written (``*.tmp.<uid>``) by another process is not deleted."""
     _module(tmp_path, "c", "# navproof loop kernels other", OLD)
