@@ -7,6 +7,8 @@ The world: a 10 x 10 m room (4 walls) with 20 poles, 8 beams of 4 m, dt 0.1 s. E
 every contender once, in turn (interleaved, so machine load hits all alike); the script prints each
 one's median time per robot-step over the rounds and the ratios. Not a test: nothing is asserted.
 Run after ``pip install -e ".[bench]"``: python benchmarks/bench_loop.py [--rounds 7] [--batch 256]
+[--baseline REV] (``--baseline main`` also times main's compiled single robot in a process of its
+own, in the same rounds, and prints the ratio).
 """
 
 from __future__ import annotations
@@ -18,10 +20,15 @@ import math
 import os
 import platform
 import statistics
+import subprocess
+import sys
+import tarfile
 import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import replace
+from io import BytesIO
+from pathlib import Path
 
 import numpy as np
 
@@ -37,6 +44,7 @@ ROOM_M = 10.0
 RADIUS_M = 0.15
 RANGE_M = 4.0
 LIMITS = Limits(time_limit_s=40.0, stall_s=0.0, progress_window_s=1000.0)
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def _poles(seed: int = 0) -> list[tuple[float, float]]:
@@ -139,16 +147,67 @@ def _irsim(poles: list[tuple[float, float]], workdir: str) -> Callable[[int], fl
     return steps
 
 
+def _single(ctl: Controller, world: World, starts: list[tuple[float, float, float]]) -> Callable[[], float]:
+    """The compiled single robot's timer: 16 recorded episodes through ``loop.run_episode``."""
+    sonar, goal = sonar_model("ray"), (9.0, 9.0)
+
+    def single() -> float:
+        t0, ticks = time.perf_counter(), 0
+        for s in starts[:16]:
+            ticks += loop.run_episode(ctl, world, s, goal, sonar, limits=LIMITS).ticks
+        return (time.perf_counter() - t0) / ticks
+
+    return single
+
+
+def _serve() -> None:
+    """The baseline's side (run in its tree): time the compiled single robot once per input line."""
+    ctl, world = _controller(), _world(_poles())
+    single = _single(ctl, world, _starts(world, ctl, 16))
+    single()
+    for _ in sys.stdin:
+        print(single(), flush=True)
+
+
+def _baseline(rev: str, into: Path) -> Callable[[], float]:
+    """The compiled single robot of revision ``rev`` (``git archive`` into ``into``), timed in a
+    process of its own that serves one measurement per request."""
+    data = subprocess.run(["git", "archive", "--format=tar", rev], cwd=ROOT, capture_output=True, check=True).stdout
+    with tarfile.open(fileobj=BytesIO(data)) as tar:
+        tar.extractall(into, filter="data")
+    env = {**os.environ, "PYTHONPATH": str(into)}
+    cmd = [sys.executable, str(Path(__file__).resolve()), "--serve"]
+    proc = subprocess.Popen(cmd, cwd=into, env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    assert proc.stdin is not None and proc.stdout is not None
+    stdin, stdout = proc.stdin, proc.stdout
+
+    def single() -> float:
+        stdin.write("\n")
+        stdin.flush()
+        return float(stdout.readline())
+
+    return single
+
+
+def _controller() -> Controller:
+    cfg = CONFIGS["corrected"]
+    return Controller(cfg.variant, replace(cfg.params, range_max_m=RANGE_M), cfg.law, cfg.policy)
+
+
 def main() -> None:
     """Measure in interleaved rounds and print medians and ratios."""
     ap = argparse.ArgumentParser()
     ap.add_argument("--rounds", type=int, default=7)
     ap.add_argument("--batch", type=int, default=256)
     ap.add_argument("--irsim-steps", type=int, default=120)
+    ap.add_argument("--baseline", help="also time this git revision's compiled single robot, interleaved (e.g. main)")
+    ap.add_argument("--serve", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
-    cfg = CONFIGS["corrected"]
-    params = replace(cfg.params, range_max_m=RANGE_M)
-    ctl = Controller(cfg.variant, params, cfg.law, cfg.policy)
+    if args.serve:
+        _serve()
+        return
+    ctl = _controller()
+    params = ctl.params
     poles = _poles()
     world = _world(poles)
     sonar = sonar_model("ray")
@@ -156,6 +215,7 @@ def main() -> None:
     starts = _starts(world, ctl, args.batch)
     cpu = platform.processor() or platform.machine()
     print(f"machine: {cpu}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}, numba {jit.AVAILABLE}")
+    print(f"tree measured: {Path(loop.__file__).parents[2]}")
     room = f"{ROOM_M:g} x {ROOM_M:g} m room"
     print(f"world: {len(poles)} poles of {RADIUS_M} m and 4 walls in a {room}, 8 beams of {RANGE_M:g} m, dt {params.period_s} s")
     if not jit.AVAILABLE:
@@ -187,11 +247,7 @@ def main() -> None:
             ticks += run_episode(ctl, world, s, goal, sonar, limits=Limits(time_limit_s=6.0, stall_s=0.0)).ticks
         return (time.perf_counter() - t0) / ticks
 
-    def single() -> float:
-        t0, ticks = time.perf_counter(), 0
-        for s in starts[:16]:
-            ticks += loop.run_episode(ctl, world, s, goal, sonar, limits=LIMITS).ticks
-        return (time.perf_counter() - t0) / ticks
+    single = _single(ctl, world, starts)
 
     def batch() -> float:
         t0 = time.perf_counter()
@@ -226,6 +282,9 @@ def main() -> None:
             "bare ray-cast kernel (8 rays)": rays,
             "indexed ray cast (8 rays, loop's)": indexed_rays,
         }
+        base = f"compiled single robot ({args.baseline})"
+        if args.baseline:
+            contenders[base] = _baseline(args.baseline, Path(tmp) / "baseline")
         times: dict[str, list[float]] = {k: [] for k in contenders}
         for _ in range(args.rounds):
             for name, f in contenders.items():
@@ -241,6 +300,8 @@ def main() -> None:
         print(f"IR-SIM ratio: compiled batch (per robot) {ir_s / med['compiled batch (per robot)']:.0f}x")
         print(f"IR-SIM ratio: compiled single robot {ir_s / med['compiled single robot']:.0f}x")
     print(f"reference / compiled single robot: {med['navproof reference step'] / med['compiled single robot']:.0f}x")
+    if args.baseline:
+        print(f"{args.baseline} / this tree, compiled single robot: {med[base] / med['compiled single robot']:.2f}x")
     per_robot = med["compiled batch (per robot)"] / med["bare ray-cast kernel (8 rays)"]
     print(f"batch per robot-step / bare ray-cast kernel: {per_robot:.2f}x")
     indexed = med["compiled batch (per robot)"] / med["indexed ray cast (8 rays, loop's)"]

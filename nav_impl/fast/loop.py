@@ -169,15 +169,13 @@ class _Generators(threading.local):
 
     def of(self, sonar: SonarModel, seed: int) -> Any:
         """The list for an episode: the idle generator, or this thread's generator reseeded to ``seed``."""
-        from numba.typed import List
-
         if not sonar.random:
             if self.idle is None:
-                self.idle = List([_IDLE_RNG])
+                self.idle = _typed_list(_IDLE_RNG)
             return self.idle
         if self.seeded is None:
             self.held = np.random.default_rng(seed)
-            self.seeded = List([self.held])
+            self.seeded = _typed_list(self.held)
         else:
             assert self.held is not None
             self.held.bit_generator.state = np.random.default_rng(seed).bit_generator.state
@@ -185,6 +183,12 @@ class _Generators(threading.local):
 
 
 _GENERATORS = _Generators()
+
+
+def _typed_list(rng: np.random.Generator) -> Any:
+    from numba.typed import List  # numba.typed resolves its names lazily, through an import per access
+
+    return List([rng])
 
 
 _BY_CONTROLLER: dict[int, tuple[Controller, _Compiled]] = {}
