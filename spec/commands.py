@@ -98,7 +98,10 @@ class CommandProperty:
         assert self.domain in DOMAINS and set(self.variants) <= set(VARIANTS), self.id
 
 
-_FIRST_RULE = "the guard and the first rule of every tree pause on this premise, and Pause commands (0, 0)"
+#: Why a property over the command on bad input is honest: the requirement is written from the
+#: brief, not the tree, and it is stated over (v, omega), which the guard, the tree, the law and
+#: the limiter all feed, not as equality with the guard's Pause branch.
+_FAIL_SAFE = "the fail-safe requirement (a bad reading never moves the robot) stated over (v, omega), not the guard's branch"
 
 CATALOGUE: tuple[CommandProperty, ...] = (
     CommandProperty(
@@ -107,14 +110,14 @@ CATALOGUE: tuple[CommandProperty, ...] = (
         "reading is invalid (NaN, +-inf or negative), whatever the other readings, rho and xi.",
         "double",
         (Forbid("zone", ("echo-in-zone",), "moves-forward"), Forbid("invalid", ("invalid-reading",), "moves-forward")),
-        Label("restates", _FIRST_RULE),
+        Label("consequence", _FAIL_SAFE + "; and never drive forward at an echo inside the security zone"),
     ),
     CommandProperty(
         "CMD-INVALID-STOP",
         "Any invalid reading (NaN, +-inf or negative) stops the robot: the command is exactly (0, 0).",
         "double",
         (Forbid("invalid", ("invalid-reading",), "moves"),),
-        Label("restates", "the guard of every tree pauses on any invalid reading, and Pause commands (0, 0)"),
+        Label("consequence", _FAIL_SAFE),
     ),
     CommandProperty(
         "CMD-PAUSE-STOP",

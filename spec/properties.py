@@ -148,6 +148,13 @@ def _turn_open_side(q: Quantities, n: int) -> tuple[Never, ...]:
     )
 
 
+def _turn_more_open(q: Quantities, n: int) -> tuple[Never, ...]:
+    return (
+        Never("left-nearer", Cmp("<", q.DL, q.DR), frozenset((State.TurnLeft,))),
+        Never("right-nearer", Cmp("<", q.DR, q.DL), frozenset((State.TurnRight,))),
+    )
+
+
 def _backward_blocked(q: Quantities, n: int) -> tuple[Never, ...]:
     return (Never("way-ahead-free", forward_free(q), frozenset((State.Backward,))),)
 
@@ -233,6 +240,14 @@ CATALOGUE: tuple[Property, ...] = (
         "never",
         label=Label("consequence", "follows from Options 1-3 together, no single rule states it"),
         claims=_turn_open_side,
+    ),
+    Property(
+        "SUP-TURN-MORE-OPEN",
+        "The robot turns only toward the more open side: never toward a side region whose nearest echo is nearer "
+        "than the other side's (D^L < D^R forbids TurnLeft, D^R < D^L forbids TurnRight), both sides open included.",
+        "never",
+        label=Label("consequence", "follows from Options 1-3 and the forward-free turns together, no single rule states it"),
+        claims=_turn_more_open,
     ),
     Property(
         "SUP-BACKWARD-BLOCKED",

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from proofs.cli import outputs
-from proofs.cli.args import add_jobs_argument, jobs_arg
+from proofs.cli.args import add_jobs_argument, add_variant_or_controller, jobs_arg, selected_arg
 from spec.configs import CONFIGS
 from spec.errors import InputError
 
@@ -34,10 +34,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "mutate",
         help="score the evidence on one-slip mutants of the controller",
-        description="Make one-slip mutants of a configuration's pipeline, prove which are equivalent, and "
-        "count how many the obligations of prove and check's falsification budget kill.",
+        description="Make one-slip mutants of a configuration's pipeline (a built-in variant or a controller file), "
+        "prove which are equivalent, and count how many the obligations of prove and check's falsification budget kill.",
     )
-    p.add_argument("--variant", choices=tuple(CONFIGS), default="corrected", help="configuration to mutate")
+    add_variant_or_controller(p, choices=tuple(CONFIGS), default="corrected", help="configuration to mutate")
+    p.add_argument("--params", metavar="FILE", help="TOML parameter file over the configuration's parameters")
     p.add_argument("--layer", choices=LAYER_CHOICES, default="tree", help="where the slips are made")
     p.add_argument(
         "--budget",
@@ -85,6 +86,11 @@ def _cache_dir() -> Path:
     return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "navproof"
 
 
+def _inputs(args: argparse.Namespace) -> bytes:
+    """What the original's verdicts depend on beyond navproof's source: the controller and parameter files."""
+    return b"\0".join(Path(f).read_bytes() for f in (args.controller, args.params) if f)
+
+
 def run(args: argparse.Namespace) -> int:
     """Execute ``mutate``."""
     from nav_impl.sim.sonar import SONAR_MODELS
@@ -97,12 +103,11 @@ def run(args: argparse.Namespace) -> int:
     from proofs.run.catalogue import proof_obligations, search_obligations
     from proofs.run.record import run_record
     from proofs.run.runner import run as run_obligations
-    from spec.configs import select
     from spec.pipeline import pipeline
 
     jobs_arg(args)
     outputs.validate(args)
-    sel = select(args.variant)
+    sel = selected_arg(args)
     cfg = sel[0].config
     budget_ = budgets(args.budget == "fast", 0, args.jobs)
     # A simulator slip cannot change a proof about the controller: the sim layer alone asks only the searches.
@@ -126,7 +131,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"only={args.only!r}: no mutant matches")
     with Progress(sys.stderr, len(oracles)) as progress:
         progress.message(f"navproof mutate: the original's {len(oracles)} obligations on {args.jobs} lane(s)")
-        base = baseline(oracles, cfg.variant, budget_of, args.jobs, progress, cache=_cache_dir())
+        base = baseline(oracles, cfg.variant, budget_of, args.jobs, progress, cache=_cache_dir(), extra=_inputs(args))
     asked = base.oracles(oracles)
     eq_s = EQUIVALENCE_S[args.budget]
     obs = [mutant_obligation(m, original, base, asked, budget_of, eq_s, args.budget == "thorough", sel[0].role) for m in mutants]

@@ -4,9 +4,10 @@ where the original was not refuted.
 The oracles are the obligations themselves (SMT and symbolic first, then the falsification
 campaigns at ``check``'s budget), run on the mutated controller through the pipeline
 substitution (``spec.substitution``), so nothing is re-implemented for mutants. The original's
-verdicts are computed once per run; each original obligation runs under an identity
-substitution that notes whether it consulted the variant's pipeline at all, and one that did
-not cannot see any mutant, so it is not rerun. An original refutation that goes away on the
+verdicts are computed once per source (cached); each original obligation runs under an identity
+substitution that notes which parts of the variant's pipeline it reads (``proofs.mutation.reads``),
+and a mutant is judged only by the obligations that read a part it changes: the others cannot
+see it, so they are not rerun. An original refutation that goes away on the
 mutant (an accepted finding that would go stale) is reported but never counts as a kill; nor
 does an oracle that times out or fails on the mutant.
 
@@ -23,14 +24,15 @@ import hashlib
 import json
 import tempfile
 import traceback
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, replace
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
 from functools import partial
 from pathlib import Path
 
 from proofs import __version__
 from proofs.mutation.equivalence import EQUIVALENT, equivalence
 from proofs.mutation.mutant import PipelineMutant
+from proofs.mutation.reads import changed_parts, parts_read, tracking
 from proofs.mutation.sim import SimMutant
 from proofs.obligation import Obligation, Outcome
 from proofs.records import MutationDetails, MutationWitness, OracleVerdict
@@ -38,11 +40,15 @@ from proofs.render.atomic import write_text_atomic
 from proofs.results import MUTATION, Result, RunResults, Verdict
 from proofs.run.runner import BudgetOf, Display, run
 from proofs.schema import load_results
+from proofs.smt.replay import Witness, holds
 from spec.commands import BY_ID as COMMAND_PROPERTIES
 from spec.params import Params
 from spec.pipeline import Pipeline
 from spec.properties import BY_ID as SUPERVISOR_PROPERTIES
+from spec.regions import regions
+from spec.rules import State
 from spec.substitution import substituted
+from spec.supervisor import quantities
 
 #: The order oracles are asked in: proofs first, then the closed-loop searches.
 _ORDER = {"smt": 0, "symbolic": 1, "fuzz": 2, "sim": 3}
@@ -68,26 +74,17 @@ def key(ob: Obligation | Result) -> str:
 
 @dataclass(frozen=True)
 class Baseline:
-    """The original's verdict on every oracle, and which oracles read the mutated variant's pipeline."""
+    """The original's verdict on every oracle, and which parts of the variant's pipeline each reads."""
 
     results: dict[str, Result]
-    dependent: frozenset[str]
+    reads: dict[str, frozenset[str]]
 
-    def oracles(self, obligations: Sequence[Obligation]) -> list[Obligation]:
-        """The obligations a mutant can change: honest oracles before restatements, proofs first,
-        the quickest first within a kind (on the original), so that a mutant is killed soon."""
-        deps = [ob for ob in obligations if key(ob) in self.dependent]
+    def oracles(self, obligations: Sequence[Obligation], parts: frozenset[str] | None = None) -> list[Obligation]:
+        """The obligations a mutant changing ``parts`` (None: any part) can see: honest oracles before
+        restatements, proofs first, the quickest first within a kind (on the original), so that a
+        mutant is killed soon."""
+        deps = [ob for ob in obligations if self.reads.get(key(ob)) and (parts is None or self.reads[key(ob)] & parts)]
         return sorted(deps, key=lambda ob: (restates(ob.id), _ORDER.get(ob.kind, len(_ORDER)), self.results[key(ob)].seconds))
-
-
-def _noting(flag: str, original: Pipeline, params: Params, law: str, policy: str) -> Pipeline:
-    Path(flag).touch()
-    return original
-
-
-def _tracked(check: Callable[[float], Outcome], variant: str, flag: str, budget_s: float) -> Outcome:
-    with substituted(variant, partial(_noting, flag)):
-        return check(budget_s)
 
 
 def baseline(
@@ -97,30 +94,43 @@ def baseline(
     jobs: int,
     display: Display | None = None,
     cache: Path | None = None,
+    extra: bytes = b"",
 ) -> Baseline:
-    """Run every obligation on the original ``variant`` once (on ``jobs`` lanes), noting which read
-    its pipeline; with ``cache``, a folder, reuse the answer of an earlier run of the same source."""
-    path = None if cache is None else cache / f"mutate-baseline-{_digest(obligations, variant, budget_of)}.json"
+    """Run every obligation on the original ``variant`` once (on ``jobs`` lanes), noting what each
+    reads of its pipeline; with ``cache``, a folder, reuse the decided answers of an earlier run of
+    the same source (``extra``: what else the verdicts depend on, a user's tree file) and ask again
+    only what it left unknown or in error."""
+    path = None if cache is None else cache / f"mutate-baseline-{_digest(obligations, variant, budget_of, extra)}.json"
+    results: dict[str, Result] = {}
+    reads: dict[str, frozenset[str]] = {}
     if path is not None and path.exists():
         doc = json.loads(path.read_text(encoding="utf-8"))
-        cached = load_results(doc["results"]).results
-        return Baseline({key(r): r for r in cached}, frozenset(doc["dependent"]))
+        results = {key(r): r for r in load_results(doc["results"]).results if r.verdict not in (Verdict.unknown, Verdict.error)}
+        reads = {k: frozenset(v) for k, v in doc["reads"].items() if k in results}
+    todo = [ob for ob in obligations if key(ob) not in results]
     with tempfile.TemporaryDirectory(prefix="navproof-mutate-") as tmp:
-        flags = [str(Path(tmp) / str(i)) for i in range(len(obligations))]
-        tracked = [replace(ob, check=partial(_tracked, ob.check, variant, flag)) for ob, flag in zip(obligations, flags)]
-        results = run(tracked, budget_of, jobs, display)
-        dependent = frozenset(key(ob) for ob, flag in zip(obligations, flags) if Path(flag).exists())
-    decided = all(r.verdict not in (Verdict.unknown, Verdict.error) for r in results)
-    if path is not None and decided:  # an undecided original is asked again next time
+        folders = [str(Path(tmp) / str(i)) for i in range(len(todo))]
+        tracked = [replace(ob, check=tracking(ob.check, variant, folder)) for ob, folder in zip(todo, folders)]
+        results |= {key(r): r for r in run(tracked, budget_of, jobs, display)}
+        reads |= {key(ob): parts_read(folder) for ob, folder in zip(todo, folders)}
+    if path is not None and todo:
         path.parent.mkdir(parents=True, exist_ok=True)
-        doc = {"dependent": sorted(dependent), "results": RunResults(tuple(results), {}, __version__).to_json()}
+        doc = {
+            "reads": {k: sorted(v) for k, v in sorted(reads.items())},
+            "results": RunResults(tuple(results[key(ob)] for ob in obligations), {}, __version__).to_json(),
+        }
         write_text_atomic(path, json.dumps(doc, allow_nan=False))
-    return Baseline({key(r): r for r in results}, dependent)
+    return Baseline(results, reads)
 
 
-def _digest(obligations: Sequence[Obligation], variant: str, budget_of: BudgetOf) -> str:
-    """What the original's verdicts depend on: every source file of the three packages, the
-    obligations with their budgets, and the solver and search versions."""
+#: Sources the original's verdicts cannot depend on: the mutation analysis itself (but for what
+#: notes the reads), its command and its report section. Editing them keeps the cache.
+_NOT_READ = ("proofs/cli/mutate.py", "proofs/report/mutation.py")
+
+
+def _digest(obligations: Sequence[Obligation], variant: str, budget_of: BudgetOf, extra: bytes) -> str:
+    """What the original's verdicts depend on: every source file of the three packages but the
+    mutation analysis's own, the obligations with their budgets, and the solver and search versions."""
     import hypothesis
     import z3
 
@@ -128,8 +138,11 @@ def _digest(obligations: Sequence[Obligation], variant: str, budget_of: BudgetOf
     root = Path(__file__).resolve().parents[2]
     for pkg in ("spec", "nav_impl", "proofs"):
         for f in sorted((root / pkg).rglob("*.py")):
-            h.update(f.relative_to(root).as_posix().encode() + b"\0" + f.read_bytes())
-    h.update(f"{variant}|{z3.get_version_string()}|{hypothesis.__version__}".encode())
+            name = f.relative_to(root).as_posix()
+            if name in _NOT_READ or (name.startswith("proofs/mutation/") and name != "proofs/mutation/reads.py"):
+                continue
+            h.update(name.encode() + b"\0" + f.read_bytes())
+    h.update(f"{variant}|{z3.get_version_string()}|{hypothesis.__version__}".encode() + extra)
     for ob in obligations:
         h.update(f"|{key(ob)}:{budget_of(ob)!r}".encode())
     return h.hexdigest()[:16]
@@ -148,15 +161,76 @@ def _asked(ob: Obligation, budget_s: float) -> Outcome:
         return Outcome(Verdict.error, message=f"{type(exc).__name__}: {exc} [{traceback.format_exc(limit=2).splitlines()[-1]}]")
 
 
-def guided(oracles: Sequence[Obligation], witness: MutationWitness | None) -> list[Obligation]:
-    """The oracles in the order the equivalence witness suggests (stable otherwise): where the
-    mutant picks another state, the supervisor's properties first; where it picks the same state
-    with another command, the command-level properties and the equations of the law first."""
+def _shown(ob: Obligation, w: MutationWitness, params: Params) -> bool:
+    """Whether the distinguishing input already shows the mutant breaking ``ob``, a ``never``
+    property of the supervisor (its premise holds there and the mutant picks a forbidden state)."""
+    prop = SUPERVISOR_PROPERTIES.get(ob.id)
+    if prop is None or prop.claims is None:
+        return False
+    if prop.domain == "sonar" and not (all(0.0 <= d <= params.range_max_m for d in w.ranges_m) and w.rho_m >= 0.0):
+        return False
+    state = State(w.mutant.state)
+    at = Witness(w.ranges_m, w.rho_m, params)
+    claims = prop.claims(quantities(regions(params)), len(params.sensors))
+    return any(state in c.states and holds(c.when, at) for c in claims)
+
+
+def guided(oracles: Sequence[Obligation], witness: MutationWitness | None, params: Params) -> list[Obligation]:
+    """The oracles in the order the equivalence witness suggests (stable otherwise): first the
+    supervisor's properties the witness already breaks; then, where the mutant picks another state,
+    the supervisor's properties; where it picks the same state with another command, the
+    command-level properties and the equations of the law. Restatements stay last."""
     if witness is None:
         return list(oracles)
     first = "SUP-" if witness.original.state != witness.mutant.state else "CMD-"
-    rank = {first: 0, "IMPL-": 1} if first == "CMD-" else {first: 0, "CMD-": 1}
-    return sorted(oracles, key=lambda ob: (restates(ob.id), next((r for p, r in rank.items() if ob.id.startswith(p)), 2)))
+    rank = {first: 1, "IMPL-": 2} if first == "CMD-" else {first: 1, "CMD-": 2}
+    shown = {key(ob) for ob in oracles if first == "SUP-" and not restates(ob.id) and _shown(ob, witness, params)}
+
+    def order(ob: Obligation) -> tuple[bool, int]:
+        return restates(ob.id), 0 if key(ob) in shown else next((r for p, r in rank.items() if ob.id.startswith(p)), 3)
+
+    return sorted(oracles, key=order)
+
+
+@dataclass
+class _Tally:
+    """What the oracles asked of one mutant said, sorted by what it means for the score."""
+
+    kills: list[OracleVerdict] = field(default_factory=list)
+    restated: list[OracleVerdict] = field(default_factory=list)
+    stale: list[OracleVerdict] = field(default_factory=list)
+    undecided: list[OracleVerdict] = field(default_factory=list)
+    asked: int = 0
+
+    def into(self, details: MutationDetails) -> MutationDetails:
+        return replace(
+            details,
+            kills=tuple(self.kills),
+            restated=tuple(self.restated),
+            stale=tuple(self.stale),
+            undecided=tuple(self.undecided),
+            oracles=self.asked,
+        )
+
+
+def _ask(oracles: Sequence[Obligation], base: Baseline, budget_of: BudgetOf, every_oracle: bool) -> _Tally:
+    """Ask each oracle (under the mutant's substitution, installed by the caller) and compare with the
+    original's verdict; stop at the first honest kill unless ``every_oracle``."""
+    tally = _Tally()
+    for ob in oracles:
+        before = base.results[key(ob)].verdict
+        out = _asked(ob, budget_of(ob))
+        tally.asked += 1
+        seen = OracleVerdict(ob.id, ob.variant, ob.kind, before, out.verdict, _evidence(out))
+        if out.verdict is Verdict.refuted and before is not Verdict.refuted:
+            (tally.restated if restates(ob.id) else tally.kills).append(seen)
+        elif before is Verdict.refuted and out.verdict in (Verdict.proved, Verdict.not_refuted):
+            tally.stale.append(seen)
+        elif out.verdict in (Verdict.unknown, Verdict.error) and out.verdict is not before:
+            tally.undecided.append(seen)
+        if tally.kills and not every_oracle:
+            break
+    return tally
 
 
 def judge(
@@ -169,47 +243,23 @@ def judge(
     every_oracle: bool,
     budget_s: float,
 ) -> Outcome:
-    """Equivalence first, then the oracles on the mutant (stopping at the first honest kill unless
-    ``every_oracle``; a restatement's refutation is recorded, never counted)."""
+    """Equivalence first, then the oracles that read a part the mutant changes (stopping at the first
+    honest kill unless ``every_oracle``; a restatement's refutation is recorded, never counted)."""
     eq = equivalence(original, m.mutated, m.params, equivalence_s)
     details = MutationDetails(m.layer, m.part, m.operator, m.path, m.description, eq.status, eq.note)
     if eq.status == EQUIVALENT:
         return Outcome(Verdict.equivalent, message=eq.note, details=details)
-    oracles = guided(oracles, eq.witness)
-    kills: list[OracleVerdict] = []
-    restated: list[OracleVerdict] = []
-    stale: list[OracleVerdict] = []
-    undecided: list[OracleVerdict] = []
-    asked = 0
+    seeing = base.oracles(oracles, changed_parts(original, m.mutated))
     with substituted(m.variant, m.apply):
-        for ob in oracles:
-            before = base.results[key(ob)].verdict
-            out = _asked(ob, budget_of(ob))
-            asked += 1
-            seen = OracleVerdict(ob.id, ob.variant, ob.kind, before, out.verdict, _evidence(out))
-            if out.verdict is Verdict.refuted and before is not Verdict.refuted:
-                (restated if restates(ob.id) else kills).append(seen)
-            elif before is Verdict.refuted and out.verdict in (Verdict.proved, Verdict.not_refuted):
-                stale.append(seen)
-            elif out.verdict in (Verdict.unknown, Verdict.error) and out.verdict is not before:
-                undecided.append(seen)
-            if kills and not every_oracle:
-                break
-    details = replace(
-        details,
-        kills=tuple(kills),
-        restated=tuple(restated),
-        stale=tuple(stale),
-        undecided=tuple(undecided),
-        oracles=asked,
-    )
-    if kills:
-        return Outcome(Verdict.killed, eq.witness, f"killed by {kills[0].id}: {kills[0].evidence}", details)
-    why = "no honest oracle refuted it"
-    if restated:
-        why += f"; only a restatement of the rules refuted it ({', '.join(r.id for r in restated)}), which does not count"
-    if stale:
-        why += f"; only a stale refutation ({', '.join(s.id for s in stale)}), which does not count"
+        tally = _ask(guided(seeing, eq.witness, m.params), base, budget_of, every_oracle)
+    details = tally.into(details)
+    if tally.kills:
+        return Outcome(Verdict.killed, eq.witness, f"killed by {tally.kills[0].id}: {tally.kills[0].evidence}", details)
+    why = f"no honest oracle of the {len(seeing)} that read what it changes refuted it"
+    if tally.restated:
+        why += f"; only a restatement of the rules refuted it ({', '.join(r.id for r in tally.restated)}), which does not count"
+    if tally.stale:
+        why += f"; only a stale refutation ({', '.join(s.id for s in tally.stale)}), which does not count"
     if eq.witness is None:
         why += f"; equivalence unknown ({eq.note})"
     return Outcome(Verdict.survived, eq.witness, why, details)
@@ -238,26 +288,11 @@ def judge_sim(m: SimMutant, base: Baseline, oracles: Sequence[Obligation], budge
     """The harness's obligations on the mutated simulator: killed by the first one that refutes it
     where the original was not refuted (it stops there: the self-checks come first)."""
     details = MutationDetails("sim", "simulator", m.operator, "", m.description, "unknown", _SIM_EQUIVALENCE)
-    kills: list[OracleVerdict] = []
-    stale: list[OracleVerdict] = []
-    undecided: list[OracleVerdict] = []
-    asked = 0
     with m.applied():
-        for ob in oracles:
-            before = base.results[key(ob)].verdict
-            out = _asked(ob, budget_of(ob))
-            asked += 1
-            seen = OracleVerdict(ob.id, ob.variant, ob.kind, before, out.verdict, _evidence(out))
-            if out.verdict is Verdict.refuted and before is not Verdict.refuted:
-                kills.append(seen)
-                break
-            if before is Verdict.refuted and out.verdict is Verdict.not_refuted:
-                stale.append(seen)
-            elif out.verdict in (Verdict.unknown, Verdict.error) and out.verdict is not before:
-                undecided.append(seen)
-    details = replace(details, kills=tuple(kills), stale=tuple(stale), undecided=tuple(undecided), oracles=asked)
-    if kills:
-        return Outcome(Verdict.killed, None, f"killed by {kills[0].id}: {kills[0].evidence}", details)
+        tally = _ask(oracles, base, budget_of, every_oracle=False)
+    details = tally.into(details)
+    if tally.kills:
+        return Outcome(Verdict.killed, None, f"killed by {tally.kills[0].id}: {tally.kills[0].evidence}", details)
     return Outcome(Verdict.survived, None, "no obligation of check refuted the mutated simulator", details)
 
 

@@ -74,6 +74,8 @@ def _violated(pid: str, s: State, q: Mapping[str, Any], rho: float) -> bool:
             )
         case "SUP-TURN-OPEN-SIDE":
             return (s is State.TurnLeft and q["DL"] < q["op1"]) or (s is State.TurnRight and q["DR"] < q["op1"])
+        case "SUP-TURN-MORE-OPEN":
+            return (s is State.TurnLeft and q["DL"] < q["DR"]) or (s is State.TurnRight and q["DR"] < q["DL"])
         case "SUP-BACKWARD-BLOCKED":
             return s is State.Backward and free
         case "SUP-FLOAT-NAN" | "SUP-INVALID-PAUSE":

@@ -30,6 +30,7 @@ BREAKS = {
     "SUP-FORWARD-CLEAR": ("leaf-state", "EEEEEE", "Backward -> Forward"),
     "SUP-NO-TURN-INTO-BLOCKED": ("leaf-state", "EEEEET", "TurnRight -> TurnLeft"),
     "SUP-TURN-OPEN-SIDE": ("leaf-state", "EEEEEE", "Backward -> TurnLeft"),
+    "SUP-TURN-MORE-OPEN": ("leaf-state", "EEETT", "TurnRight -> TurnLeft"),
     "SUP-BACKWARD-BLOCKED": ("leaf-state", "EETE", "Forward -> Backward"),
     "SUP-MIRROR": ("cmp-op", "EEET", "> becomes >="),
     "SUP-PARAMETRIC": ("swap-param", "E", "-> rho > R"),  # safe while R >= rho_tol, as at CORRECTED

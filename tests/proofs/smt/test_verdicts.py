@@ -21,7 +21,7 @@ IDS = [p.id for p in CATALOGUE]
 
 #: What the paper's variants get wrong, and nothing else: every other cell of the matrix is proved.
 REFUTED = {
-    "printed": {"SUP-NO-TURN-INTO-BLOCKED", "SUP-TURN-OPEN-SIDE", "SUP-MIRROR", "SUP-PARAMETRIC"},
+    "printed": {"SUP-NO-TURN-INTO-BLOCKED", "SUP-TURN-OPEN-SIDE", "SUP-TURN-MORE-OPEN", "SUP-MIRROR", "SUP-PARAMETRIC"},
     "prose": {"SUP-TOTAL", "SUP-BRANCH-COVERAGE", "SUP-MIRROR", "SUP-PARAMETRIC"},
     "corrected": set(),
     # The D_s reduction held at D_s_min (README, "The run-time D_s reduction"); inside a passage

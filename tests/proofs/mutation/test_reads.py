@@ -1,0 +1,66 @@
+"""Oracle selection: what an obligation reads of the pipeline, and which obligations a mutant is judged by."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from proofs.mutation.kill import Baseline
+from proofs.mutation.mutant import pipeline_mutants
+from proofs.mutation.reads import changed_parts, parts_read, tracked
+from proofs.obligation import Obligation, Outcome
+from proofs.results import Result, Verdict
+from spec.configs import CONFIGS
+from spec.pipeline import pipeline
+from spec.rules import State
+from spec.supervisor import supervisor_tree
+
+CFG = CONFIGS["corrected"]
+ORIGINAL = pipeline(CFG.variant, CFG.params, CFG.law, CFG.policy)
+
+
+def _reads_tree(budget_s: float) -> Outcome:
+    supervisor_tree(CFG.variant, CFG.params)
+    return Outcome(Verdict.proved)
+
+
+def _reads_command(budget_s: float) -> Outcome:
+    pipeline(CFG.variant, CFG.params, CFG.law, CFG.policy).command(State.Forward)
+    return Outcome(Verdict.proved)
+
+
+def test_a_check_of_the_tree_marks_the_tree_alone(tmp_path: Path) -> None:
+    """A check that asks only for the supervisor's tree is noted as reading the tree and nothing else."""
+    tracked(_reads_tree, CFG.variant, str(tmp_path / "marks"), 1.0)
+    assert parts_read(str(tmp_path / "marks")) == {"tree"}
+
+
+def test_a_check_of_one_command_marks_the_commands(tmp_path: Path) -> None:
+    """A check that reads one state's command is noted as reading the commands."""
+    tracked(_reads_command, CFG.variant, str(tmp_path / "marks"), 1.0)
+    assert parts_read(str(tmp_path / "marks")) == {"commands"}
+
+
+def test_a_mutant_changes_the_part_it_slips_in() -> None:
+    """A tree slip changes the tree, a velocity-law slip the commands, an Eq. 5 slip the distances."""
+    by_part = {
+        m.part: changed_parts(ORIGINAL, m.mutated)
+        for m in pipeline_mutants(CFG.variant, ORIGINAL, CFG.params, CFG.law, CFG.policy)
+    }
+    assert (by_part["tree"], by_part["command"], by_part["distance[0]"]) == ({"tree"}, {"commands"}, {"distances"})
+
+
+def _obligation(oid: str) -> Obligation:
+    return Obligation(id=oid, kind="smt", statement=oid, role="requirement", variant=CFG.variant, check=_reads_tree)
+
+
+def test_a_mutant_is_judged_only_by_the_obligations_that_read_what_it_changes() -> None:
+    """Of obligations reading the tree, the commands or nothing, a command slip is judged by the second only."""
+    obs = [_obligation(i) for i in ("SUP-A", "CMD-B", "EQ-C")]
+    reads = {
+        "SUP-A@corrected": frozenset({"tree"}),
+        "CMD-B@corrected": frozenset({"tree", "commands"}),
+        "EQ-C@corrected": frozenset(),
+    }
+    results = {k: Result(k.split("@")[0], "smt", CFG.variant, "requirement", Verdict.proved, 1.0, k) for k in reads}
+    base = Baseline(results, reads)
+    assert [ob.id for ob in base.oracles(obs, frozenset({"commands"}))] == ["CMD-B"]
