@@ -1,5 +1,6 @@
-"""``navproof mutate``: how many one-slip bugs of a controller the evidence (``prove`` plus ``check``'s
-falsification budget) catches, per layer, with every survivor's distinguishing witness.
+"""``navproof mutate``: how many one-slip bugs of a controller (a built-in variant or a user's tree
+file, ``--controller``) the evidence (``prove`` plus ``check``'s falsification budget) catches, per
+layer, with every survivor's distinguishing witness.
 
 Score = killed / (mutants not proved equivalent); a mutant whose equivalence is unknown stays in
 the denominator. Exit 0 when every non-equivalent mutant is killed, 1 otherwise, 2 usage errors.
@@ -123,7 +124,8 @@ def run(args: argparse.Namespace) -> int:
     original = pipeline(cfg.variant, cfg.params, cfg.law, cfg.policy)
 
     def wanted(mutant_id: str) -> bool:
-        return not args.only or any(fnmatch.fnmatchcase(mutant_id, pat) for pat in args.only)
+        # An id names itself: a distance mutant's "[0]" is no character class.
+        return not args.only or any(mutant_id == pat or fnmatch.fnmatchcase(mutant_id, pat) for pat in args.only)
 
     mutants = [m for m in pipeline_mutants(cfg.variant, original, cfg.params, cfg.law, cfg.policy, layers) if wanted(m.id)]
     sims = [m for m in SIM_MUTANTS if "sim" in layers and wanted(m.id)]

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import tempfile
 import traceback
 from collections.abc import Sequence
@@ -161,13 +162,26 @@ def _asked(ob: Obligation, budget_s: float) -> Outcome:
         return Outcome(Verdict.error, message=f"{type(exc).__name__}: {exc} [{traceback.format_exc(limit=2).splitlines()[-1]}]")
 
 
+def _in_domain(domain: str, w: MutationWitness, params: Params) -> bool:
+    """Whether the distinguishing input lies in a property's input domain (``spec.properties.DOMAINS``)."""
+    if domain == "double":
+        return True
+    rm = params.range_max_m
+    readings = (0.0 <= d <= rm or (domain == "nonfinite" and not math.isfinite(d)) for d in w.ranges_m)
+    return all(readings) and w.rho_m >= 0.0
+
+
+def _domain(ob: Obligation) -> str:
+    """An oracle's input domain: its catalogue entry's, else a sonar's (the closed-loop searches)."""
+    prop = SUPERVISOR_PROPERTIES.get(ob.id) or COMMAND_PROPERTIES.get(ob.id)
+    return prop.domain if prop is not None else "sonar"
+
+
 def _shown(ob: Obligation, w: MutationWitness, params: Params) -> bool:
     """Whether the distinguishing input already shows the mutant breaking ``ob``, a ``never``
     property of the supervisor (its premise holds there and the mutant picks a forbidden state)."""
     prop = SUPERVISOR_PROPERTIES.get(ob.id)
-    if prop is None or prop.claims is None:
-        return False
-    if prop.domain == "sonar" and not (all(0.0 <= d <= params.range_max_m for d in w.ranges_m) and w.rho_m >= 0.0):
+    if prop is None or prop.claims is None or not _in_domain(prop.domain, w, params):
         return False
     state = State(w.mutant.state)
     at = Witness(w.ranges_m, w.rho_m, params)
@@ -177,17 +191,20 @@ def _shown(ob: Obligation, w: MutationWitness, params: Params) -> bool:
 
 def guided(oracles: Sequence[Obligation], witness: MutationWitness | None, params: Params) -> list[Obligation]:
     """The oracles in the order the equivalence witness suggests (stable otherwise): first the
-    supervisor's properties the witness already breaks; then, where the mutant picks another state,
-    the supervisor's properties; where it picks the same state with another command, the
-    command-level properties and the equations of the law. Restatements stay last."""
+    supervisor's properties the witness already breaks, then those whose input domain holds the
+    witness (a property of valid readings cannot see a slip that only a NaN shows); within each,
+    where the mutant picks another state, the supervisor's properties first, where it picks the
+    same state with another command, the command-level properties and the law's equations first.
+    Restatements stay last."""
     if witness is None:
         return list(oracles)
     first = "SUP-" if witness.original.state != witness.mutant.state else "CMD-"
-    rank = {first: 1, "IMPL-": 2} if first == "CMD-" else {first: 1, "CMD-": 2}
+    rank = {first: 0, "IMPL-": 1} if first == "CMD-" else {first: 0, "CMD-": 1}
     shown = {key(ob) for ob in oracles if first == "SUP-" and not restates(ob.id) and _shown(ob, witness, params)}
 
-    def order(ob: Obligation) -> tuple[bool, int]:
-        return restates(ob.id), 0 if key(ob) in shown else next((r for p, r in rank.items() if ob.id.startswith(p)), 3)
+    def order(ob: Obligation) -> tuple[bool, bool, bool, int]:
+        prefix = next((r for p, r in rank.items() if ob.id.startswith(p)), 2)
+        return restates(ob.id), key(ob) not in shown, not _in_domain(_domain(ob), witness, params), prefix
 
     return sorted(oracles, key=order)
 
