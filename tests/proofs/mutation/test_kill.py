@@ -62,3 +62,11 @@ def test_law_slip_survives_a_tree_property_with_a_witness(base: Baseline) -> Non
     verdict, details, witness = _judge(_mutant("command", "", "v[state]: v_max_mps +5%"), base, base.oracles(ORACLES))
     assert verdict is Verdict.survived and not details.kills and details.oracles == 2
     assert isinstance(witness, MutationWitness) and witness.original.v_mps != witness.mutant.v_mps
+
+
+def test_dropping_the_invalid_reading_guard_is_killed_by_the_fail_safe_requirement() -> None:
+    """Without the guard a NaN reading drives the robot: CMD-INVALID-STOP, the fail-safe requirement over (v, omega), kills it."""
+    oracles = [ob for ob in proof_obligations(select("corrected")) if ob.id == "CMD-INVALID-STOP"]
+    base = baseline(oracles, CFG.variant, lambda _: BUDGET_S, jobs=1)
+    verdict, details, _ = _judge(_mutant("tree", "", "removed, else kept"), base, oracles)
+    assert verdict is Verdict.killed and [k.id for k in details.kills] == ["CMD-INVALID-STOP"]

@@ -106,7 +106,7 @@ def test_a_nan_goal_bearing_stops_the_shipped_corrected_controller() -> None:
 
 @pytest.mark.parametrize("pid", ["CMD-NO-FORWARD-IN-ZONE", "CMD-INVALID-STOP", "CMD-PAUSE-STOP"])
 def test_the_restating_command_properties_are_proved_for_corrected(pid: str) -> None:
-    """The near-tautologies over the command are proved (unsat) for the shipped corrected pipeline."""
+    """The fail-safe, zone and pause properties over the command are proved (unsat) for the shipped corrected pipeline."""
     out = decide_command(BY_ID[pid], _shipped(), CORRECTED.params, BUDGET_S)
     assert out.verdict is Verdict.proved, out.message
 
