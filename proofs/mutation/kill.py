@@ -189,16 +189,19 @@ def _shown(ob: Obligation, w: MutationWitness, params: Params) -> bool:
     return any(state in c.states and holds(c.when, at) for c in claims)
 
 
-def guided(oracles: Sequence[Obligation], witness: MutationWitness | None, params: Params) -> list[Obligation]:
+def guided(
+    oracles: Sequence[Obligation], witness: MutationWitness | None, params: Params, parts: frozenset[str] = frozenset({"tree"})
+) -> list[Obligation]:
     """The oracles in the order the equivalence witness suggests (stable otherwise): first the
     supervisor's properties the witness already breaks, then those whose input domain holds the
     witness (a property of valid readings cannot see a slip that only a NaN shows); within each,
-    where the mutant picks another state, the supervisor's properties first, where it picks the
-    same state with another command, the command-level properties and the law's equations first.
-    Restatements stay last."""
+    where a tree slip (``parts``: what the mutant changes) picks another state, the supervisor's
+    properties first; otherwise the command-level properties and the law's equations first (they
+    state their premises over Eq. 5 as written, so they see a slip in the distances that the
+    supervisor's properties, stated over the D_i the pipeline computes, do not). Restatements stay last."""
     if witness is None:
         return list(oracles)
-    first = "SUP-" if witness.original.state != witness.mutant.state else "CMD-"
+    first = "SUP-" if witness.original.state != witness.mutant.state and "tree" in parts else "CMD-"
     rank = {first: 0, "IMPL-": 1} if first == "CMD-" else {first: 0, "CMD-": 1}
     shown = {key(ob) for ob in oracles if first == "SUP-" and not restates(ob.id) and _shown(ob, witness, params)}
 
@@ -266,9 +269,10 @@ def judge(
     details = MutationDetails(m.layer, m.part, m.operator, m.path, m.description, eq.status, eq.note)
     if eq.status == EQUIVALENT:
         return Outcome(Verdict.equivalent, message=eq.note, details=details)
-    seeing = base.oracles(oracles, changed_parts(original, m.mutated))
+    parts = changed_parts(original, m.mutated)
+    seeing = base.oracles(oracles, parts)
     with substituted(m.variant, m.apply):
-        tally = _ask(guided(seeing, eq.witness, m.params), base, budget_of, every_oracle)
+        tally = _ask(guided(seeing, eq.witness, m.params, parts), base, budget_of, every_oracle)
     details = tally.into(details)
     if tally.kills:
         return Outcome(Verdict.killed, eq.witness, f"killed by {tally.kills[0].id}: {tally.kills[0].evidence}", details)
