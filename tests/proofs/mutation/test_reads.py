@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
+from functools import partial
 from pathlib import Path
 
-from proofs.mutation.kill import Baseline, guided
+from proofs.mutation.kill import Baseline, baseline, guided
 from proofs.mutation.mutant import pipeline_mutants
 from proofs.mutation.reads import changed_parts, parts_read, tracked
 from proofs.obligation import Obligation, Outcome
@@ -84,3 +86,22 @@ def test_a_property_the_witness_breaks_is_asked_first() -> None:
     w = _witness((1.0, 1.0, 5.0, 0.75, 0.75, 5.0, 5.0, 5.0), "TurnRight", "TurnLeft")
     obs = [_obligation(i) for i in ("SUP-PAUSE-ZONE", "SUP-REACH-PAUSE", "SUP-TURN-MORE-OPEN")]
     assert [ob.id for ob in guided(obs, w, CFG.params)][0] == "SUP-TURN-MORE-OPEN"
+
+
+def _counted(verdict: Verdict, folder: str, budget_s: float) -> Outcome:
+    """A check that leaves one file per run in ``folder``."""
+    runs = Path(folder)
+    runs.mkdir(exist_ok=True)
+    (runs / str(len(list(runs.iterdir())))).touch()
+    return Outcome(verdict)
+
+
+def test_the_cache_keeps_decided_verdicts_and_asks_undecided_ones_again(tmp_path: Path) -> None:
+    """A second baseline of the same source reruns only the obligation the first left unknown."""
+    obs = [
+        replace(_obligation(oid), check=partial(_counted, verdict, str(tmp_path / oid)))
+        for oid, verdict in (("SUP-A", Verdict.proved), ("SUP-B", Verdict.unknown))
+    ]
+    for _ in range(2):
+        baseline(obs, CFG.variant, lambda _: 10.0, jobs=1, cache=tmp_path / "cache")
+    assert [len(list((tmp_path / oid).iterdir())) for oid in ("SUP-A", "SUP-B")] == [1, 2]
