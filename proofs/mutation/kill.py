@@ -276,6 +276,9 @@ def judge(
     details = tally.into(details)
     if tally.kills:
         return Outcome(Verdict.killed, eq.witness, f"killed by {tally.kills[0].id}: {tally.kills[0].evidence}", details)
+    if tally.undecided:  # an oracle that timed out might have killed it: not a survivor
+        names = ", ".join(f"{u.id} ({u.mutant.value})" for u in tally.undecided)
+        return Outcome(Verdict.unknown, eq.witness, f"no honest oracle refuted it, but {names} did not decide", details)
     why = f"no honest oracle of the {len(seeing)} that read what it changes refuted it"
     if tally.restated:
         why += f"; only a restatement of the rules refuted it ({', '.join(r.id for r in tally.restated)}), which does not count"

@@ -6,12 +6,13 @@ import pytest
 
 from proofs.mutation.kill import Baseline, baseline, judge
 from proofs.mutation.mutant import PipelineMutant, pipeline_mutants
-from proofs.obligation import Obligation
+from proofs.obligation import Obligation, Outcome
 from proofs.records import MutationDetails, MutationWitness
 from proofs.results import Verdict
 from proofs.run.catalogue import proof_obligations
 from spec.configs import CONFIGS, select
 from spec.pipeline import pipeline
+from spec.supervisor import supervisor_tree, written_tree
 
 CFG = CONFIGS["corrected"]
 ORIGINAL = pipeline(CFG.variant, CFG.params, CFG.law, CFG.policy)
@@ -70,3 +71,17 @@ def test_dropping_the_invalid_reading_guard_is_killed_by_the_fail_safe_requireme
     base = baseline(oracles, CFG.variant, lambda _: BUDGET_S, jobs=1)
     verdict, details, _ = _judge(_mutant("tree", "", "removed, else kept"), base, oracles)
     assert verdict is Verdict.killed and [k.id for k in details.kills] == ["CMD-INVALID-STOP"]
+
+
+def _undecided_on_mutants(budget_s: float) -> Outcome:
+    """Proved on the original tree, undecided (a timeout) on any other."""
+    mutated = supervisor_tree(CFG.variant, CFG.params) != written_tree(CFG.variant, CFG.params)
+    return Outcome(Verdict.unknown if mutated else Verdict.proved)
+
+
+def test_a_mutant_an_oracle_left_undecided_is_not_a_survivor() -> None:
+    """When the only oracle that sees a mutant times out on it, the mutant is undecided, not survived."""
+    ob = Obligation(id="SUP-X", kind="smt", statement="x", role="requirement", variant=CFG.variant, check=_undecided_on_mutants)
+    base = baseline([ob], CFG.variant, lambda _: BUDGET_S, jobs=1)
+    verdict, details, _ = _judge(_mutant("tree", "EEEET", "TurnLeft -> TurnRight"), base, [ob])
+    assert verdict is Verdict.unknown and [u.id for u in details.undecided] == ["SUP-X"]
