@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import navproof
+from proofs.smt.budget import Budget
 from proofs.smt.claims import reaches, takes
 from proofs.smt.prove import encodings
 from proofs.smt.solve import FOUND, ask_witness
@@ -26,7 +26,7 @@ def _ring() -> tuple[Tree, Params]:
 def test_the_16_sonar_forward_leaf_is_reached_in_real_arithmetic() -> None:
     """The ring's Forward is reached by a real model that replays, with no IEEE search (that took minutes)."""
     tree, params = _ring()
-    a = ask_witness(reaches(tree, State.Forward), encodings(BY_ID["SUP-REACH-FORWARD"], params), time.monotonic() + 60)
+    a = ask_witness(reaches(tree, State.Forward), encodings(BY_ID["SUP-REACH-FORWARD"], params), Budget(60.0))
     assert a.status == FOUND and a.semantics == "real"
 
 
@@ -34,5 +34,5 @@ def test_a_leaf_that_needs_an_equality_is_still_reached() -> None:
     """The ring's Backward under DL == DR has no clear witness; the ordinary question still reaches it."""
     tree, params = _ring()
     encs = encodings(BY_ID["SUP-BRANCH-COVERAGE"], params)
-    answers = {path: ask_witness(takes(tree, path), encs, time.monotonic() + 60) for path, _ in leaves(tree)}
+    answers = {path: ask_witness(takes(tree, path), encs, Budget(60.0)) for path, _ in leaves(tree)}
     assert answers["EEETEE"].status == FOUND and answers["EEETEE"].semantics == "double"
