@@ -258,10 +258,12 @@ class Inputs:
     ranges_m: tuple[float, ...]
     rho_m: float
     params: Point = field(default_factory=Point)  # parameters a parametric encoding chose
+    memory: tuple[float, ...] = ()  # what a stateful controller remembered (empty: its initial memory)
 
     def line(self, digits: int = 6, sep: str = ",") -> str:
         """The input in one line."""
         out = f"ranges_m={value_line(self.ranges_m, digits, sep)} rho_m={value_line(self.rho_m, digits)}"
+        out += f" memory={value_line(self.memory, digits, sep)}" if self.memory else ""
         return out + (f" {self.params.line(digits, sep)}" if self.params.coordinates else "")
 
 

@@ -44,6 +44,7 @@ CONFIGS: dict[str, Config] = {
     "printed": Config("printed", "printed", "eq16", "paper", PAPER, ours=False),
     "prose": Config("prose", "prose", "eq16", "paper", PAPER, ours=False),
     "corrected": Config("corrected", "corrected", "arc", "sector", CORRECTED, ours=True),
+    "corrected-stateful": Config("corrected-stateful", "corrected-stateful", "arc", "sector", CORRECTED, ours=True),
     "corrected-dsred": Config("corrected-dsred", "corrected", "arc", "sector", PAPER_DSRED, ours=False),
 }
 

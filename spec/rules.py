@@ -16,7 +16,7 @@ import enum
 import struct
 from abc import ABC, abstractmethod
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, is_dataclass
 from typing import Any, Generic, TypeVar, assert_never, cast, final
 
 
@@ -147,6 +147,13 @@ class Memory:
     name: str
     initial: float  # what the slot holds before the first decision
     values: tuple[float, ...] = ()  # every value the slot may hold (empty: any)
+    # What each of ``values`` becomes in the world seen in a mirror (a latched side: its other
+    # side), in ``values`` order; empty: every value is its own image.
+    mirror: tuple[float, ...] = ()
+
+    def image(self, value: float) -> float:
+        """What ``value`` becomes when the world is mirrored left-right (itself when not listed)."""
+        return dict(zip(self.values, self.mirror)).get(value, value)
 
 
 @dataclass(frozen=True)
@@ -663,6 +670,25 @@ def leaves(tree: Tree) -> list[tuple[str, Leaf]]:
 def branches(tree: Tree) -> list[tuple[str, Branch]]:
     """Every branch node with its path."""
     return [(s.path, s.branch) for s in sites(tree) if s.branch is not None]
+
+
+def memory_nodes(tree: Tree) -> tuple[Memory, ...]:
+    """The Memory nodes the tree reads, by slot (empty for a memoryless tree)."""
+    found: dict[int, Memory] = {}
+    seen: set[int] = set()
+    stack: list[object] = [tree]
+    while stack:
+        x = stack.pop()
+        if id(x) in seen:
+            continue
+        seen.add(id(x))
+        if isinstance(x, Memory):
+            found[x.index] = x
+        elif isinstance(x, tuple):
+            stack.extend(x)
+        elif is_dataclass(x) and not isinstance(x, type):
+            stack.extend(getattr(x, f.name) for f in fields(x))
+    return tuple(found[i] for i in sorted(found))
 
 
 def comparisons(tree: Tree) -> tuple[Cmp, ...]:

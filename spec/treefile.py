@@ -61,9 +61,10 @@ FORMAT = "navproof-tree"
 VERSION = 1
 
 TOP_KEYS = ("format", "version", "name", "description", "law", "policy", "memory", "quantities", "conditions", "rules")
-#: Keys of one memory slot: its value before the first decision, every value it may hold, and
-#: what it holds after each state's decision (a state not named keeps the slot's value).
-MEMORY_KEYS = ("initial", "values", "next")
+#: Keys of one memory slot: its value before the first decision, every value it may hold, what
+#: it holds after each state's decision (a state not named keeps the slot's value), and the
+#: mirror image of each value (a left-right symmetry; omitted: every value is its own image).
+MEMORY_KEYS = ("initial", "values", "next", "mirror")
 #: The velocity law and direction policy a user's controller runs with unless its file names others.
 DEFAULT_LAW, DEFAULT_POLICY = "arc", "sector"
 #: Comparison keys and the operator each stands for.
@@ -197,7 +198,7 @@ class Builder:
         path = f"memory.{name}"
         spec = self.memory[name]
         if not isinstance(spec, Mapping) or set(spec) - set(MEMORY_KEYS) or not {"initial", "values"} <= set(spec):
-            self.fail(path, f"expected a table with initial, values and optionally next; got {spec!r}")
+            self.fail(path, f"expected a table with initial, values and optionally next and mirror; got {spec!r}")
         if name in BUILTIN_NAMES or name in PARAMETERS or name in self.quantities:
             self.fail(path, f"{name!r} is already a quantity or built-in name")
         values = spec["values"]
@@ -205,7 +206,11 @@ class Builder:
             self.fail(f"{path}.values", f"expected a non-empty list of numbers, got {values!r}")
         if not _is_number(spec["initial"]) or spec["initial"] not in values:
             self.fail(f"{path}.initial", f"expected one of values={values!r}, got {spec['initial']!r}")
-        return Memory(i, name, float(spec["initial"]), tuple(float(v) for v in values))
+        mirror = spec.get("mirror", values)
+        if not isinstance(mirror, list) or not all(_is_number(v) for v in mirror) or sorted(mirror) != sorted(values):
+            self.fail(f"{path}.mirror", f"expected the image of each of values={values!r}, a permutation of them; got {mirror!r}")
+        image = () if mirror == values else tuple(float(v) for v in mirror)
+        return Memory(i, name, float(spec["initial"]), tuple(float(v) for v in values), image)
 
     def memory_slots(self) -> tuple[MemorySlot, ...]:
         out = []
@@ -512,6 +517,7 @@ def schema() -> dict[str, Any]:
             "initial": {"type": "number"},
             "values": {"type": "array", "items": {"type": "number"}, "minItems": 1},
             "next": {"type": "object", "propertyNames": {"enum": list(LEAVES)}, "additionalProperties": {"$ref": "#/$defs/expr"}},
+            "mirror": {"type": "array", "items": {"type": "number"}, "description": "the mirror image of each value"},
         },
         "required": ["initial", "values"],
         "additionalProperties": False,

@@ -18,7 +18,7 @@ from proofs.records import Behaviour
 from proofs.smt.replay import Witness, holds, replay
 from proofs.smt.term import TreeTerm
 from spec.properties import BY_ID, Never, Property
-from spec.rules import State, Tree
+from spec.rules import State, Tree, memory_nodes
 from spec.supervisor import Quantities
 
 
@@ -173,18 +173,23 @@ def not_exactly_one(tree: Tree) -> Question:
 def mirror_breaks(tree: Tree) -> Question:
     """Is there an input whose mirror image is not decided as the mirrored state (both forms)?"""
 
+    slots = memory_nodes(tree)
+
     def formula(enc: Encoding) -> z3.BoolRef:
+        # A stateful tree's mirror image remembers the mirror image of its memory (Memory.mirror),
+        # over the values its slots may hold (what proofs.smt.bmc proves it keeps to).
         out = []
         for t, tm in zip(enc.terms(tree), enc.terms(tree, mirrored=True)):
             out.append(z3.Or([z3.And(t.is_state(s), z3.Not(tm.is_state(s.mirrored))) for s in State]))
+            out += [t.memory_domain(), tm.memory_domain()]
         return z3.And(out)
 
     def shows(w: Witness) -> bool:
-        a, b = replay(tree, w), replay(tree, w.mirrored())
+        a, b = replay(tree, w), replay(tree, w.mirrored(slots))
         return b.scalar_state is not a.scalar_state.mirrored and b.batch_state is not a.batch_state.mirrored
 
     def describe(w: Witness) -> Behaviour:
-        return replace(_states(tree, w), mirrored_state=replay(tree, w.mirrored()).scalar_state.value)
+        return replace(_states(tree, w), mirrored_state=replay(tree, w.mirrored(slots)).scalar_state.value)
 
     return Question("mirror", formula, shows, describe, tree, mirrored=True)
 

@@ -283,7 +283,7 @@ class DoubleEncoding:
     def terms(self, tree: Tree, mirrored: bool = False) -> list[TreeTerm]:
         """The tree at the point (or its mirror), once per form whose ``min`` can differ."""
         p = self.mirror if mirrored else self.point
-        return [TreeTerm(tree, DoubleArithmetic(p, self.values, f, self._bounded)) for f in self.flavours]
+        return [TreeTerm(tree, DoubleArithmetic(p, self.values, f, self._bounded), mirrored) for f in self.flavours]
 
     def constraints(self) -> list[z3.BoolRef]:
         """Side constraints of every point made so far."""

@@ -22,7 +22,7 @@ from proofs.smt.reals import RealArithmetic, RealEncoding
 from proofs.smt.replay import Witness
 from proofs.smt.term import TreeTerm
 from spec.derived import eq5_constants
-from spec.rules import Cmp, Tree, comparisons, cond_text
+from spec.rules import Cmp, Tree, comparisons, cond_text, memory_nodes
 
 #: The margins asked for, widest first (metres); the first that gives a replaying witness wins.
 LADDER = (0.10, 0.05, 0.025, 0.01, 0.001)
@@ -49,13 +49,19 @@ def keeps(enc: Encoding, question: Question, margin_m: float) -> z3.BoolRef:
     return z3.And(out)
 
 
-def _points(w: Witness, mirrored: bool) -> list[Witness]:
-    return [w, w.mirrored()] if mirrored else [w]
+def _points(tree: Tree, w: Witness, mirrored: bool) -> list[Witness]:
+    return [w, w.mirrored(memory_nodes(tree))] if mirrored else [w]
+
+
+def _remembered(tree: Tree, w: Witness) -> dict[int, float]:
+    """What each memory slot the tree reads held at the witness (its initial value when the
+    witness names no memory)."""
+    return {n.index: (w.memory[n.index] if w.memory else n.initial) for n in memory_nodes(tree)}
 
 
 def _exact_gaps(tree: Tree, w: Witness) -> list[tuple[float, Cmp]]:
     """|a - b| of every comparison at the witness, exactly (readings as the exact rationals of
-    their doubles, Eq. 5 as an exact square root)."""
+    their doubles, Eq. 5 as an exact square root, the memory as the witness remembered it)."""
     enc = RealEncoding(w.params)
     t = TreeTerm(tree, RealArithmetic(enc.point, enc.env, w.params))
     k, c = eq5_constants(w.params)
@@ -64,9 +70,11 @@ def _exact_gaps(tree: Tree, w: Witness) -> list[tuple[float, Cmp]]:
         d = Fraction(float(v))
         pairs.append((enc.point.U[i], z3.Sqrt(z3.RealVal(d * d + Fraction(k[i]) + 2 * d * Fraction(c[i])))))
     pairs.append((enc.point.rho, z3.RealVal(Fraction(float(w.rho)))))
+    diffs = [t.expr(cmp.a) - t.expr(cmp.b) for cmp in comparisons(tree)]  # makes the memory variables
+    pairs += [(enc.env.memory[i], z3.RealVal(Fraction(v))) for i, v in _remembered(tree, w).items() if i in enc.env.memory]
     out = []
-    for cmp in comparisons(tree):
-        v = z3.simplify(z3.substitute(t.expr(cmp.a) - t.expr(cmp.b), *pairs))
+    for cmp, diff in zip(comparisons(tree), diffs):
+        v = z3.simplify(z3.substitute(diff, *pairs))
         v = v.approx(30) if z3.is_algebraic_value(v) else v
         out.append((abs(float(Fraction(v.numerator_as_long(), v.denominator_as_long()))), cmp))
     return out
@@ -78,6 +86,8 @@ def _double_gaps(tree: Tree, w: Witness) -> list[tuple[float, Cmp]]:
     enc = DoubleEncoding(w.params, "double", exact=True)
     t = TreeTerm(tree, DoubleArithmetic(enc.point, enc.values, "python"))
     pairs = [*((x, fp(float(v))) for x, v in zip(enc.point.d, w.ranges)), (enc.point.rho, fp(float(w.rho)))]
+    arith = t.arith
+    pairs += [(arith.memory(i, ()), fp(v)) for i, v in _remembered(tree, w).items()]
     out = []
     for cmp in comparisons(tree):
         a, b = (to_float(z3.simplify(z3.substitute(t.expr(e), *pairs))) for e in (cmp.a, cmp.b))
@@ -88,8 +98,8 @@ def _double_gaps(tree: Tree, w: Witness) -> list[tuple[float, Cmp]]:
 
 def measure(tree: Tree, w: Witness, mirrored: bool = False) -> tuple[float, float, str]:
     """(exact margin, double margin, the nearest comparison as pseudocode) of a witness."""
-    exact = [g for p in _points(w, mirrored) for g in _exact_gaps(tree, p)]
-    double = [g for p in _points(w, mirrored) for g in _double_gaps(tree, p)]
+    exact = [g for p in _points(tree, w, mirrored) for g in _exact_gaps(tree, p)]
+    double = [g for p in _points(tree, w, mirrored) for g in _double_gaps(tree, p)]
     if not exact:
         return math.inf, math.inf, ""
     gap, cmp = min(exact, key=lambda g: g[0])

@@ -58,7 +58,7 @@ class RealParams:
     threshold: z3.ArithRef
     constraints: list[z3.BoolRef] = field(default_factory=list)
     free: dict[str, z3.ArithRef] = field(default_factory=dict)  # Params field -> variable
-    memory: dict[tuple[str, int], z3.ArithRef] = field(default_factory=dict)  # (point tag, slot) -> variable
+    memory: dict[int, z3.ArithRef] = field(default_factory=dict)  # slot -> variable, shared by every point
 
 
 def fixed_params(params: Params) -> RealParams:
@@ -278,14 +278,15 @@ class RealArithmetic:
 
     def memory(self, i: int, values: tuple[float, ...]) -> z3.ArithRef:
         # Every value the slot may hold: a claim proved here holds whatever the controller
-        # remembered, and a witness says which memory it needs (Witness.memory).
-        key = (self.point.tag, i)
-        if key not in self.env.memory:
-            m = z3.Real(f"{self.point.tag}m{i}")
+        # remembered, and a witness says which memory it needs (Witness.memory). One variable
+        # per slot for every point: a second point (the mirror image) is the same controller at
+        # the same tick, and sees that memory through the slot's mirror (TreeTerm).
+        if i not in self.env.memory:
+            m = z3.Real(f"m{i}")
             if values:
                 self.env.constraints.append(z3.Or([m == rational(v) for v in values]))
-            self.env.memory[key] = m
-        return self.env.memory[key]
+            self.env.memory[i] = m
+        return self.env.memory[i]
 
     def mul(self, a: z3.ArithRef, b: z3.ArithRef) -> z3.ArithRef:
         return a * b
@@ -329,7 +330,7 @@ class RealEncoding:
 
     def terms(self, tree: Tree, mirrored: bool = False) -> list[TreeTerm]:
         """The tree at the point (or its mirror); one term (reals have no NaN, so scalar and numpy coincide)."""
-        return [TreeTerm(tree, RealArithmetic(self.mirror if mirrored else self.point, self.env, self.params))]
+        return [TreeTerm(tree, RealArithmetic(self.mirror if mirrored else self.point, self.env, self.params), mirrored)]
 
     def constraints(self) -> list[z3.BoolRef]:
         """Side constraints of every point made so far and of the parameters."""
@@ -363,5 +364,5 @@ class RealEncoding:
                 lo, hi = image_bounds(self.params, i, bits * 4)
                 refine += [u >= z3.RealVal(lo), u <= z3.RealVal(hi)]
             ranges.append(reading_for(self.params, i, value))
-        memory = tuple(float(ev(m)) for (tag, _), m in sorted(self.env.memory.items()) if tag == self.point.tag)
+        memory = tuple(float(ev(m)) for _, m in sorted(self.env.memory.items()))
         return Witness(tuple(ranges), float(ev(self.point.rho)), params, tuple(self.env.free), memory), refine

@@ -7,7 +7,7 @@ claimed behaviour in both of its forms. Everything here is plain floats; nothing
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -16,7 +16,7 @@ import numpy as np
 from nav_impl.compile import CompiledTree, compile_tree
 from proofs.records import Coordinate, Inputs, Point
 from spec.params import Params
-from spec.rules import Branch, Cond, Leaf, State, Tree
+from spec.rules import Branch, Cond, Leaf, Memory, State, Tree
 
 
 @dataclass(frozen=True)
@@ -32,12 +32,15 @@ class Witness:
     def inputs(self) -> Inputs:
         """The witness as the results record: readings, goal distance, chosen parameters."""
         chosen = tuple(Coordinate(k, float(getattr(self.params, k))) for k in self.free_params)
-        return Inputs(self.ranges, self.rho, Point(chosen))
+        return Inputs(self.ranges, self.rho, Point(chosen), self.memory)
 
-    def mirrored(self) -> Witness:
-        """The same world seen in a mirror: reading i becomes the reading of i's mirror sensor."""
+    def mirrored(self, slots: Sequence[Memory] = ()) -> Witness:
+        """The same world seen in a mirror: reading i becomes the reading of i's mirror sensor, and
+        what each of ``slots`` (the tree's memory, by slot) remembered becomes its mirror image."""
         ranges = tuple(self.ranges[j] for j in self.params.sensors.mirror_map())
-        return Witness(ranges, self.rho, self.params, self.free_params, self.memory)
+        remembered = self.memory or tuple(n.initial for n in slots)
+        memory = tuple(n.image(v) for n, v in zip(slots, remembered)) if slots else self.memory
+        return Witness(ranges, self.rho, self.params, self.free_params, memory)
 
 
 @lru_cache(maxsize=512)

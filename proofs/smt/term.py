@@ -96,8 +96,10 @@ class _TreeTerms:
 class _Z3(Algebra[z3.ExprRef, z3.BoolRef, _TreeTerms]):
     """z3 terms in the semantics of an arithmetic."""
 
-    def __init__(self, arith: Arithmetic) -> None:
+    def __init__(self, arith: Arithmetic, mirrored_memory: bool = False) -> None:
         self.arith = arith
+        self.mirrored_memory = mirrored_memory
+        self.memory_nodes: dict[int, Memory] = {}  # every Memory node folded, by slot
 
     def dist(self, node: Dist) -> z3.ExprRef:
         return self.arith.dist(node.index)
@@ -130,7 +132,16 @@ class _Z3(Algebra[z3.ExprRef, z3.BoolRef, _TreeTerms]):
         return self.arith.bearing()
 
     def memory(self, node: Memory) -> z3.ExprRef:
-        return self.arith.memory(node.index, node.values)
+        self.memory_nodes[node.index] = node
+        m = self.arith.memory(node.index, node.values)
+        if not self.mirrored_memory or not node.mirror:
+            return m
+        # The memory as the mirror image of the world sees it: each value's image (values outside
+        # the slot's are their own image; a mirror question keeps the memory in its values).
+        out = m
+        for value, image in zip(node.values, node.mirror):
+            out = z3.If(m == self.arith.const(value), self.arith.const(image), out)
+        return out
 
     def mul(self, node: Mul, a: z3.ExprRef, b: z3.ExprRef) -> z3.ExprRef:
         return self.arith.mul(a, b)
@@ -198,10 +209,22 @@ class _Z3(Algebra[z3.ExprRef, z3.BoolRef, _TreeTerms]):
 class TreeTerm:
     """The z3 terms of rule-language expressions, conditions and one tree at one input point."""
 
-    def __init__(self, tree: Tree, arith: Arithmetic) -> None:
+    def __init__(self, tree: Tree, arith: Arithmetic, mirrored_memory: bool = False) -> None:
+        """``mirrored_memory``: every Memory node reads its slot's mirror image (``Memory.mirror``)
+        of what the arithmetic remembers: the term at a mirror image of a point."""
         self.tree = tree
         self.arith = arith
-        self._fold = Fold(_Z3(arith))
+        self._z3 = _Z3(arith, mirrored_memory)
+        self._fold = Fold(self._z3)
+
+    def memory_domain(self) -> z3.BoolRef:
+        """Every memory slot the terms made so far read holds one of its values."""
+        doms = [
+            z3.Or([self.arith.memory(i, n.values) == self.arith.const(v) for v in n.values])
+            for i, n in sorted(self._z3.memory_nodes.items())
+            if n.values
+        ]
+        return z3.And(doms) if doms else z3.BoolVal(True)
 
     def expr(self, e: Expr) -> z3.ExprRef:
         """The term of an expression."""

@@ -91,4 +91,5 @@ def test_memory_changes_an_episode() -> None:
         dec = STATEFUL.decide(d.tolist(), 3.0, 1.0, mem)
         latched.append(dec.state)
         mem = dec.memory
-    assert forgetful == [State.TurnLeft] * 3 and latched == [State.TurnRight] * 3
+    # An exactly symmetric reading backs up without a latch; latched right, it keeps turning right.
+    assert forgetful == [State.Backward] * 3 and latched == [State.TurnRight] * 3

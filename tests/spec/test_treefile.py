@@ -110,3 +110,16 @@ def test_other_version_is_refused() -> None:
         controller_from_text(
             BASE.replace("version = 1", "version = 2") + '[rules]\nif = "close"\nthen = "Pause"\nelse = "Forward"\n', "t.toml"
         )
+
+
+def test_memory_mirror_must_permute_the_values() -> None:
+    """A memory mirror that is not a permutation of the slot's values is one InputError naming memory.side.mirror."""
+    text = (TREES / "corrected-stateful.toml").read_text().replace("mirror = [1, 0, -1]", "mirror = [1, 1, -1]")
+    with pytest.raises(InputError, match=r"^t\.toml: memory\.side\.mirror: "):
+        controller_from_text(text, "t.toml").tree(CORRECTED)
+
+
+def test_memory_mirror_is_read_into_the_memory_node() -> None:
+    """corrected-stateful's latched side mirrors to the other side: the Memory node's image of 1 is -1."""
+    [slot] = load_controller(TREES / "corrected-stateful.toml").memory(CORRECTED)
+    assert slot.node.image(1.0) == -1.0 and slot.node.image(0.0) == 0.0

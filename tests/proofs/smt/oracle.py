@@ -26,12 +26,14 @@ def _eq5(d: float, k: float, c: float, rth: float) -> float:
     return min(math.sqrt(d * d + k + 2.0 * d * c), rth)
 
 
-def forms(tree: Tree, params: Params, ranges: Sequence[float], rho: float) -> tuple[State, State]:
-    """The state of the scalar and of the numpy form of ``tree`` on one input."""
+def forms(tree: Tree, params: Params, ranges: Sequence[float], rho: float, memory: Sequence[float] = ()) -> tuple[State, State]:
+    """The state of the scalar and of the numpy form of ``tree`` on one input (with what a
+    stateful tree remembered; empty: its initial memory)."""
     c = compile_tree(tree, params)
+    mem = tuple(memory) or None
     with np.errstate(over="ignore"):  # readings near 1e308 (the double domain) overflow d*d to inf
-        batch = int(c.batch(np.array([ranges]), np.array([rho]))[0])
-    return c.state(list(ranges), rho), c.leaf_states[batch]
+        batch = int(c.batch(np.array([ranges]), np.array([rho]), None if mem is None else np.array([mem]))[0])
+    return c.state(list(ranges), rho, mem), c.leaf_states[batch]
 
 
 def _view(params: Params, ranges: Sequence[float]) -> dict[str, Any]:

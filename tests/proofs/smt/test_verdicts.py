@@ -24,6 +24,8 @@ REFUTED = {
     "printed": {"SUP-NO-TURN-INTO-BLOCKED", "SUP-TURN-OPEN-SIDE", "SUP-MIRROR", "SUP-PARAMETRIC"},
     "prose": {"SUP-TOTAL", "SUP-BRANCH-COVERAGE", "SUP-MIRROR", "SUP-PARAMETRIC"},
     "corrected": set(),
+    # The latched side mirrored with the world (Memory.mirror): the whole catalogue holds.
+    "corrected-stateful": set(),
     # The D_s reduction held at D_s_min (README, "The run-time D_s reduction"); inside a passage
     # (a side nearer than w, the centre farther than both) two branches of the tree are dead.
     "corrected-dsred": {"SUP-PAUSE-CAUSE", "SUP-BACKWARD-BLOCKED", "SUP-PARAMETRIC", "SUP-BRANCH-COVERAGE"},
@@ -61,7 +63,8 @@ def test_reach_witness_replays(outcome: Get, variant: str, state: State) -> None
     w = outcome(f"SUP-REACH-{state.value.upper()}", variant).witness
     assert isinstance(w, SmtWitness) and w.inputs is not None
     assert all(0.0 <= x <= cfg.params.range_max_m for x in w.inputs.ranges_m)
-    assert forms(supervisor_tree(cfg.variant, cfg.params), cfg.params, list(w.inputs.ranges_m), w.inputs.rho_m) == (state, state)
+    tree = supervisor_tree(cfg.variant, cfg.params)
+    assert forms(tree, cfg.params, list(w.inputs.ranges_m), w.inputs.rho_m, w.inputs.memory) == (state, state)
 
 
 @pytest.mark.parametrize("variant", list(CONFIGS))
@@ -75,7 +78,9 @@ def test_coverage_details_name_every_node(outcome: Get, variant: str) -> None:
     for n in details.coverage:
         if n.reachable:
             assert n.witness is not None
-            assert c.leaf_paths[c.scalar(list(n.witness.ranges_m), n.witness.rho_m)].startswith(n.path), n.path
+            mem = n.witness.memory
+            leaf = c.scalar(list(n.witness.ranges_m), n.witness.rho_m, *((mem,) if mem else ()))
+            assert c.leaf_paths[leaf].startswith(n.path), n.path
     assert details.dead_paths == tuple(n.path for n in details.coverage if n.reachable is False)
 
 
