@@ -12,9 +12,10 @@ from spec.configs import Selected
 def proof_obligations(selected: Sequence[Selected]) -> list[Obligation]:
     """Symbolic (sympy) and SMT (z3) obligations: what ``navproof prove`` runs."""
     from proofs.smt import obligations as smt_obligations
+    from proofs.smt.bmc import obligations as bmc_obligations
     from proofs.symbolic import obligations as symbolic_obligations
 
-    return [*symbolic_obligations(selected), *smt_obligations(selected)]
+    return [*symbolic_obligations(selected), *smt_obligations(selected), *bmc_obligations(selected)]
 
 
 def search_obligations(

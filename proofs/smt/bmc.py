@@ -15,18 +15,22 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from fractions import Fraction
 from functools import partial
 
 import z3
 
+from nav_impl.compile import CompiledPipeline
+from proofs.obligation import Obligation, Outcome
+from proofs.records import Behaviour, Inputs, SmtDetails, SmtWitness
 from proofs.results import Verdict
-from proofs.smt.reals import RealArithmetic, RealParams, RealPoint, fixed_params, rational, real_point
+from proofs.smt.reals import RealArithmetic, RealParams, RealPoint, fixed_params, rational, reading_for, real_point
 from proofs.smt.term import TreeTerm
+from spec.configs import Config, Selected
 from spec.derived import zone_m
 from spec.params import Params
-from spec.pipeline import Pipeline
+from spec.pipeline import Pipeline, pipeline
 from spec.rules import Expr, State
-from spec.treefile import MemorySlot
 
 #: Ticks unrolled by default: long enough for a latch to flip twice and come back.
 DEFAULT_TICKS = 6
@@ -38,16 +42,46 @@ _PAIRS = {
 }
 
 
+#: Each check as an obligation of the catalogue: its id and the sentence it proves.
+STATEMENTS = {
+    "no-forward-backward-pingpong": (
+        "BMC-NO-FORWARD-BACKWARD",
+        "On static readings (readings, rho and xi held fixed) the stateful controller never switches between "
+        "Forward and Backward on consecutive ticks within {k} ticks, from any memory value.",
+    ),
+    "no-turn-pingpong": (
+        "BMC-NO-TURN-PINGPONG",
+        "On static readings the stateful controller never switches between TurnLeft and TurnRight on consecutive "
+        "ticks within {k} ticks, from any memory value.",
+    ),
+    "pause-releases": (
+        "BMC-PAUSE-RELEASES",
+        "On static readings with the security zone clear (every D_i >= R + D_s) and the goal not reached, the "
+        "stateful controller does not pause at any of {k} ticks, from any memory value: memory never holds a Pause.",
+    ),
+    "memory-in-domain": (
+        "BMC-MEMORY-IN-DOMAIN",
+        "On static readings the stateful controller's memory stays within its slots' declared values for {k} "
+        "ticks, from any of those values.",
+    ),
+}
+
+
 @dataclass(frozen=True)
 class BmcResult:
     """One bounded check: its name, verdict, the ticks unrolled, time spent, and a refutation's
-    trace (memory and state of each tick) or why it is unknown."""
+    trace (memory and state of each tick) or why it is unknown; a refutation's input (raw
+    readings, rho, the goal bearing and the first tick's memory)."""
 
     check: str
     verdict: Verdict
     ticks: int
     elapsed_s: float
     detail: str
+    ranges: tuple[float, ...] = ()
+    rho: float = 0.0
+    xi: float = 0.0
+    memory: tuple[float, ...] = ()
 
 
 class _TickArithmetic(RealArithmetic):
@@ -64,17 +98,25 @@ class _TickArithmetic(RealArithmetic):
 @dataclass(frozen=True)
 class _Unrolled:
     point: RealPoint
+    xi: z3.ArithRef
     memory: tuple[tuple[z3.ArithRef, ...], ...]  # memory[t] is what tick t reads (t = 0..k)
     states: tuple[z3.ArithRef, ...]  # State.code decided at tick t (t = 0..k-1)
     constraints: tuple[z3.BoolRef, ...]
+
+
+def _value(v: z3.ExprRef) -> Fraction:
+    """A model's real value as a rational (algebraic values to 60 digits)."""
+    v = v.approx(60) if z3.is_algebraic_value(v) else v
+    return Fraction(v.numerator_as_long(), v.denominator_as_long())
 
 
 def _in_domain(x: z3.ArithRef, values: Sequence[float]) -> z3.BoolRef:
     return z3.Or([x == rational(v) for v in values])
 
 
-def _next(slot: MemorySlot, state: State) -> Expr:
-    return slot.next[state.code]
+def _next(pipe: Pipeline, i: int, state: State) -> Expr:
+    # What the compiled pipeline remembers after a decision in ``state``: its command's memory.
+    return pipe.command(state).memory[i]
 
 
 def unroll(pipe: Pipeline, params: Params, ticks: int) -> _Unrolled:
@@ -91,9 +133,9 @@ def unroll(pipe: Pipeline, params: Params, ticks: int) -> _Unrolled:
     for _ in range(ticks):
         term = TreeTerm(pipe.tree, _TickArithmetic(point, env, params, memory[-1]))
         states.append(term.state_code())
-        memory.append(tuple(term.chosen(partial(_next, s)) for s in pipe.memory))
+        memory.append(tuple(term.chosen(partial(_next, pipe, i)) for i in range(len(pipe.memory))))
     cons += list(env.constraints)
-    return _Unrolled(point, tuple(memory), tuple(states), tuple(cons))
+    return _Unrolled(point, xi, tuple(memory), tuple(states), tuple(cons))
 
 
 def _claim(check: str, u: _Unrolled, pipe: Pipeline, params: Params) -> z3.BoolRef:
@@ -128,7 +170,11 @@ def check(pipe: Pipeline, params: Params, name: str, ticks: int = DEFAULT_TICKS,
     codes = [m.eval(x, model_completion=True).as_long() for x in u.states]
     trace = " -> ".join(State.from_code(c).value for c in codes)
     mem = [[str(m.eval(x, model_completion=True)) for x in row] for row in u.memory]
-    return BmcResult(name, Verdict.refuted, ticks, elapsed, f"states {trace}; memory {mem}")
+    ev = lambda x: _value(m.eval(x, model_completion=True))  # noqa: E731
+    ranges = tuple(reading_for(params, i, ev(x)) for i, x in enumerate(u.point.U))
+    memory0 = tuple(float(ev(x)) for x in u.memory[0])
+    detail = f"states {trace}; memory {mem}"
+    return BmcResult(name, Verdict.refuted, ticks, elapsed, detail, ranges, float(ev(u.point.rho)), float(ev(u.xi)), memory0)
 
 
 def check_all(pipe: Pipeline, params: Params, ticks: int = DEFAULT_TICKS, budget_s: float = 30.0) -> tuple[BmcResult, ...]:
@@ -136,4 +182,57 @@ def check_all(pipe: Pipeline, params: Params, ticks: int = DEFAULT_TICKS, budget
     return tuple(check(pipe, params, name, ticks, budget_s) for name in CHECKS)
 
 
-__all__ = ["CHECKS", "DEFAULT_TICKS", "BmcResult", "check", "check_all", "unroll"]
+def replays(cp: CompiledPipeline, r: BmcResult) -> str:
+    """The trace the compiled pipeline (scalar form) decides on a refutation's static input from its
+    memory, and whether it shows the refuted check ("" when it does not)."""
+    memory, states = r.memory, []
+    for _ in range(r.ticks):
+        run = cp.run(list(r.ranges), r.rho, r.xi, memory)
+        states.append(cp.tree.leaf_states[run.leaf])
+        memory = run.memory
+    if r.check in _PAIRS:
+        pair = set(_PAIRS[r.check])
+        shown = any({a, b} == pair for a, b in zip(states, states[1:]))
+    elif r.check == "pause-releases":
+        shown = State.Pause in states  # the model's readings keep the zone clear (the claim)
+    else:
+        shown = True  # a next memory outside the domain is the model's term, not a trace
+    return " -> ".join(s.value for s in states) if shown else ""
+
+
+def _outcome(cfg: Config, name: str, budget_s: float) -> Outcome:
+    from nav_impl.controller import compiled_pipeline
+
+    pipe = pipeline(cfg.variant, cfg.params, cfg.law, cfg.policy)
+    r = check(pipe, cfg.params, name, DEFAULT_TICKS, budget_s)
+    details = SmtDetails(questions=1, semantics=("real",), claim="consequence", claim_reason=_REASON)
+    if r.verdict is not Verdict.refuted:
+        return Outcome(r.verdict, message=f"{r.detail} ({r.elapsed_s:.2f} s)", details=details)
+    shown = replays(compiled_pipeline(cfg.variant, cfg.params, cfg.law, cfg.policy), r)
+    if not shown:
+        why = f"a model that does not replay on the compiled pipeline: {r.detail}"
+        return Outcome(Verdict.error, message=why, details=details)
+    inputs = Inputs(r.ranges, r.rho, memory=r.memory)
+    witness = SmtWitness(inputs, Behaviour(state=shown.split(" -> ")[0], leaf="", claim=shown), "real")
+    return Outcome(Verdict.refuted, witness, f"{r.detail}; replayed (xi_rad={r.xi!r}): {shown}", details)
+
+
+#: Why these are consequences, not restatements: no rule states how memory evolves across ticks.
+_REASON = "the tree and its next-memory expressions unrolled over ticks; no rule states it"
+
+
+def obligations(selected: Sequence[Selected]) -> list[Obligation]:
+    """One obligation per bounded check and selected stateful configuration (a pipeline with memory)."""
+    out = []
+    for sel in selected:
+        cfg = sel.config
+        if not pipeline(cfg.variant, cfg.params, cfg.law, cfg.policy).memory:
+            continue
+        for name in CHECKS:
+            oid, statement = STATEMENTS[name]
+            check_ = partial(_outcome, cfg, name)
+            out.append(Obligation(oid, "smt", statement.format(k=DEFAULT_TICKS), sel.role, cfg.name, check_, stage="smt"))
+    return out
+
+
+__all__ = ["CHECKS", "DEFAULT_TICKS", "STATEMENTS", "BmcResult", "check", "check_all", "obligations", "replays", "unroll"]

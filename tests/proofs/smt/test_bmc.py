@@ -6,10 +6,13 @@ from dataclasses import replace
 
 import pytest
 
+from nav_impl.compile import compile_pipeline
 from proofs.results import Verdict
-from proofs.smt.bmc import CHECKS, check
+from proofs.run.catalogue import proof_obligations
+from proofs.smt.bmc import CHECKS, STATEMENTS, check, replays
+from spec.configs import select
 from spec.params import CORRECTED
-from spec.pipeline import pipeline
+from spec.pipeline import Pipeline, pipeline
 from spec.rules import Const, State
 
 STATEFUL = pipeline("corrected-stateful", CORRECTED, "arc", "sector")
@@ -21,20 +24,37 @@ def test_stateful_variant_passes_every_bounded_check(name: str) -> None:
     assert check(STATEFUL, CORRECTED, name, ticks=4).verdict is Verdict.proved
 
 
+def _remembering(pipe: Pipeline, changes: dict[State, float]) -> Pipeline:
+    """``pipe`` whose one memory slot holds ``changes[state]`` after a decision in that state."""
+    slot = pipe.memory[0]
+    nxt = [Const(changes[s]) if s in changes else e for s, e in zip(State, slot.next)]
+    commands = tuple(replace(c, memory=(nxt[c.state.code],)) for c in pipe.commands)
+    return replace(pipe, memory=(replace(slot, next=tuple(nxt)),), commands=commands)
+
+
 def test_a_toggling_latch_is_refuted_as_turn_pingpong() -> None:
     """A latch that remembers the opposite side of each turn flips TurnLeft/TurnRight on a tie: refuted."""
-    slot = STATEFUL.memory[0]
-    nxt = list(slot.next)
-    nxt[State.TurnLeft.code], nxt[State.TurnRight.code] = Const(-1.0), Const(1.0)
-    toggling = replace(STATEFUL, memory=(replace(slot, next=tuple(nxt)),))
+    toggling = _remembering(STATEFUL, {State.TurnLeft: -1.0, State.TurnRight: 1.0})
     r = check(toggling, CORRECTED, "no-turn-pingpong", ticks=3)
     assert r.verdict is Verdict.refuted and ("TurnLeft -> TurnRight" in r.detail or "TurnRight -> TurnLeft" in r.detail)
 
 
 def test_a_latch_outside_its_values_is_refuted() -> None:
     """A next memory outside the slot's declared values is refuted by the domain check."""
-    slot = STATEFUL.memory[0]
-    nxt = list(slot.next)
-    nxt[State.TurnLeft.code] = Const(2.0)
-    bad = replace(STATEFUL, memory=(replace(slot, next=tuple(nxt)),))
+    bad = _remembering(STATEFUL, {State.TurnLeft: 2.0})
     assert check(bad, CORRECTED, "memory-in-domain", ticks=2).verdict is Verdict.refuted
+
+
+def test_bounded_checks_are_obligations_of_stateful_configurations_only() -> None:
+    """prove's catalogue has one BMC-* obligation per bounded check for corrected-stateful and none for a memoryless one."""
+    obs = [o for o in proof_obligations(select("all")) if o.id.startswith("BMC-")]
+    assert sorted(o.id for o in obs) == sorted(oid for oid, _ in STATEMENTS.values())
+    assert {o.variant for o in obs} == {"corrected-stateful"} and {o.kind for o in obs} == {"smt"}
+
+
+def test_a_refutation_replays_on_the_compiled_pipeline() -> None:
+    """A toggling latch's turn ping-pong, decoded to raw readings, replays on its compiled pipeline."""
+    toggling = _remembering(STATEFUL, {State.TurnLeft: -1.0, State.TurnRight: 1.0})
+    r = check(toggling, CORRECTED, "no-turn-pingpong", ticks=3)
+    trace = replays(compile_pipeline(toggling, CORRECTED), r)
+    assert "TurnLeft -> TurnRight" in trace or "TurnRight -> TurnLeft" in trace
