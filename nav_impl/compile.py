@@ -295,13 +295,13 @@ class Batch:
     xi: NDArray[np.float64]
     ops: Ops = NUMPY
     named: dict[object, NDArray[Any]] = field(default_factory=dict)
-    m: NDArray[np.float64] | None = None  # memory [M] or [B, M]; None: every slot's initial value
+    m: Any = None  # memory [M] or [B, M], read through ``ops.memory``; None: every slot's initial value
 
 
-def make_batch(d: ArrayLike, rho: ArrayLike, xi: ArrayLike, n: int, ops: Ops = NUMPY, m: ArrayLike | None = None) -> Batch:
-    """A batch of ``n``-reading rows with the operators ``ops`` (which read the inputs) and, for a
-    stateful pipeline, the memory of every row (numpy operators only)."""
-    return Batch(*ops.inputs(d, rho, xi, n), ops=ops, m=None if m is None else np.asarray(m, dtype=float))
+def make_batch(d: ArrayLike, rho: ArrayLike, xi: ArrayLike, n: int, ops: Ops = NUMPY, m: Any = None) -> Batch:
+    """A batch of ``n``-reading rows with the operators ``ops`` (which read the inputs and, for a
+    stateful pipeline, the memory of every row)."""
+    return Batch(*ops.inputs(d, rho, xi, n), ops=ops, m=m)
 
 
 _Column = Callable[[Batch], NDArray[Any]]
@@ -374,7 +374,7 @@ class _BatchGen(Algebra[_Column, _Column, _BatchTree]):
         def column(b: Batch) -> NDArray[Any]:
             if b.m is None:
                 return b.ops.full(b.d, node.initial)
-            return np.broadcast_to(np.atleast_2d(b.m)[:, node.index], b.d.shape[:1])
+            return b.ops.memory(b.d, b.m, node.index)
 
         return column
 

@@ -294,12 +294,14 @@ class Output:
     v_mps: float
     omega_radps: float
     error: str = ""
+    memory: tuple[float, ...] = ()  # what a stateful controller remembers after the decision
 
     def line(self) -> str:
         """The output in one line."""
         if self.error:
             return f"raises={self.error}"
-        return f"state={self.state} v_mps={value_line(self.v_mps, 17)} omega_radps={value_line(self.omega_radps, 17)}"
+        mem = f" memory={value_line(self.memory, 17)}" if self.memory else ""
+        return f"state={self.state} v_mps={value_line(self.v_mps, 17)} omega_radps={value_line(self.omega_radps, 17)}{mem}"
 
 
 @dataclass(frozen=True)
@@ -314,12 +316,14 @@ class Distinguishing:
     xi_rad: float
     code: Output
     model: Output
+    memory: tuple[float, ...] = ()  # what the stateful controller remembered before the decision
 
     def line(self) -> str:
         """The distinguishing input and both outputs in one line."""
+        mem = f"memory={value_line(self.memory, 17)} " if self.memory else ""
         return (
             f"form={self.form} differs={self.output} ranges_m={value_line(self.ranges_m, 17)} "
-            f"rho_m={value_line(self.rho_m, 17)} xi_rad={value_line(self.xi_rad, 17)} "
+            f"rho_m={value_line(self.rho_m, 17)} xi_rad={value_line(self.xi_rad, 17)} {mem}"
             f"code: {self.code.line()} model: {self.model.line()}"
         )
 

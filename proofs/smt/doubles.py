@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 import struct
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -32,7 +32,7 @@ from proofs.smt.term import TreeTerm, expr_term
 from spec.derived import eq5_constants, param_values
 from spec.params import Params
 from spec.pipeline import Pipeline, eq5_distance
-from spec.rules import Tree
+from spec.rules import Expr, State, Tree
 
 F64 = z3.Float64()
 RNE = z3.RNE()
@@ -352,6 +352,13 @@ class PipelineTerms:
     state: z3.ArithRef
     v: z3.FPRef
     omega: z3.FPRef
+    memory: tuple[z3.FPRef, ...] = ()  # a stateful pipeline's memory inputs: any double each
+    next_memory: tuple[z3.FPRef, ...] = ()  # what it remembers after the decision
+
+
+def _remembers(pipe: Pipeline, i: int) -> Callable[[State], Expr]:
+    """What memory slot i holds after a decision in each state (its command's memory)."""
+    return lambda s: pipe.command(s).memory[i]
 
 
 def pipeline_terms(
@@ -365,10 +372,13 @@ def pipeline_terms(
     function is one model), so a model found through them counts only once it replays.
     """
     enc = DoubleEncoding(params, domain, exact=exact)
-    term = TreeTerm(pipe.tree, DoubleArithmetic(enc.point, enc.values, flavour))
+    arith = DoubleArithmetic(enc.point, enc.values, flavour)
+    term = TreeTerm(pipe.tree, arith)
     return PipelineTerms(
         enc.point,
         term.state_code(),
         term.chosen(lambda s: pipe.command(s).v),
         term.chosen(lambda s: pipe.command(s).omega),
+        tuple(arith.memory(i, slot.values) for i, slot in enumerate(pipe.memory)),
+        tuple(term.chosen(_remembers(pipe, i)) for i in range(len(pipe.memory))),
     )

@@ -43,7 +43,10 @@ from spec.rules import State
 FORMS = ("scalar", "numpy")
 OUTPUTS = ("state", "v", "omega", "raises")
 EQUALITY = "bitwise, NaN equal to NaN, -0.0 distinct from 0.0"
-DOMAIN = "every IEEE double for each raw reading d_i, rho and xi (NaN, +-inf, -0.0, subnormals included)"
+DOMAIN = (
+    "every IEEE double for each raw reading d_i, rho, xi and memory slot of a stateful controller "
+    "(NaN, +-inf, -0.0, subnormals included)"
+)
 ASSUMPTIONS = (
     "tan, cos, sin and atan2 are uninterpreted and shared with the model: proved for every implementation "
     "of them (numpy's kernels may differ from math's in the last bit; each form is compared with the model "
@@ -55,6 +58,16 @@ ASSUMPTIONS = (
 MAX_ROUNDS = 40
 
 
+def outputs(pipe: Pipeline) -> tuple[str, ...]:
+    """What is compared for ``pipe``: ``OUTPUTS``, then each memory slot's next value."""
+    return (*OUTPUTS, *(f"memory[{i}]" for i in range(len(pipe.memory))))
+
+
+def _slot(output: str) -> int | None:
+    """The memory slot an output names (``memory[i]``), else None."""
+    return int(output[7:-1]) if output.startswith("memory[") else None
+
+
 @dataclass(frozen=True)
 class CodeTerms:
     """The code's outputs as z3 terms over the model's inputs, and when it raises."""
@@ -63,34 +76,46 @@ class CodeTerms:
     v: z3.FPRef
     omega: z3.FPRef
     raises: z3.BoolRef
+    memory: tuple[z3.FPRef, ...] = ()  # what a stateful controller remembers next
 
     def output(self, name: str) -> z3.ExprRef:
-        """The term of one of ``OUTPUTS``."""
+        """The term of one of ``outputs(pipe)``."""
+        i = _slot(name)
+        if i is not None:
+            return self.memory[i]
         return {"state": self.state, "v": self.v, "omega": self.omega, "raises": self.raises}[name]
+
+
+def _model_term(model: PipelineTerms, output: str) -> z3.ExprRef:
+    i = _slot(output)
+    return model.next_memory[i] if i is not None else getattr(model, output)
 
 
 def scalar_terms(cp: CompiledPipeline, model: PipelineTerms) -> CodeTerms:
     """The scalar form's outputs: its source interpreted; the state through its leaf table."""
     p = model.point
-    run = run_source(cp.source, cp.scalar, [tuple(p.d), p.rho, p.xi])
+    m = len(model.memory)
+    args = [tuple(p.d), p.rho, p.xi, *((tuple(model.memory),) if m else ())]
+    run = run_source(cp.source, cp.scalar, args)
     out = run.value
-    if not (isinstance(out, tuple) and len(out) == 4 and isinstance(out[3], tuple) and len(out[3]) == 2):
-        raise UnsupportedCode(f"returns={type(out).__name__!r}: expected (leaf, invalid, reported, (v, omega))")
-    leaf, _, _, (v, w) = out
+    if not (isinstance(out, tuple) and len(out) == 4 and isinstance(out[3], tuple) and len(out[3]) == 2 + m):
+        raise UnsupportedCode(f"returns={type(out).__name__!r}: expected (leaf, invalid, reported, (v, omega, *memory))")
+    leaf, _, _, (v, w, *nxt) = out
     codes = [s.code for s in cp.tree.leaf_states]
     leaf = z3.IntVal(leaf) if isinstance(leaf, int) else leaf
     state = map_ints(leaf, lambda i: codes[i] if 0 <= i < len(codes) else -1)
-    return CodeTerms(state, v, w, run.raises)
+    return CodeTerms(state, v, w, run.raises, tuple(nxt))
 
 
 def numpy_terms(cp: CompiledPipeline, model: PipelineTerms) -> CodeTerms:
     """The numpy form's outputs: its closures run on a one-row symbolic batch."""
     p = model.point
     ops = Z3NumpyOps()
-    b = make_batch(tuple(p.d), p.rho, p.xi, len(p.d), ops)
+    b = make_batch(tuple(p.d), p.rho, p.xi, len(p.d), ops, m=tuple(model.memory) if model.memory else None)
     run = cp.evaluate(b)
     state = ops.take(cp.tree.leaf_codes, run.leaf)[0]  # type: ignore[arg-type]
     v, w = run.v_mps[0], run.omega_radps[0]
+    nxt = tuple(col[0] for col in run.memory) if run.memory is not None else ()
     # D_i is a cut point: the numpy form's np.minimum(sqrt, R_th) is proved equal to the model's
     # min(sqrt, R_th) for every double in place of the square root, then replaced by it.
     pairs = []
@@ -100,7 +125,7 @@ def numpy_terms(cp: CompiledPipeline, model: PipelineTerms) -> CodeTerms:
             pairs.append((Dc, Dm))
     sub: Callable[[z3.ExprRef], z3.ExprRef] = (lambda t: z3.substitute(t, *pairs)) if pairs else (lambda t: t)
     raises = z3.Or(ops.raises) if ops.raises else z3.BoolVal(False)
-    return CodeTerms(sub(state), sub(v), sub(w), sub(raises))
+    return CodeTerms(sub(state), sub(v), sub(w), sub(raises), tuple(sub(x) for x in nxt))
 
 
 def _subterms(t: z3.ExprRef, out: dict[int, z3.ExprRef]) -> None:
@@ -230,18 +255,22 @@ def _model_output(model: PipelineTerms, pairs: list, form: str, pins: list[z3.Bo
     k = _kernels(form)
     state = _evaluate(model.state, pairs, k, pins)
     v, w = _evaluate(model.v, pairs, k, pins), _evaluate(model.omega, pairs, k, pins)
-    if not (z3.is_int_value(state) and z3.is_fp_value(v) and z3.is_fp_value(w)):
+    nxt = [_evaluate(x, pairs, k, pins) for x in model.next_memory]
+    if not (z3.is_int_value(state) and z3.is_fp_value(v) and z3.is_fp_value(w) and all(z3.is_fp_value(x) for x in nxt)):
         return Output("?", math.nan, math.nan, error="the model's terms did not evaluate to values")
-    return Output(State.from_code(state.as_long()).value, to_float(v), to_float(w))
+    memory = tuple(to_float(x) for x in nxt)
+    return Output(State.from_code(state.as_long()).value, to_float(v), to_float(w), memory=memory)
 
 
-def _code_output(cp: CompiledPipeline, form: str, d: Sequence[float], rho: float, xi: float) -> Output:
+def _code_output(cp: CompiledPipeline, form: str, d: Sequence[float], rho: float, xi: float, memory: Sequence[float]) -> Output:
+    mem = tuple(memory) or None
     try:
         if form == "scalar":
-            r = cp.run(list(d), rho, xi)
-            return Output(cp.tree.leaf_states[r.leaf].value, r.v_mps, r.omega_radps)
-        b = cp.batch(np.array([d], dtype=float), np.array([rho]), np.array([xi]))
-        return Output(cp.tree.leaf_states[int(b.leaf[0])].value, float(b.v_mps[0]), float(b.omega_radps[0]))
+            r = cp.run(list(d), rho, xi, mem)
+            return Output(cp.tree.leaf_states[r.leaf].value, r.v_mps, r.omega_radps, memory=r.memory)
+        b = cp.batch(np.array([d], dtype=float), np.array([rho]), np.array([xi]), None if mem is None else np.array([mem]))
+        nxt = tuple(float(x) for x in b.memory[0]) if b.memory is not None else ()
+        return Output(cp.tree.leaf_states[int(b.leaf[0])].value, float(b.v_mps[0]), float(b.omega_radps[0]), memory=nxt)
     except Exception as e:  # the code raising is a difference from the model, which never raises
         return Output("", math.nan, math.nan, error=f"{type(e).__name__}: {e}")
 
@@ -259,6 +288,9 @@ def _differs(code: Output, model: Output) -> str:
         return "v"
     if not _same(code.omega_radps, model.omega_radps):
         return "omega"
+    for i, (a, b) in enumerate(zip(code.memory, model.memory)):
+        if not _same(a, b):
+            return f"memory[{i}]"
     return ""
 
 
@@ -289,9 +321,9 @@ def validate(form: str, cp: CompiledPipeline, pipe: Pipeline, params: Params, bu
 
     leaves = None
     open_: dict[str, list[str]] = {}  # output -> leaves not settled by identity
-    for output in OUTPUTS:
+    for output in outputs(pipe):
         c = code.output(output)
-        m = z3.BoolVal(False) if output == "raises" else getattr(model, output)
+        m = z3.BoolVal(False) if output == "raises" else _model_term(model, output)
         t = time.monotonic()
         if z3.eq(c, m) and _unsat(c == m):
             queries.append(EquivQuery(output, "", "identical", round(time.monotonic() - t, 3)))
@@ -308,7 +340,7 @@ def validate(form: str, cp: CompiledPipeline, pipe: Pipeline, params: Params, bu
                 open_.setdefault(output, []).append(path)
     if not open_:
         n = len(queries)
-        msg = f"{form} code equals the z3 model in (state, v, omega) and never raises, for every double input ({n} question(s))"
+        msg = f"{form} code equals the z3 model in {_compared(pipe)} and never raises, for every double input ({n} question(s))"
         return Outcome(Verdict.proved, message=msg, details=details())
     search = _Search(form, cp, pipe, params, model, code, flavour)
     unknown: list[str] = []
@@ -326,8 +358,12 @@ def validate(form: str, cp: CompiledPipeline, pipe: Pipeline, params: Params, bu
     if unknown:
         return Outcome(Verdict.unknown, message="undecided within the budget: " + "; ".join(unknown), details=details())
     n = len(queries)
-    msg = f"{form} code equals the z3 model in (state, v, omega) and never raises, for every double input ({n} question(s))"
+    msg = f"{form} code equals the z3 model in {_compared(pipe)} and never raises, for every double input ({n} question(s))"
     return Outcome(Verdict.proved, message=msg, details=details())
+
+
+def _compared(pipe: Pipeline) -> str:
+    return "(state, v, omega, next memory)" if pipe.memory else "(state, v, omega)"
 
 
 def _unsat(claim: z3.BoolRef) -> bool:
@@ -374,13 +410,16 @@ class _Search:
         # sound over-approximation: every real value satisfies the relation); a D_i the code
         # computes otherwise keeps its own exact operations.
         cut = list(zip(model.point.D, q.D))
-        self.code = {o: z3.substitute(code.output(o), *cut) for o in OUTPUTS}
+        self.code = {o: z3.substitute(code.output(o), *cut) for o in outputs(pipe)}
 
     def _model_output(self, output: str) -> z3.ExprRef:
         if output == "raises":
             return z3.BoolVal(False)
         if output == "state":
             return self.abstract.state_code()
+        i = _slot(output)
+        if i is not None:
+            return self.abstract.chosen(lambda s: self.pipe.command(s).memory[i])
         return self.abstract.chosen(lambda s: getattr(self.pipe.command(s), output))
 
     def ask(self, output: str, paths: Sequence[str], deadline: float) -> tuple[str, Distinguishing | str | None]:
@@ -408,13 +447,14 @@ class _Search:
             w, refine = self.enc.concretize(mod, search)
             assert w is not None
             d, rho, xi = w.ranges, w.rho, to_float(mod.eval(p.xi, model_completion=True))
-            pairs = [(x, fp(v)) for x, v in zip((*p.d, p.rho, p.xi), (*d, rho, xi))]
+            mem = tuple(to_float(mod.eval(x, model_completion=True)) for x in self.model.memory)
+            pairs = [(x, fp(v)) for x, v in zip((*p.d, p.rho, p.xi, *self.model.memory), (*d, rho, xi, *mem))]
             pins: list[z3.BoolRef] = []
             want = _model_output(self.model, pairs, self.form, pins)
-            got = _code_output(self.cp, self.form, d, rho, xi)
+            got = _code_output(self.cp, self.form, d, rho, xi, mem)
             what = _differs(got, want)
             if what and not want.error:
-                return "sat", Distinguishing(self.form, what, tuple(d), rho, xi, got, want)
+                return "sat", Distinguishing(self.form, what, tuple(d), rho, xi, got, want, mem)
             # The code may tell apart readings the model does not (a mutated guard: d = 0.0 vs a
             # re-chosen reading of the same D_i): teach z3 the true D_i of its own readings too.
             own = [to_float(mod.eval(x, model_completion=True)) for x in q.d]
@@ -429,4 +469,4 @@ class _Search:
         return "unknown", None
 
 
-__all__ = ["FORMS", "CodeTerms", "numpy_terms", "scalar_terms", "validate"]
+__all__ = ["FORMS", "CodeTerms", "numpy_terms", "outputs", "scalar_terms", "validate"]

@@ -216,9 +216,10 @@ class Interpreter:
     # ---- statements -------------------------------------------------------------------------------
 
     def call(self, fn: ast.FunctionDef, args: Sequence[Value]) -> Value:
-        """The value ``fn`` returns on ``args`` (positional parameters only)."""
+        """The value ``fn`` returns on ``args`` (positional parameters only; a default is never
+        used, so ``args`` gives every parameter)."""
         a = fn.args
-        if a.posonlyargs or a.vararg or a.kwonlyargs or a.kwarg or a.defaults or fn.decorator_list:
+        if a.posonlyargs or a.vararg or a.kwonlyargs or a.kwarg or fn.decorator_list:
             raise _unsupported(fn, "only plain positional parameters are modelled")
         if len(a.args) != len(args):
             raise _unsupported(fn, f"arguments={len(args)!r} for {len(a.args)} parameters")

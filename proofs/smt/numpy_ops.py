@@ -99,6 +99,9 @@ class Z3NumpyOps:
     def column(self, d: Sequence[z3.FPRef], i: int) -> z3.FPRef:
         return d[i]
 
+    def memory(self, d: Any, m: Sequence[z3.FPRef], i: int) -> z3.FPRef:
+        return m[i]
+
     def full(self, d: Any, value: float) -> z3.FPRef:
         return fp(float(value)) if not math.isnan(value) else z3.fpNaN(F64)
 

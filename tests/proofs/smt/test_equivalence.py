@@ -134,3 +134,26 @@ def test_uninterpretable_source_is_an_error_not_a_skip() -> None:
     m = _scalar_mutant(cp, "    D0 = min(", "    D0 = 0.0 ** 2 + min(")
     out = _validate("scalar", m, CORRECTED)
     assert out.verdict is Verdict.error and "construct=" in out.message and "\n" not in out.message
+
+
+STATEFUL = CONFIGS["corrected-stateful"]
+#: Changes to corrected-stateful's generated source that only a decision from a latched memory, or
+#: its next memory, shows: reading the initial memory whatever was remembered, and latching the
+#: wrong side after TurnRight.
+MEMORY_MUTANTS = {"memory-ignored": ("    m0 = m[0]\n", "    m0 = 0.0\n"), "wrong-latch": (", -1.0), (", ", 1.0), (")}
+
+
+@pytest.mark.parametrize("mutant", list(MEMORY_MUTANTS))
+def test_stateful_mutant_is_refuted_at_a_memory_value(mutant: str) -> None:
+    """A stateful source that mishandles its memory is refuted with a remembered value and replays on it."""
+    cp = _compiled(STATEFUL)
+    m = _scalar_mutant(cp, *MEMORY_MUTANTS[mutant])
+    out = _validate("scalar", m, STATEFUL)
+    w = out.witness.distinguishing if out.witness is not None else None
+    assert out.verdict is Verdict.refuted and w is not None and len(w.memory) == 1
+    runs = [c.run(list(w.ranges_m), w.rho_m, w.xi_rad, w.memory) for c in (m, cp)]
+    assert [(c.tree.leaf_states[r.leaf].value, r.memory) for c, r in zip((m, cp), runs)] == [
+        (w.code.state, w.code.memory),
+        (w.model.state, w.model.memory),
+    ]
+    assert (w.code.state, w.code.memory) != (w.model.state, w.model.memory)
