@@ -11,6 +11,13 @@ a narrow passage (spec.dsred) at navproof's reading of it, D_s = 0.1 m away from
 D_s_min = 0.01 m in one, at the paper's R = 0.22 m: the paper's trees stop before the doorway
 (printed flip-flops, prose has no rule on its Option-2 tie), so navproof's tree carries the
 mechanism to the passage. Every property is held at D_s_min.
+
+``corrected-stateful`` is navproof's stateful variant (spec/trees/corrected-stateful.toml: a
+latched turn side, hysteresis on Option 1, sonars 0 and 7 checked against oP1) at corrected's
+parameters, a requirement like corrected. ``corrected-stateful-dsred`` is navproof's design for
+the Section 4 worlds: that stateful tree with the run-time D_s reduction of corrected-dsred at the
+paper's R = 0.22 m (the doorways are 0.46-0.62 m, so R + D_s = 0.4 m cannot pass them). It is
+audited, not required: held at D_s_min, it keeps corrected-dsred's refutations.
 """
 
 from __future__ import annotations
@@ -46,6 +53,9 @@ CONFIGS: dict[str, Config] = {
     "corrected": Config("corrected", "corrected", "arc", "sector", CORRECTED, ours=True),
     "corrected-stateful": Config("corrected-stateful", "corrected-stateful", "arc", "sector", CORRECTED, ours=True),
     "corrected-dsred": Config("corrected-dsred", "corrected", "arc", "sector", PAPER_DSRED, ours=False),
+    "corrected-stateful-dsred": Config(
+        "corrected-stateful-dsred", "corrected-stateful", "arc", "sector", PAPER_DSRED, ours=False
+    ),
 }
 
 SELECTIONS = (*CONFIGS, "all")

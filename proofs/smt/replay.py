@@ -16,7 +16,7 @@ import numpy as np
 from nav_impl.compile import CompiledTree, compile_tree
 from proofs.records import Coordinate, Inputs, Point
 from spec.params import Params
-from spec.rules import Branch, Cond, Leaf, Memory, State, Tree
+from spec.rules import Branch, Cond, Leaf, Memory, State, Tree, memory_nodes
 
 
 @dataclass(frozen=True)
@@ -70,8 +70,10 @@ class Replay:
 def replay(tree: Tree, w: Witness) -> Replay:
     """Run ``tree`` compiled at the witness's parameters on it, scalar and batched."""
     c = _compiled(tree, w.params)
-    s = c.scalar(list(w.ranges), w.rho, w.memory) if w.memory else c.scalar(list(w.ranges), w.rho)
-    memory = np.array([w.memory]) if w.memory else None
+    # A memoryless tree (a premise compiled alone, say) takes no memory, whatever the witness remembered.
+    mem = w.memory if w.memory and memory_nodes(tree) else ()
+    s = c.scalar(list(w.ranges), w.rho, mem) if mem else c.scalar(list(w.ranges), w.rho)
+    memory = np.array([mem]) if mem else None
     with np.errstate(over="ignore"):  # a witness may read 1e308 (the double domain): d*d overflows to inf
         b = int(c.batch(np.array([w.ranges], dtype=float), np.array([w.rho]), memory)[0])
     return Replay(c.leaf_paths[s], c.leaf_paths[b], c.leaf_states[s], c.leaf_states[b])

@@ -35,23 +35,23 @@ def test_memoryless_source_takes_no_memory() -> None:
 
 def test_latched_side_decides_a_tie() -> None:
     """On an exact tie with both sides open, the remembered side picks the turn."""
-    states = [STATEFUL.decide(TIE, 3.0, 1.0, (m,)).state for m in (1.0, -1.0)]
+    states = [STATEFUL.decide(TIE, 3.0, 1.0, (m, 1.0)).state for m in (1.0, -1.0)]
     assert states == [State.TurnLeft, State.TurnRight]
 
 
 def test_a_turn_latches_its_side() -> None:
     """A turn's decision remembers its side (+1 left, -1 right) for the next step."""
-    left = STATEFUL.decide(TIE, 3.0, 1.0, (1.0,))
-    right = STATEFUL.decide(TIE, 3.0, 1.0, (-1.0,))
-    assert (left.memory, right.memory) == ((1.0,), (-1.0,))
+    left = STATEFUL.decide(TIE, 3.0, 1.0, (1.0, 1.0))
+    right = STATEFUL.decide(TIE, 3.0, 1.0, (-1.0, 1.0))
+    assert (left.memory, right.memory) == ((1.0, 1.0), (-1.0, 1.0))
 
 
 @settings(max_examples=200)
 @given(d=sonar_vectors(CORRECTED, allow_invalid=True), rho=st.floats(0.0, 20.0), xi=st.floats(-math.pi, math.pi), m=SLOT_VALUES)
 def test_numpy_form_carries_memory_as_the_scalar_form(d: list[float], rho: float, xi: float, m: float) -> None:
     """The batched numpy form picks the scalar form's leaf and next memory for every memory value."""
-    r = STATEFUL.program.run(d, rho, xi, (m,))
-    b = STATEFUL.program.batch([d], rho, xi, [[m]])
+    r = STATEFUL.program.run(d, rho, xi, (m, -m or 1.0))
+    b = STATEFUL.program.batch([d], rho, xi, [[m, -m or 1.0]])
     assert b.memory is not None
     assert (int(b.leaf[0]), tuple(b.memory[0])) == (r.leaf, r.memory)
 
@@ -86,10 +86,10 @@ def test_memory_changes_an_episode() -> None:
     """The stateful controller's record differs from one that forgets (memory reset each step) somewhere in its states."""
     d = np.array(TIE)
     forgetful = [STATEFUL.decide(d.tolist(), 3.0, 1.0).state for _ in range(3)]
-    latched, mem = [], (-1.0,)
+    latched, mem = [], (-1.0, 1.0)
     for _ in range(3):
         dec = STATEFUL.decide(d.tolist(), 3.0, 1.0, mem)
         latched.append(dec.state)
         mem = dec.memory
-    # An exactly symmetric reading backs up without a latch; latched right, it keeps turning right.
-    assert forgetful == [State.Backward] * 3 and latched == [State.TurnRight] * 3
+    # An exactly symmetric reading turns to the preferred side unlatched; latched right, it keeps turning right.
+    assert forgetful == [State.TurnLeft] * 3 and latched == [State.TurnRight] * 3

@@ -121,5 +121,5 @@ def test_memory_mirror_must_permute_the_values() -> None:
 
 def test_memory_mirror_is_read_into_the_memory_node() -> None:
     """corrected-stateful's latched side mirrors to the other side: the Memory node's image of 1 is -1."""
-    [slot] = load_controller(TREES / "corrected-stateful.toml").memory(CORRECTED)
+    slot, _ = load_controller(TREES / "corrected-stateful.toml").memory(CORRECTED)
     assert slot.node.image(1.0) == -1.0 and slot.node.image(0.0) == 0.0

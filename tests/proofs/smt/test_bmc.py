@@ -25,11 +25,11 @@ def test_stateful_variant_passes_every_bounded_check(name: str) -> None:
 
 
 def _remembering(pipe: Pipeline, changes: dict[State, float]) -> Pipeline:
-    """``pipe`` whose one memory slot holds ``changes[state]`` after a decision in that state."""
+    """``pipe`` whose first memory slot (the latched side) holds ``changes[state]`` after a decision in that state."""
     slot = pipe.memory[0]
     nxt = [Const(changes[s]) if s in changes else e for s, e in zip(State, slot.next)]
-    commands = tuple(replace(c, memory=(nxt[c.state.code],)) for c in pipe.commands)
-    return replace(pipe, memory=(replace(slot, next=tuple(nxt)),), commands=commands)
+    commands = tuple(replace(c, memory=(nxt[c.state.code], *c.memory[1:])) for c in pipe.commands)
+    return replace(pipe, memory=(replace(slot, next=tuple(nxt)), *pipe.memory[1:]), commands=commands)
 
 
 def test_a_toggling_latch_is_refuted_as_turn_pingpong() -> None:
@@ -46,10 +46,11 @@ def test_a_latch_outside_its_values_is_refuted() -> None:
 
 
 def test_bounded_checks_are_obligations_of_stateful_configurations_only() -> None:
-    """prove's catalogue has one BMC-* obligation per bounded check for corrected-stateful and none for a memoryless one."""
+    """prove's catalogue has one BMC-* obligation per bounded check for each stateful configuration, none for a memoryless one."""
     obs = [o for o in proof_obligations(select("all")) if o.id.startswith("BMC-")]
-    assert sorted(o.id for o in obs) == sorted(oid for oid, _ in STATEMENTS.values())
-    assert {o.variant for o in obs} == {"corrected-stateful"} and {o.kind for o in obs} == {"smt"}
+    stateful = {"corrected-stateful", "corrected-stateful-dsred"}
+    assert sorted(o.id for o in obs) == sorted(oid for oid, _ in STATEMENTS.values() for _ in stateful)
+    assert {o.variant for o in obs} == stateful and {o.kind for o in obs} == {"smt"}
 
 
 def test_a_refutation_replays_on_the_compiled_pipeline() -> None:

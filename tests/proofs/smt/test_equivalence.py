@@ -140,7 +140,7 @@ STATEFUL = CONFIGS["corrected-stateful"]
 #: Changes to corrected-stateful's generated source that only a decision from a latched memory, or
 #: its next memory, shows: reading the initial memory whatever was remembered, and latching the
 #: wrong side after TurnRight.
-MEMORY_MUTANTS = {"memory-ignored": ("    m0 = m[0]\n", "    m0 = 0.0\n"), "wrong-latch": (", -1.0), (", ", 1.0), (")}
+MEMORY_MUTANTS = {"memory-ignored": ("    m0 = m[0]\n", "    m0 = 0.0\n"), "wrong-latch": (", -1.0, m1), (", ", 1.0, m1), (")}
 
 
 @pytest.mark.parametrize("mutant", list(MEMORY_MUTANTS))
@@ -150,7 +150,7 @@ def test_stateful_mutant_is_refuted_at_a_memory_value(mutant: str) -> None:
     m = _scalar_mutant(cp, *MEMORY_MUTANTS[mutant])
     out = _validate("scalar", m, STATEFUL)
     w = out.witness.distinguishing if out.witness is not None else None
-    assert out.verdict is Verdict.refuted and w is not None and len(w.memory) == 1
+    assert out.verdict is Verdict.refuted and w is not None and len(w.memory) == 2
     runs = [c.run(list(w.ranges_m), w.rho_m, w.xi_rad, w.memory) for c in (m, cp)]
     assert [(c.tree.leaf_states[r.leaf].value, r.memory) for c, r in zip((m, cp), runs)] == [
         (w.code.state, w.code.memory),
