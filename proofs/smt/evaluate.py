@@ -17,7 +17,7 @@ from proofs.smt.reals import RealArithmetic, RealEncoding
 from proofs.smt.term import TreeTerm
 from spec.derived import eq5_constants
 from spec.params import Params
-from spec.rules import Tree, comparisons
+from spec.rules import Tree, comparisons, memory_nodes
 
 Leaf = Callable[[Sequence[float], float], int]
 
@@ -56,13 +56,21 @@ def _real_pairs(enc: RealEncoding, params: Params, ranges: Sequence[float], rho:
     return [*pairs, (enc.point.rho, z3.RealVal(Fraction(float(rho))))]
 
 
+def _initial_memory(enc: RealEncoding, tree: Tree) -> list[tuple[z3.ExprRef, z3.ExprRef]]:
+    """Each memory variable the terms made, at its slot's initial value (what the controller's
+    first decision reads)."""
+    return [(enc.env.memory[n.index], z3.RealVal(Fraction(n.initial))) for n in memory_nodes(tree) if n.index in enc.env.memory]
+
+
 def real_leaf(tree: Tree, params: Params) -> Leaf:
-    """Leaf index the real-semantics term picks for finite readings in [0, range_max] and rho."""
+    """Leaf index the real-semantics term picks for finite readings in [0, range_max] and rho (a
+    stateful tree from its initial memory)."""
     enc = RealEncoding(params)
     term = enc.terms(tree)[0].leaf_index()
+    memory = _initial_memory(enc, tree)
 
     def leaf(ranges: Sequence[float], rho: float) -> int:
-        return z3.simplify(z3.substitute(term, *_real_pairs(enc, params, ranges, rho))).as_long()
+        return z3.simplify(z3.substitute(term, *_real_pairs(enc, params, ranges, rho), *memory)).as_long()
 
     return leaf
 
@@ -72,9 +80,10 @@ def real_margins(tree: Tree, params: Params) -> Callable[[Sequence[float], float
     enc = RealEncoding(params)
     t = TreeTerm(tree, RealArithmetic(enc.point, enc.env, params))
     diffs = [t.expr(a.a) - t.expr(a.b) for a in comparisons(tree)]
+    memory = _initial_memory(enc, tree)
 
     def margins(ranges: Sequence[float], rho: float) -> list[float]:
-        pairs = _real_pairs(enc, params, ranges, rho)
+        pairs = [*_real_pairs(enc, params, ranges, rho), *memory]
         out = []
         for dterm in diffs:
             v = z3.simplify(z3.substitute(dterm, *pairs))

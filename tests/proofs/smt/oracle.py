@@ -93,7 +93,7 @@ def shows_violation(pid: str, tree: Tree, params: Params, witness: SmtWitness | 
         assert witness.behaviour is not None
         chosen = {c.name: c.value for c in witness.inputs.params}
         return shows_violation(witness.behaviour.property, tree, params.replace(**chosen), witness)
-    a = forms(tree, params, ranges, rho)
+    a = forms(tree, params, ranges, rho, witness.inputs.memory)
     if pid == "SUP-MIRROR":
         b = forms(tree, params, ranges[::-1], rho)
         return all(y is not x.mirrored for x, y in zip(a, b))

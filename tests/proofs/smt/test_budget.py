@@ -46,7 +46,9 @@ def test_paper_variants_are_audits_beside_corrected(tmp_path: Path, capsys: pyte
         ("printed", "audit", "refuted"),
         ("prose", "audit", "refuted"),
         ("corrected", "requirement", "proved"),
+        ("corrected-stateful", "requirement", "proved"),
         ("corrected-dsred", "audit", "proved"),
+        ("corrected-stateful-dsred", "audit", "proved"),
     }
     assert "verdict matrix" in text and all(
         isinstance(x, float) for o in obs if o["witness"] for x in o["witness"]["inputs"]["ranges_m"]

@@ -59,7 +59,7 @@ def test_margin_witness_replays_with_its_margin(outcome: Get, variant: str, pid:
     tree = supervisor_tree(cfg.variant, cfg.params)
     assert shows_violation(pid, tree, cfg.params, w)
     params = cfg.params.replace(**{c.name: float(c.value) for c in w.inputs.params})  # type: ignore[arg-type]
-    again = measure(tree, Witness(w.inputs.ranges_m, w.inputs.rho_m, params), BY_ID[pid].kind == "mirror")
+    again = measure(tree, Witness(w.inputs.ranges_m, w.inputs.rho_m, params, memory=w.inputs.memory), BY_ID[pid].kind == "mirror")
     assert again[0] >= w.margin.exact_m and again[1] >= w.margin.double_m
 
 

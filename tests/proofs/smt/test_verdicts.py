@@ -26,6 +26,8 @@ REFUTED = {
     "corrected": set(),
     # The latched side mirrored with the world (Memory.mirror): the whole catalogue holds.
     "corrected-stateful": set(),
+    # The stateful tree with the reduction, held at D_s_min: Backward still needs a blocked way ahead.
+    "corrected-stateful-dsred": {"SUP-PAUSE-CAUSE", "SUP-PARAMETRIC", "SUP-BRANCH-COVERAGE"},
     # The D_s reduction held at D_s_min (README, "The run-time D_s reduction"); inside a passage
     # (a side nearer than w, the centre farther than both) two branches of the tree are dead.
     "corrected-dsred": {"SUP-PAUSE-CAUSE", "SUP-BACKWARD-BLOCKED", "SUP-PARAMETRIC", "SUP-BRANCH-COVERAGE"},
