@@ -258,10 +258,12 @@ class Inputs:
     ranges_m: tuple[float, ...]
     rho_m: float
     params: Point = field(default_factory=Point)  # parameters a parametric encoding chose
+    memory: tuple[float, ...] = ()  # what a stateful controller remembered (empty: its initial memory)
 
     def line(self, digits: int = 6, sep: str = ",") -> str:
         """The input in one line."""
         out = f"ranges_m={value_line(self.ranges_m, digits, sep)} rho_m={value_line(self.rho_m, digits)}"
+        out += f" memory={value_line(self.memory, digits, sep)}" if self.memory else ""
         return out + (f" {self.params.line(digits, sep)}" if self.params.coordinates else "")
 
 
@@ -292,12 +294,14 @@ class Output:
     v_mps: float
     omega_radps: float
     error: str = ""
+    memory: tuple[float, ...] = ()  # what a stateful controller remembers after the decision
 
     def line(self) -> str:
         """The output in one line."""
         if self.error:
             return f"raises={self.error}"
-        return f"state={self.state} v_mps={value_line(self.v_mps, 17)} omega_radps={value_line(self.omega_radps, 17)}"
+        mem = f" memory={value_line(self.memory, 17)}" if self.memory else ""
+        return f"state={self.state} v_mps={value_line(self.v_mps, 17)} omega_radps={value_line(self.omega_radps, 17)}{mem}"
 
 
 @dataclass(frozen=True)
@@ -312,12 +316,14 @@ class Distinguishing:
     xi_rad: float
     code: Output
     model: Output
+    memory: tuple[float, ...] = ()  # what the stateful controller remembered before the decision
 
     def line(self) -> str:
         """The distinguishing input and both outputs in one line."""
+        mem = f"memory={value_line(self.memory, 17)} " if self.memory else ""
         return (
             f"form={self.form} differs={self.output} ranges_m={value_line(self.ranges_m, 17)} "
-            f"rho_m={value_line(self.rho_m, 17)} xi_rad={value_line(self.xi_rad, 17)} "
+            f"rho_m={value_line(self.rho_m, 17)} xi_rad={value_line(self.xi_rad, 17)} {mem}"
             f"code: {self.code.line()} model: {self.model.line()}"
         )
 

@@ -7,7 +7,7 @@ claimed behaviour in both of its forms. Everything here is plain floats; nothing
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -16,7 +16,7 @@ import numpy as np
 from nav_impl.compile import CompiledTree, compile_tree
 from proofs.records import Coordinate, Inputs, Point
 from spec.params import Params
-from spec.rules import Branch, Cond, Leaf, State, Tree
+from spec.rules import Branch, Cond, Leaf, Memory, State, Tree, memory_nodes
 
 
 @dataclass(frozen=True)
@@ -32,12 +32,15 @@ class Witness:
     def inputs(self) -> Inputs:
         """The witness as the results record: readings, goal distance, chosen parameters."""
         chosen = tuple(Coordinate(k, float(getattr(self.params, k))) for k in self.free_params)
-        return Inputs(self.ranges, self.rho, Point(chosen))
+        return Inputs(self.ranges, self.rho, Point(chosen), self.memory)
 
-    def mirrored(self) -> Witness:
-        """The same world seen in a mirror: reading i becomes the reading of i's mirror sensor."""
+    def mirrored(self, slots: Sequence[Memory] = ()) -> Witness:
+        """The same world seen in a mirror: reading i becomes the reading of i's mirror sensor, and
+        what each of ``slots`` (the tree's memory, by slot) remembered becomes its mirror image."""
         ranges = tuple(self.ranges[j] for j in self.params.sensors.mirror_map())
-        return Witness(ranges, self.rho, self.params, self.free_params, self.memory)
+        remembered = self.memory or tuple(n.initial for n in slots)
+        memory = tuple(n.image(v) for n, v in zip(slots, remembered)) if slots else self.memory
+        return Witness(ranges, self.rho, self.params, self.free_params, memory)
 
 
 @lru_cache(maxsize=512)
@@ -67,8 +70,10 @@ class Replay:
 def replay(tree: Tree, w: Witness) -> Replay:
     """Run ``tree`` compiled at the witness's parameters on it, scalar and batched."""
     c = _compiled(tree, w.params)
-    s = c.scalar(list(w.ranges), w.rho, w.memory) if w.memory else c.scalar(list(w.ranges), w.rho)
-    memory = np.array([w.memory]) if w.memory else None
+    # A memoryless tree (a premise compiled alone, say) takes no memory, whatever the witness remembered.
+    mem = w.memory if w.memory and memory_nodes(tree) else ()
+    s = c.scalar(list(w.ranges), w.rho, mem) if mem else c.scalar(list(w.ranges), w.rho)
+    memory = np.array([mem]) if mem else None
     with np.errstate(over="ignore"):  # a witness may read 1e308 (the double domain): d*d overflows to inf
         b = int(c.batch(np.array([w.ranges], dtype=float), np.array([w.rho]), memory)[0])
     return Replay(c.leaf_paths[s], c.leaf_paths[b], c.leaf_states[s], c.leaf_states[b])
