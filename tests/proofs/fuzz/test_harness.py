@@ -12,12 +12,9 @@ OBS = {ob.id: ob for ob in harness_obligations(select("corrected"))}
 
 
 def test_harness_checks_run_for_requirement_configurations_only() -> None:
-    """The three self-checks run once per requirement configuration (corrected, corrected-stateful), none for the audits."""
+    """The three self-checks run once per requirement configuration (corrected alone in ``all``), none for the audits."""
     obs = harness_obligations(select("all"))
-    assert sorted(ob.id for ob in obs) == sorted([*OBS, *OBS]) and {ob.variant for ob in obs} == {
-        "corrected",
-        "corrected-stateful",
-    }
+    assert sorted(ob.id for ob in obs) == sorted(OBS) and {ob.variant for ob in obs} == {"corrected"}
 
 
 def test_the_shipped_simulator_hits_the_pole_at_first_touch() -> None:
