@@ -22,6 +22,11 @@ from spec.errors import InputError
 #: Told (examples done, examples planned) as a campaign goes, in the campaign's process.
 ExampleProgress = Callable[[int, int], None]
 
+#: The guided arm's points a seed, per hypothesis example: a seed whose hypothesis search finds
+#: nothing then searches the property's planted boxes with CMA-ES (``proofs.fuzz.campaign._guided``),
+#: so that a campaign's verdict depends less on which examples its seed drew.
+GUIDED_PER_EXAMPLE = 2
+
 
 def _campaign_check(
     prop_id: str,
@@ -46,6 +51,7 @@ def _campaign_check(
         save_dir=save_dir,
         progress=progress,
         runner=runner,
+        guided=GUIDED_PER_EXAMPLE * examples,
     )
 
 

@@ -17,13 +17,16 @@ import time
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from functools import partial
 from pathlib import Path
 
+import numpy as np
 from hypothesis import Phase, given, reject, target
 
 from nav_impl.controller import Controller
 from nav_impl.fast import run_episode
-from nav_impl.sim.collision import Footprint
+from nav_impl.geometry import Array
+from nav_impl.sim.collision import Footprint, clearance
 from nav_impl.sim.contact import contact_sector
 from nav_impl.sim.deadlock import Limits
 from nav_impl.sim.episode import Episode
@@ -32,18 +35,24 @@ from nav_impl.sim.reachability import reachable
 from nav_impl.sim.scenario import Scenario, loads_scenario
 from nav_impl.sim.sonar import sonar_model
 from proofs import __version__
-from proofs.fuzz.robustness import collision_robustness, deadlock_robustness
+from proofs.fuzz.optimise import cma_es
+from proofs.fuzz.planted import INVALID, PLANTED, Planted
+from proofs.fuzz.robustness import contact_robustness, deadlock_robustness
 from proofs.fuzz.seeding import Refuted, campaign_seed, run_search, seeded_search
-from proofs.fuzz.worlds import FAMILIES, FuzzCase, fuzz_cases
+from proofs.fuzz.worlds import FAMILIES, START_MARGIN_M, FuzzCase, fuzz_cases
 from proofs.obligation import Outcome
 from proofs.records import EpisodeLimits, FuzzDetails, FuzzWitness, SeedRun, SeedStability, SonarSetup, Tally
 from proofs.render.atomic import write_text_atomic
 from proofs.results import Verdict
 from spec.configs import Config
 from spec.derived import zone_m
+from spec.params import Params
 
 #: Episode limits of fuzzed tasks (goals lie 1.5-5.5 m away).
 FUZZ_LIMITS = Limits(time_limit_s=90.0, stall_s=3.0, progress_window_s=20.0, progress_m=0.05)
+
+#: Population of the guided arm's CMA-ES (measured best of 6-10 on the planted pole: benchmarks/bench_robustness.py).
+GUIDED_POPULATION = 6
 
 Progress = Callable[[int, int], None]
 
@@ -61,24 +70,27 @@ class Property:
     statement: str
     needs_feasibility: bool
     fails: Callable[[Episode, bool | None], bool]
-    robustness: Callable[[Episode, bool | None, FuzzCase], float]
+    robustness: Callable[[Episode, bool | None, FuzzCase, Params], float]
+    #: Planted boxes (``proofs.fuzz.planted``, by name) the guided arm searches at a seed whose
+    #: hypothesis search found nothing.
+    boxes: tuple[str, ...] = ()
 
 
 def _collides(episode: Episode, feasible: bool | None) -> bool:
     return episode.outcome == "collision"
 
 
-def _clearance_robustness(episode: Episode, feasible: bool | None, case: FuzzCase) -> float:
-    return collision_robustness(episode)
+def _clearance_robustness(episode: Episode, feasible: bool | None, case: FuzzCase, params: Params) -> float:
+    return contact_robustness(episode, params.range_max_m)
 
 
 def _deadlocks(episode: Episode, feasible: bool | None) -> bool:
     return episode.outcome == "deadlock" and bool(feasible)
 
 
-def _progress_robustness(episode: Episode, feasible: bool | None, case: FuzzCase) -> float:
+def _progress_robustness(episode: Episode, feasible: bool | None, case: FuzzCase, params: Params) -> float:
     # An infeasible world cannot refute the property: nothing to climb toward there.
-    return deadlock_robustness(episode, case.goal, FUZZ_LIMITS.progress_window_s) if feasible else 2.0
+    return deadlock_robustness(episode, case.goal, FUZZ_LIMITS, params.period_s) if feasible else 2.0
 
 
 PROPERTIES = {
@@ -88,6 +100,7 @@ PROPERTIES = {
         False,
         _collides,
         _clearance_robustness,
+        ("pole between beams", "wall end at a front corner"),
     ),
     "SIM-NO-DEADLOCK": Property(
         "SIM-NO-DEADLOCK",
@@ -96,6 +109,7 @@ PROPERTIES = {
         True,
         _deadlocks,
         _progress_robustness,
+        ("U-trap", "Pause trap"),
     ),
 }
 
@@ -144,6 +158,7 @@ class _Search:
 
     seed: int
     examples: int = 0
+    guided: int = 0  # of the examples, the guided arm's episodes
     shrink_episodes: int = 0
     infeasible: int = 0
     min_clearance_m: float = math.inf
@@ -167,8 +182,10 @@ def _search(
     shrink: bool,
     runner: EpisodeRunner,
     on_example: Callable[[], None],
+    guided: int = 0,
 ) -> _Search:
-    """One hypothesis search at one seed: stops at the first failure (shrunk when ``shrink``)."""
+    """One hypothesis search at one seed: stops at the first failure (shrunk when ``shrink``); when
+    it finds none, the guided arm (``_guided``) searches up to ``guided`` more points."""
     found = _Search(seed)
     controller = Controller(config.variant, config.params, law=config.law, policy_name=config.policy)
     phases = [Phase.generate, *([Phase.target] if targeting else []), *([Phase.shrink] if shrink else [])]
@@ -199,14 +216,82 @@ def _search(
             on_example()
         # One label, not one per family: the optimiser then spends its whole budget climbing from the
         # closest call so far (benchmarks/bench_search.py measured per-family labels as no help).
-        target(-prop.robustness(ep, feasible, case), label=prop.id)
+        target(-prop.robustness(ep, feasible, case, config.params), label=prop.id)
         if prop.fails(ep, feasible):
             found.failing.append((case, sc, ep, feasible))
             found.failing_keys.add(_key(case))
             raise Refuted
 
     run_search(search)
+    if guided and prop.boxes and not found.failing and not found.out_of_time:
+        _guided(prop, config, sensor, found, points=guided, t_end=t_end, runner=runner, on_example=on_example)
     return found
+
+
+#: The world families of the guided arm's boxes.
+_BOX_FAMILIES = frozenset(p.family for p in PLANTED)
+
+
+class _OutOfTime(Exception):
+    """Raised inside the guided arm's robustness when the seed's time is up."""
+
+
+def _guided(
+    prop: Property,
+    config: Config,
+    sensor: str,
+    found: _Search,
+    *,
+    points: int,
+    t_end: float,
+    runner: EpisodeRunner,
+    on_example: Callable[[], None],
+) -> None:
+    """The guided arm: restarted CMA-ES (``proofs.fuzz.optimise.cma_es``) over each of the
+    property's planted boxes in turn (an even share of ``points`` each), minimising the property's
+    own robustness, from a generator seeded by the seed and the campaign's names alone. Stops at
+    the first episode that fails the property, which joins ``found`` as its counterexample (whole,
+    not shrunk: a box's world has one obstacle or one U or passage)."""
+    controller = Controller(config.variant, config.params, law=config.law, policy_name=config.policy)
+    footprint = Footprint.of(config.params)
+    boxes = [p for p in PLANTED if p.name in prop.boxes]
+
+    def robustness(planted: Planted, x: Array) -> float:
+        if time.monotonic() > t_end:
+            raise _OutOfTime
+        task = planted.task(x)
+        if clearance(task.world, footprint, task.start)[0] <= START_MARGIN_M:
+            return INVALID
+        if float(task.world.distance_to_points(*task.goal)) <= footprint.reach_m + 0.05:
+            return INVALID
+        case = FuzzCase(planted.family, task.world, task.start, task.goal)
+        sc = scenario_for(case, config, sensor, found.seed)
+        ep = runner(controller, sc.world, sc.start, sc.goal, sc.sonar, seed=sc.seed, limits=sc.limits)
+        feasible = _feasible(case, config) if prop.needs_feasibility else None
+        found.examples += 1
+        found.guided += 1
+        found.outcomes[ep.outcome] += 1
+        found.families[case.family] += 1
+        found.min_clearance_m = min(found.min_clearance_m, ep.min_clearance_m)
+        found.infeasible += feasible is False
+        on_example()
+        if prop.fails(ep, feasible):
+            found.failing.append((case, sc, ep, feasible))
+            return 0.0
+        # Only a failure of the property may stop the optimiser: a robustness at most 0 elsewhere
+        # (possible for deadlocks in an infeasible world) is lifted just above 0.
+        return max(prop.robustness(ep, feasible, case, config.params), 1e-9)
+
+    for k, planted in enumerate(boxes):
+        rng = np.random.default_rng(campaign_seed(found.seed, "guided", prop.id, config.name, sensor, planted.name))
+        share = points // len(boxes) + (k < points % len(boxes))
+        try:
+            cma_es(partial(robustness, planted), planted.box, rng, share, population=GUIDED_POPULATION)
+        except _OutOfTime:
+            found.out_of_time = True
+            return
+        if found.failing:
+            return
 
 
 def run_campaign(
@@ -223,13 +308,15 @@ def run_campaign(
     targeting: bool = True,
     seeds: int = 1,
     runner: EpisodeRunner = run_episode,
+    guided: int = 0,
 ) -> Outcome:
     """Search for a counterexample to one property (by id, or given) over worlds of ``families``,
     at seeds ``seed`` .. ``seed + seeds - 1`` with ``examples`` each; see the module docstring.
     Refuted when any seed refutes (the counterexample of the first such seed, from ``seed`` on, is
     shrunk and reported); with more than one seed the details say at how many seeds it was refuted.
     ``targeting=False`` drops hypothesis's target phase (to measure what targeting buys);
-    ``runner`` runs each episode (the reference simulator unless another loop is injected)."""
+    ``runner`` runs each episode (the reference simulator unless another loop is injected);
+    ``guided`` is the guided arm's budget of points a seed (``_guided``; 0: none)."""
     prop = PROPERTIES[prop] if isinstance(prop, str) else prop
     assert seeds >= 1, seeds
     t0 = time.monotonic()
@@ -240,7 +327,7 @@ def run_campaign(
         nonlocal done
         done += 1
         if progress:
-            progress(done, examples * seeds)
+            progress(done, (examples + guided) * seeds)
 
     runs: list[_Search] = []
     for k in range(seeds):
@@ -261,10 +348,13 @@ def run_campaign(
                 shrink=k == 0,
                 runner=runner,
                 on_example=tick,
+                guided=guided,
             )
         )
-    reported = next((r for r in runs if r.failing), runs[0])
-    if reported.failing and reported is not runs[0]:
+    # A shrunk counterexample of hypothesis reads best: the guided arm's is reported only when no
+    # seed's hypothesis search found one.
+    reported = next((r for r in runs if r.failing and not r.guided), next((r for r in runs if r.failing), runs[0]))
+    if reported.failing and not reported.guided and reported is not runs[0]:
         # The same seed draws the same examples again (proofs.fuzz.seeding), now shrinking; should
         # the rerun run out of time before its failure, the unshrunk failure is reported.
         rerun = _search(
@@ -284,7 +374,7 @@ def run_campaign(
     stability = None
     if seeds > 1:
         stability = SeedStability.of(
-            examples,
+            examples + guided,
             tuple(
                 SeedRun(r.seed, Verdict.refuted if r.failing else Verdict.not_refuted, r.examples, r.out_of_time) for r in runs
             ),
@@ -308,9 +398,11 @@ def run_campaign(
     over = f"; {stability.line()}" if stability is not None else ""
     if not reported.failing:
         total = sum(r.examples for r in runs)
+        by_arm = sum(r.guided for r in runs)
+        arm = f" ({by_arm} of them by the guided arm)" if by_arm else ""
         return Outcome(
             Verdict.not_refuted,
-            message=f"no counterexample in {total} examples{budget_note}{over}; a search, not a proof",
+            message=f"no counterexample in {total} examples{arm}{budget_note}{over}; a search, not a proof",
             details=details,
         )
     return _report(prop, config, sensor, reported.seed, reported.failing[-1], save_dir, details, budget_note + over)
@@ -377,8 +469,9 @@ def _report(
         feasible=feasible,
     )
     where = f"saved to {details.scenario_file}" if save_dir is not None else "not saved (no save dir)"
+    how = "found by the guided arm (CMA-ES over its box, not shrunk)" if case.family in _BOX_FAMILIES else "shrunk"
     msg = (
-        f"{ep.outcome} after {ep.time_s:.1f} s in a shrunk {case.family} world of {len(sc.world.obstacles)} "
-        f"obstacle(s), found within {details.examples} examples{budget_note}; {where}; replays bit for bit"
+        f"{ep.outcome} after {ep.time_s:.1f} s in a {case.family} world of {len(sc.world.obstacles)} obstacle(s), "
+        f"{how}, within {details.examples} examples{budget_note}; {where}; replays bit for bit"
     )
     return Outcome(Verdict.refuted, witness=witness, message=msg, details=details)

@@ -48,6 +48,8 @@ PLANTED_LIMITS = Limits(time_limit_s=60.0, stall_s=3.0, progress_window_s=15.0, 
 END_TOL_M = 0.02
 #: Robustness of a collision of another class (a pole touched inside a beam or beside the array): just above 0.
 OTHER_M = 0.005
+#: Resolution (m) of the largest disk radius that reaches the goal, in the traps' robustness.
+REACH_TOL_M = 0.01
 #: Robustness of a point whose task is invalid (the start footprint or the goal blocked).
 INVALID = FAR_M
 
@@ -133,6 +135,19 @@ def _pause_trap(x: Array) -> Task:
     return Task(World(tuple(walls)), (0.0, 0.0, heading), (length, 0.0), region, float(off_route))
 
 
+def reach_shortfall(task: Task, radius_m: float) -> float:
+    """How much smaller than ``radius_m`` (m) the largest disk that can travel from the task's start
+    to its goal is, to ``REACH_TOL_M`` by bisection: 0 exactly when a disk of ``radius_m`` can."""
+    start = (task.start[0], task.start[1])
+    if reachable(task.world, start, task.goal, radius_m):
+        return 0.0
+    lo, hi = 0.0, radius_m  # a disk of radius lo can reach the goal (a point always can), one of hi cannot
+    while hi - lo > REACH_TOL_M:
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if reachable(task.world, start, task.goal, mid) else (lo, mid)
+    return radius_m - lo
+
+
 def _at_front_corner_of_wall_end(task: Task, episode: Episode, fp: Footprint) -> float:
     """How far (m) a collision's touching point lies from being a wall end at a front corner."""
     assert episode.contact is not None
@@ -158,6 +173,7 @@ class Planted:
     box: Box
     task: Callable[[Array], Task]
     failure: str  # "gap collision", "wall end", "deadlock" (inside the region) or "pause" (a stall in Pause inside it)
+    family: str  # the world family its box makes, as a campaign's guided arm names it
 
     def robustness(self, task: Task, episode: Episode, config: Config, sonar: SonarModel) -> float:
         """The class's robustness of an episode under ``sonar``: at most 0 exactly when it shows the class's failure."""
@@ -181,8 +197,9 @@ class Planted:
         value = max(trapped, TRAP_WEIGHT_PER_M * task.unmet_m)
         if value > 0.0:
             return value
-        # Trapped, but it counts only where a disk of radius R + D_s could have reached the goal.
-        return 0.0 if reachable(task.world, task.start[:2], task.goal, zone_m(config.params)) else 1.0
+        # Trapped, but it counts only where a disk of radius R + D_s could have reached the goal: short
+        # of that, the nearer the largest disk that can reach it comes to R + D_s, the nearer the failure.
+        return TRAP_WEIGHT_PER_M * reach_shortfall(task, zone_m(config.params))
 
 
 def _box(*sides: tuple[str, float, float]) -> Box:
@@ -192,24 +209,27 @@ def _box(*sides: tuple[str, float, float]) -> Box:
 _ROUTE = (("goal_m", 1.5, 5.5), ("heading_rad", -math.pi, math.pi), ("x_m", -5.0, 5.0), ("y_m", -5.0, 5.0))
 
 PLANTED = (
-    Planted("pole between beams", _box(*_ROUTE, ("radius_m", 0.005, 0.4)), _pole, "gap collision"),
+    Planted("pole between beams", _box(*_ROUTE, ("radius_m", 0.005, 0.4)), _pole, "gap collision", "one_pole"),
     Planted(
         "wall end at a front corner",
         _box(*_ROUTE, ("angle_rad", -math.pi, math.pi), ("wall_m", 0.2, 3.0)),
         _wall,
         "wall end",
+        "one_wall",
     ),
     Planted(
         "U-trap",
         _box(*_ROUTE, ("angle_rad", -math.pi, math.pi), ("depth_m", 0.4, 1.5), ("width_m", 0.7, 2.2)),
         _u_trap,
         "deadlock",
+        "one_u",
     ),
     Planted(
         "Pause trap",
         _box(*_ROUTE, ("angle_rad", -math.pi / 2, math.pi / 2), ("width_m", 0.4, 3.0), ("length_m", 0.3, 3.0)),
         _pause_trap,
         "pause",
+        "one_passage",
     ),
 )
 
@@ -241,4 +261,4 @@ class Runner:
         return INVALID if ep is None else self.planted.robustness(task, ep, self.config, self.sonar)
 
 
-__all__ = ["END_TOL_M", "INVALID", "PLANTED", "PLANTED_LIMITS", "Planted", "Region", "Runner", "Task"]
+__all__ = ["END_TOL_M", "INVALID", "PLANTED", "PLANTED_LIMITS", "Planted", "Region", "Runner", "Task", "reach_shortfall"]

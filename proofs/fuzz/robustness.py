@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 
@@ -47,14 +48,6 @@ def goal_progress(episode: Episode, goal: tuple[float, float]) -> float:
     return 1.0 if rho0 <= 0.0 else float(np.clip((rho0 - float(np.min(rho))) / rho0, 0.0, 1.0))
 
 
-def deadlock_robustness(episode: Episode, goal: tuple[float, float], window_s: float) -> float:
-    """``1 - stagnation / window`` plus half the goal progress: low when the robot stagnates long
-    and gets nowhere (a deadlock has stagnated the whole ``window_s``)."""
-    stagnant = min(episode.stagnation_s / window_s, 1.0) if window_s > 0 else 1.0
-    value = (1.0 - stagnant) + 0.5 * goal_progress(episode, goal)
-    return value if math.isfinite(value) else 0.0
-
-
 #: Weight of the unseen free space in ``clearance_robustness`` (per metre).
 BLIND_WEIGHT_PER_M = 2.0
 
@@ -72,6 +65,27 @@ def clearance_robustness(episode: Episode, range_max_m: float) -> float:
     seen = np.nan_to_num(np.min(np.asarray(episode.readings, dtype=float), axis=1), nan=range_max_m, posinf=range_max_m)
     unseen = np.clip(np.minimum(seen, range_max_m) - c[:n], 0.0, range_max_m)
     return float(min(np.min(c[:n] / (1.0 + BLIND_WEIGHT_PER_M * unseen)), np.min(c[n:], initial=FAR_M)))
+
+
+def contact_robustness(episode: Episode, range_max_m: float) -> float:
+    """``clearance_robustness`` with each tick's clearance also shrunk by its time to contact at that
+    tick's forward speed (``c_k * min(1, tau_k / REACTION_S)``, ``tau_k = c_k / v_k``): the minimum
+    clearance, the time to contact and the blind-gap exposure in one value, 0 at a contact and
+    positive otherwise, which the collision campaigns drive down."""
+    c = np.minimum(episode.clearance_m, FAR_M)
+    n = len(episode.commands)
+    v = np.maximum(episode.commands[:, 0], 0.0) if n else np.empty(0)
+    hurry = np.minimum(1.0, c[:n] / np.maximum(v * REACTION_S, 1e-12))
+    shrunk = replace(episode, clearance_m=np.concatenate([c[:n] * hurry, c[n:]]))
+    return clearance_robustness(shrunk, range_max_m)
+
+
+def deadlock_robustness(episode: Episode, goal: tuple[float, float], limits: Limits, period_s: float) -> float:
+    """``deadlock_margin * (1 + goal_progress)``: 0 exactly when a deadlock rule fired; otherwise
+    lower the nearer the episode came to firing one (stagnation, stall) and the less of the goal
+    distance it closed, which the deadlock campaigns drive down."""
+    value = deadlock_margin(episode, goal, limits, period_s) * (1.0 + goal_progress(episode, goal))
+    return value if math.isfinite(value) else 0.0
 
 
 #: Weight of the distance to a trap in ``trap_robustness`` (per metre): 0.5 m from the trap weighs
@@ -137,6 +151,7 @@ __all__ = [
     "REACTION_S",
     "clearance_robustness",
     "collision_robustness",
+    "contact_robustness",
     "TRAP_WEIGHT_PER_M",
     "deadlock_margin",
     "deadlock_margins",

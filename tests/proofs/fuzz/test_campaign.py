@@ -37,7 +37,7 @@ def test_thin_poles_refute_no_collision(tmp_path: Path) -> None:
 
 def test_a_search_that_finds_nothing_is_not_refuted() -> None:
     """A property no episode can fail ends not_refuted with the number of examples tried, never proved."""
-    never = Property("SIM-NEVER", "never fails", False, lambda ep, f: False, lambda ep, f, case: 0.0)
+    never = Property("SIM-NEVER", "never fails", False, lambda ep, f: False, lambda ep, f, case, params: 0.0)
     out = run_campaign(never, CORRECTED, "ray", examples=4, seed=1, budget_s=60, save_dir=None, families=("clutter",))
     assert out.verdict is Verdict.not_refuted and isinstance(out.details, FuzzDetails)
     assert out.details.examples == 4 and "not a proof" in out.message
@@ -96,7 +96,7 @@ def test_default_campaign_refutes_corrected_with_the_ray_model(prop: str, tmp_pa
 def test_every_seed_refuting_is_a_stable_verdict() -> None:
     """A property every episode near an obstacle fails is refuted at each seed searched, and the record says stable."""
     always = Property(
-        "SIM-ALWAYS", "fails near anything", False, lambda ep, f: math.isfinite(ep.min_clearance_m), lambda ep, f, c: 0.0
+        "SIM-ALWAYS", "fails near anything", False, lambda ep, f: math.isfinite(ep.min_clearance_m), lambda ep, f, c, params: 0.0
     )
     out = run_campaign(always, CORRECTED, "ray", examples=3, seed=5, seeds=3, budget_s=120, save_dir=None, families=("clutter",))
     assert out.verdict is Verdict.refuted and isinstance(out.details, FuzzDetails)

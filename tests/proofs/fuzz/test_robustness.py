@@ -49,7 +49,7 @@ def test_goal_progress_and_deadlock_robustness_of_a_reached_goal() -> None:
     """Reaching the goal is full progress and the highest deadlock robustness (no stagnation)."""
     ep = _run(World(()))
     assert goal_progress(ep, (3.0, 0.0)) > 0.95
-    assert deadlock_robustness(ep, (3.0, 0.0), FUZZ_LIMITS.progress_window_s) > 1.4
+    assert deadlock_robustness(ep, (3.0, 0.0), FUZZ_LIMITS, CFG.params.period_s) > 1.4
 
 
 def test_cross_entropy_needs_fewer_evaluations_than_uniform_on_a_narrow_well() -> None:

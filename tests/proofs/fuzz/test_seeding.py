@@ -30,7 +30,7 @@ for name in sys.argv[2:]:
 from proofs.fuzz.campaign import Property, run_campaign
 from spec.configs import CONFIGS
 worlds = []
-def robustness(ep, feasible, case):
+def robustness(ep, feasible, case, params):
     worlds.append(repr((case.world.obstacles, case.start, case.goal)))
     return 0.0
 never = Property("SIM-NEVER", "never fails", False, lambda ep, f: False, robustness)
@@ -42,7 +42,7 @@ print(len(worlds), hashlib.sha256("\\n".join(worlds).encode()).hexdigest())
 def _sequence_here(seed: int) -> str:
     worlds: list[str] = []
 
-    def robustness(ep: object, feasible: object, case: FuzzCase) -> float:
+    def robustness(ep: object, feasible: object, case: FuzzCase, params: object) -> float:
         worlds.append(repr((case.world.obstacles, case.start, case.goal)))
         return 0.0
 
