@@ -12,7 +12,7 @@ import pytest
 
 from nav_impl.sim.scenario import load_scenario
 from proofs.fuzz import obligations, paper_obligations
-from proofs.fuzz.campaign import Property, run_campaign
+from proofs.fuzz.campaign import PROPERTIES, Property, run_campaign
 from proofs.records import FuzzDetails, FuzzWitness, SimDetails
 from proofs.results import Result, Verdict
 from proofs.run.acceptance import DEFAULT_FILE, load_acceptances
@@ -139,3 +139,41 @@ def test_no_accepted_reason_claims_a_model_finds_no_collision() -> None:
     claim = re.compile(r"\b(no|never an?|without)\s+(collision|contact)", re.IGNORECASE)
     reasons = [a.reason for a in load_acceptances(root / DEFAULT_FILE)]
     assert reasons and not [r for r in reasons if claim.search(r)]
+
+
+def _wall_touch() -> Property:
+    """SIM-NO-COLLISION with the guided arm over the planted wall box only."""
+    base = PROPERTIES["SIM-NO-COLLISION"]
+    return replace(base, id="SIM-WALL-TOUCH", boxes=("wall end at a front corner",))
+
+
+def test_the_guided_arm_refutes_where_hypothesis_found_nothing(tmp_path: Path) -> None:
+    """At a seed whose one hypothesis example does not collide, the guided arm finds a wall collision; it is saved and replays."""
+    out = run_campaign(
+        _wall_touch(),
+        CORRECTED,
+        "ray",
+        examples=1,
+        seed=2,
+        budget_s=120,
+        save_dir=str(tmp_path),
+        families=("clutter",),
+        guided=120,
+    )
+    assert out.verdict is Verdict.refuted and isinstance(out.details, FuzzDetails) and out.details.replayed
+    assert isinstance(out.witness, FuzzWitness) and out.witness.family == "one_wall" and "guided arm" in out.message
+    assert out.details.examples > 1
+    sc = load_scenario(tmp_path / out.witness.scenario)
+    assert sc.expected is not None and sc.run().digest() == sc.expected.digest
+
+
+def test_the_guided_arm_draws_the_same_points_at_the_same_seed() -> None:
+    """Two runs of one campaign at one seed with the guided arm give the same counterexample document."""
+    runs = [
+        run_campaign(
+            _wall_touch(), CORRECTED, "ray", examples=1, seed=2, budget_s=120, save_dir=None, families=("clutter",), guided=120
+        )
+        for _ in range(2)
+    ]
+    docs = [r.details.scenario_json for r in runs if isinstance(r.details, FuzzDetails)]
+    assert len(docs) == 2 and docs[0] and docs[0] == docs[1]

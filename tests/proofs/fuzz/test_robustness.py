@@ -16,12 +16,13 @@ from nav_impl.sim.reachability import reachable
 from nav_impl.sim.sonar import sonar_model
 from nav_impl.sim.world import Circle, World
 from proofs.fuzz.campaign import FUZZ_LIMITS
-from proofs.fuzz.optimise import Box, cross_entropy, uniform_search
-from proofs.fuzz.planted import PLANTED, PLANTED_LIMITS, Planted, Region, Runner, Task
+from proofs.fuzz.optimise import Box, cma_es, cross_entropy, uniform_search
+from proofs.fuzz.planted import PLANTED, PLANTED_LIMITS, REACH_TOL_M, Planted, Region, Runner, Task, reach_shortfall
 from proofs.fuzz.robustness import (
     FAR_M,
     clearance_robustness,
     collision_robustness,
+    contact_robustness,
     deadlock_margin,
     deadlock_robustness,
     goal_progress,
@@ -183,3 +184,75 @@ def test_cross_entropy_restarts_out_of_a_basin_without_a_failure() -> None:
     once = [cross_entropy(robustness, box, np.random.default_rng(s), 400, patience=10**6) for s in range(10)]
     restarted = [cross_entropy(robustness, box, np.random.default_rng(s), 400) for s in range(10)]
     assert sum(s.first_failure is not None for s in restarted) > sum(s.first_failure is not None for s in once)
+
+
+def test_cma_es_needs_fewer_evaluations_than_uniform_in_a_thin_diagonal_valley() -> None:
+    """Where the failures fill a thin band across two parameters, CMA-ES's median evaluations are below uniform search's."""
+    box = Box(("a", "b", "c"), (0.0, 0.0, 0.0), (1.0, 1.0, 1.0))
+
+    def robustness(x: np.ndarray) -> float:
+        return 5.0 * abs(float(x[0] - x[1])) + abs(float(x[0] + x[1]) - 1.6) + abs(float(x[2]) - 0.3) - 0.05
+
+    cma = [cma_es(robustness, box, np.random.default_rng(s), 600) for s in range(10)]
+    uni = [uniform_search(robustness, box, np.random.default_rng(s), 600) for s in range(10)]
+    assert all(s.first_failure is not None for s in cma)
+    assert statistics.median(s.evaluations for s in cma) < statistics.median(s.evaluations for s in uni)
+
+
+def test_cma_es_stops_at_its_first_failing_point() -> None:
+    """CMA-ES reports the evaluation at which robustness first reached 0, and that point's value."""
+    box = Box(("a", "b"), (0.0, 0.0), (1.0, 1.0))
+    seen: list[float] = []
+
+    def robustness(x: np.ndarray) -> float:
+        seen.append(float(np.linalg.norm(x - 0.7)) - 0.03)
+        return seen[-1]
+
+    found = cma_es(robustness, box, np.random.default_rng(4), 500)
+    assert found.first_failure == len(seen) and seen[-1] <= 0.0 and min(seen[:-1]) > 0.0
+    assert found.best_robustness == seen[-1]
+
+
+def test_contact_robustness_is_at_most_zero_exactly_at_contact() -> None:
+    """Over a pole hit, an empty world and drawn pole worlds, the contact robustness is <= 0 iff the episode collided."""
+    episodes = [_run(World((Circle(1.0, 0.0, 0.01),))), _run(World(()))] + [
+        ep for _, _, ep in _samples("pole between beams", 40, 17)
+    ]
+    assert any(ep.outcome == "collision" for ep in episodes) and any(ep.outcome != "collision" for ep in episodes)
+    for ep in episodes:
+        assert (contact_robustness(ep, CFG.params.range_max_m) <= 0.0) == (ep.outcome == "collision"), ep.reason
+
+
+def test_contact_robustness_is_lower_for_a_faster_approach_at_the_same_clearance() -> None:
+    """Two scans at the same clearance score lower when the robot drives toward it faster (a shorter time to contact)."""
+    ep = _run(World(()))
+    c = np.full(len(ep.clearance_m), 0.05)
+    slow = replace(ep, clearance_m=c, commands=np.column_stack([np.full(len(ep.commands), 0.02), ep.commands[:, 1]]))
+    fast = replace(ep, clearance_m=c, commands=np.column_stack([np.full(len(ep.commands), 0.3), ep.commands[:, 1]]))
+    assert contact_robustness(fast, CFG.params.range_max_m) < contact_robustness(slow, CFG.params.range_max_m)
+
+
+def test_deadlock_robustness_is_zero_exactly_at_a_deadlock() -> None:
+    """Over drawn U-trap worlds, the deadlock robustness is 0 iff the episode ended in a deadlock, and never negative."""
+    samples = _samples("U-trap", 40, 19)
+    assert {ep.outcome for _, _, ep in samples} >= {"deadlock", "reached"}
+    for _, task, ep in samples:
+        value = deadlock_robustness(ep, task.goal, PLANTED_LIMITS, CFG.params.period_s)
+        assert value >= 0.0 and (value == 0.0) == (ep.outcome == "deadlock"), ep.reason
+
+
+def test_reach_shortfall_is_zero_exactly_when_a_zone_disk_reaches_the_goal() -> None:
+    """Over drawn passage tasks, the shortfall is 0 iff a disk of R + D_s reaches the goal; else a disk that much smaller does."""
+    [planted] = [p for p in PLANTED if p.name == "Pause trap"]
+    zone = zone_m(CFG.params)
+    shortfalls = []
+    for x in planted.box.uniform(np.random.default_rng(23), 30):
+        task = planted.task(x)
+        short = reach_shortfall(task, zone)
+        start = (task.start[0], task.start[1])
+        assert 0.0 <= short <= zone and (short == 0.0) == reachable(task.world, start, task.goal, zone)
+        if short > 0.0:
+            assert reachable(task.world, start, task.goal, zone - short)
+            assert not reachable(task.world, start, task.goal, zone - short + REACH_TOL_M)
+        shortfalls.append(short)
+    assert any(s == 0.0 for s in shortfalls) and any(s > 0.0 for s in shortfalls)
