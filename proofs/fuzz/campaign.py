@@ -2,12 +2,17 @@
 
 A campaign checks one property for one configuration and one sonar model. Each example is a
 whole closed-loop episode through the compiled controller; ``hypothesis.target`` drives the
-episode's robustness down (``proofs.fuzz.robustness``: clearance and time to contact for
-collisions, stagnation and goal progress for deadlocks). Each seed draws the same examples in any
-process (``proofs.fuzz.seeding``); over several seeds, the details say at how many it was refuted. A failure
-is shrunk by hypothesis, saved as a scenario file and replayed from that file's text, bit for
-bit, before it is reported ``refuted``. A campaign that finds nothing reports ``not_refuted``
-with the number of examples it tried: never ``proved``.
+episode's robustness down (``proofs.fuzz.robustness``: ``contact_robustness``, the minimum
+clearance with the time to contact and the blind-gap exposure, for collisions;
+``deadlock_robustness``, the margin to the deadlock rules and the goal progress, for deadlocks).
+At a seed whose hypothesis search finds nothing, a guided arm (``_guided``) minimises the same
+robustness with CMA-ES over the property's planted boxes of world parameters
+(``proofs.fuzz.planted``: one pole or wall anywhere near the route, a U, a passage), as
+falsifiers such as S-TaLiRo and VerifAI do. Each seed draws the same examples and points in any
+process (``proofs.fuzz.seeding``); over several seeds, the details say at how many it was refuted.
+A failure is shrunk by hypothesis (the guided arm's is reported whole), saved as a scenario file
+and replayed from that file's text, bit for bit, before it is reported ``refuted``. A campaign
+that finds nothing reports ``not_refuted`` with the number of examples it tried: never ``proved``.
 """
 
 from __future__ import annotations

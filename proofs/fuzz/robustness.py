@@ -1,11 +1,13 @@
 """Robustness of an episode: how far it stayed from failing (larger is safer, at most 0 has failed).
 
 As in signal-temporal-logic falsifiers (S-TaLiRo, VerifAI), the search minimises a robustness
-value instead of waiting for a failure to turn up by chance. For collisions it is the clearance
-that would be left after ``REACTION_S`` more seconds at the forward speed of each tick,
-``min_k(c_k - max(v_k, 0) * REACTION_S)`` in metres: it folds the minimum clearance and the time
-to contact (``c_k / v_k``) into one number, and is at most 0 once the footprint touches. For
-deadlocks it combines the longest stagnation with the progress made toward the goal.
+value instead of waiting for a failure to turn up by chance. The campaigns
+(``proofs.fuzz.campaign``) drive down ``contact_robustness`` for collisions (the minimum
+clearance, shrunk by the time to contact and by what the sonar did not see; 0 exactly at a
+contact) and ``deadlock_robustness`` for deadlocks (the margin to the deadlock rules times one plus
+the goal progress; 0 exactly when a rule fired). ``collision_robustness``, the clearance that would
+be left after ``REACTION_S`` more seconds at each tick's forward speed, ranks the Monte-Carlo
+campaigns' worst episodes.
 
 The planted failure classes (``proofs.fuzz.planted``) use robustness values that are at most 0
 *exactly* when the episode fails, so that a search can stop on the sign: the least clearance
