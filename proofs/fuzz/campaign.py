@@ -195,18 +195,14 @@ def _search(
     controller = Controller(config.variant, config.params, law=config.law, policy_name=config.policy)
     phases = [Phase.generate, *([Phase.target] if targeting else []), *([Phase.shrink] if shrink else [])]
 
-    @seeded_search(examples, campaign_seed(seed, prop.id, config.name, sensor), phases)
-    @given(case=fuzz_cases(config.params, families))
-    def search(case: FuzzCase) -> None:
+    def fails(case: FuzzCase) -> bool:
         if time.monotonic() > t_end:
             if not found.failing:
                 found.out_of_time = True  # the search itself was cut, not only its shrinking
                 reject()
             # Out of time while shrinking: answer from memory so that shrinking stops at once
             # and hypothesis's final replay of its best example still fails.
-            if _key(case) in found.failing_keys:
-                raise Refuted
-            return
+            return _key(case) in found.failing_keys
         sc = scenario_for(case, config, sensor, seed)
         ep = runner(controller, sc.world, sc.start, sc.goal, sc.sonar, seed=sc.seed, limits=sc.limits)
         feasible = _feasible(case, config) if prop.needs_feasibility else None
@@ -222,9 +218,18 @@ def _search(
         # One label, not one per family: the optimiser then spends its whole budget climbing from the
         # closest call so far (benchmarks/bench_search.py measured per-family labels as no help).
         target(-prop.robustness(ep, feasible, case, config.params), label=prop.id)
-        if prop.fails(ep, feasible):
-            found.failing.append((case, sc, ep, feasible))
-            found.failing_keys.add(_key(case))
+        if not prop.fails(ep, feasible):
+            return False
+        found.failing.append((case, sc, ep, feasible))
+        found.failing_keys.add(_key(case))
+        return True
+
+    @seeded_search(examples, campaign_seed(seed, prop.id, config.name, sensor), phases)
+    @given(case=fuzz_cases(config.params, families))
+    def search(case: FuzzCase) -> None:
+        # One raise for every failure, remembered or run: hypothesis tells failures apart by where
+        # they were raised, and two places made it report a remembered one as a flaky failure.
+        if fails(case):
             raise Refuted
 
     run_search(search)

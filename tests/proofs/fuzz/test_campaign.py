@@ -5,13 +5,18 @@ from __future__ import annotations
 import json
 import math
 import re
+import time
 from dataclasses import replace
 from pathlib import Path
+from types import SimpleNamespace
+from typing import Any
 
 import pytest
 
+from nav_impl.fast import run_episode
+from nav_impl.sim.episode import Episode
 from nav_impl.sim.scenario import load_scenario
-from proofs.fuzz import obligations, paper_obligations
+from proofs.fuzz import campaign, obligations, paper_obligations
 from proofs.fuzz.campaign import PROPERTIES, Property, run_campaign
 from proofs.records import FuzzDetails, FuzzWitness, SimDetails
 from proofs.results import Result, Verdict
@@ -177,3 +182,28 @@ def test_the_guided_arm_draws_the_same_points_at_the_same_seed() -> None:
     ]
     docs = [r.details.scenario_json for r in runs if isinstance(r.details, FuzzDetails)]
     assert len(docs) == 2 and docs[0] and docs[0] == docs[1]
+
+
+def test_running_out_of_time_while_shrinking_still_reports_the_counterexample(monkeypatch: pytest.MonkeyPatch) -> None:
+    """When the time budget ends during shrinking, the campaign is refuted with its replayed counterexample, not an error."""
+    late = [0.0]
+    monkeypatch.setattr(campaign, "time", SimpleNamespace(monotonic=lambda: time.monotonic() + late[0]))
+
+    def late_after_a_collision(*args: Any, **kwargs: Any) -> Episode:
+        ep = run_episode(*args, **kwargs)
+        if ep.outcome == "collision":
+            late[0] = 1e6  # the clock jumps past the budget: every later example is answered from memory
+        return ep
+
+    out = run_campaign(
+        "SIM-NO-COLLISION",
+        CORRECTED,
+        "ray",
+        examples=20,
+        seed=0,
+        budget_s=600.0,
+        save_dir=None,
+        families=("poles",),
+        runner=late_after_a_collision,
+    )
+    assert out.verdict is Verdict.refuted and isinstance(out.details, FuzzDetails) and out.details.replayed, out.message
