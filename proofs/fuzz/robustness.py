@@ -1,11 +1,13 @@
 """Robustness of an episode: how far it stayed from failing (larger is safer, at most 0 has failed).
 
 As in signal-temporal-logic falsifiers (S-TaLiRo, VerifAI), the search minimises a robustness
-value instead of waiting for a failure to turn up by chance. For collisions it is the clearance
-that would be left after ``REACTION_S`` more seconds at the forward speed of each tick,
-``min_k(c_k - max(v_k, 0) * REACTION_S)`` in metres: it folds the minimum clearance and the time
-to contact (``c_k / v_k``) into one number, and is at most 0 once the footprint touches. For
-deadlocks it combines the longest stagnation with the progress made toward the goal.
+value instead of waiting for a failure to turn up by chance. The campaigns
+(``proofs.fuzz.campaign``) drive down ``contact_robustness`` for collisions (the minimum
+clearance, shrunk by the time to contact and by what the sonar did not see; 0 exactly at a
+contact) and ``deadlock_robustness`` for deadlocks (the margin to the deadlock rules times one plus
+the goal progress; 0 exactly when a rule fired). ``collision_robustness``, the clearance that would
+be left after ``REACTION_S`` more seconds at each tick's forward speed, ranks the Monte-Carlo
+campaigns' worst episodes.
 
 The planted failure classes (``proofs.fuzz.planted``) use robustness values that are at most 0
 *exactly* when the episode fails, so that a search can stop on the sign: the least clearance
@@ -19,6 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 
@@ -47,14 +50,6 @@ def goal_progress(episode: Episode, goal: tuple[float, float]) -> float:
     return 1.0 if rho0 <= 0.0 else float(np.clip((rho0 - float(np.min(rho))) / rho0, 0.0, 1.0))
 
 
-def deadlock_robustness(episode: Episode, goal: tuple[float, float], window_s: float) -> float:
-    """``1 - stagnation / window`` plus half the goal progress: low when the robot stagnates long
-    and gets nowhere (a deadlock has stagnated the whole ``window_s``)."""
-    stagnant = min(episode.stagnation_s / window_s, 1.0) if window_s > 0 else 1.0
-    value = (1.0 - stagnant) + 0.5 * goal_progress(episode, goal)
-    return value if math.isfinite(value) else 0.0
-
-
 #: Weight of the unseen free space in ``clearance_robustness`` (per metre).
 BLIND_WEIGHT_PER_M = 2.0
 
@@ -72,6 +67,27 @@ def clearance_robustness(episode: Episode, range_max_m: float) -> float:
     seen = np.nan_to_num(np.min(np.asarray(episode.readings, dtype=float), axis=1), nan=range_max_m, posinf=range_max_m)
     unseen = np.clip(np.minimum(seen, range_max_m) - c[:n], 0.0, range_max_m)
     return float(min(np.min(c[:n] / (1.0 + BLIND_WEIGHT_PER_M * unseen)), np.min(c[n:], initial=FAR_M)))
+
+
+def contact_robustness(episode: Episode, range_max_m: float) -> float:
+    """``clearance_robustness`` with each tick's clearance also shrunk by its time to contact at that
+    tick's forward speed (``c_k * min(1, tau_k / REACTION_S)``, ``tau_k = c_k / v_k``): the minimum
+    clearance, the time to contact and the blind-gap exposure in one value, 0 at a contact and
+    positive otherwise, which the collision campaigns drive down."""
+    c = np.minimum(episode.clearance_m, FAR_M)
+    n = len(episode.commands)
+    v = np.maximum(episode.commands[:, 0], 0.0) if n else np.empty(0)
+    hurry = np.minimum(1.0, c[:n] / np.maximum(v * REACTION_S, 1e-12))
+    shrunk = replace(episode, clearance_m=np.concatenate([c[:n] * hurry, c[n:]]))
+    return clearance_robustness(shrunk, range_max_m)
+
+
+def deadlock_robustness(episode: Episode, goal: tuple[float, float], limits: Limits, period_s: float) -> float:
+    """``deadlock_margin * (1 + goal_progress)``: 0 exactly when a deadlock rule fired; otherwise
+    lower the nearer the episode came to firing one (stagnation, stall) and the less of the goal
+    distance it closed, which the deadlock campaigns drive down."""
+    value = deadlock_margin(episode, goal, limits, period_s) * (1.0 + goal_progress(episode, goal))
+    return value if math.isfinite(value) else 0.0
 
 
 #: Weight of the distance to a trap in ``trap_robustness`` (per metre): 0.5 m from the trap weighs
@@ -137,6 +153,7 @@ __all__ = [
     "REACTION_S",
     "clearance_robustness",
     "collision_robustness",
+    "contact_robustness",
     "TRAP_WEIGHT_PER_M",
     "deadlock_margin",
     "deadlock_margins",

@@ -5,14 +5,19 @@ from __future__ import annotations
 import json
 import math
 import re
+import time
 from dataclasses import replace
 from pathlib import Path
+from types import SimpleNamespace
+from typing import Any
 
 import pytest
 
+from nav_impl.fast import run_episode
+from nav_impl.sim.episode import Episode
 from nav_impl.sim.scenario import load_scenario
-from proofs.fuzz import obligations, paper_obligations
-from proofs.fuzz.campaign import Property, run_campaign
+from proofs.fuzz import campaign, obligations, paper_obligations
+from proofs.fuzz.campaign import PROPERTIES, Property, run_campaign
 from proofs.records import FuzzDetails, FuzzWitness, SimDetails
 from proofs.results import Result, Verdict
 from proofs.run.acceptance import DEFAULT_FILE, load_acceptances
@@ -37,7 +42,7 @@ def test_thin_poles_refute_no_collision(tmp_path: Path) -> None:
 
 def test_a_search_that_finds_nothing_is_not_refuted() -> None:
     """A property no episode can fail ends not_refuted with the number of examples tried, never proved."""
-    never = Property("SIM-NEVER", "never fails", False, lambda ep, f: False, lambda ep, f, case: 0.0)
+    never = Property("SIM-NEVER", "never fails", False, lambda ep, f: False, lambda ep, f, case, params: 0.0)
     out = run_campaign(never, CORRECTED, "ray", examples=4, seed=1, budget_s=60, save_dir=None, families=("clutter",))
     assert out.verdict is Verdict.not_refuted and isinstance(out.details, FuzzDetails)
     assert out.details.examples == 4 and "not a proof" in out.message
@@ -97,7 +102,7 @@ def test_default_campaign_refutes_corrected_with_the_ray_model(prop: str, tmp_pa
 def test_every_seed_refuting_is_a_stable_verdict() -> None:
     """A property every episode near an obstacle fails is refuted at each seed searched, and the record says stable."""
     always = Property(
-        "SIM-ALWAYS", "fails near anything", False, lambda ep, f: math.isfinite(ep.min_clearance_m), lambda ep, f, c: 0.0
+        "SIM-ALWAYS", "fails near anything", False, lambda ep, f: math.isfinite(ep.min_clearance_m), lambda ep, f, c, params: 0.0
     )
     out = run_campaign(always, CORRECTED, "ray", examples=3, seed=5, seeds=3, budget_s=120, save_dir=None, families=("clutter",))
     assert out.verdict is Verdict.refuted and isinstance(out.details, FuzzDetails)
@@ -140,3 +145,66 @@ def test_no_accepted_reason_claims_a_model_finds_no_collision() -> None:
     claim = re.compile(r"\b(no|never an?|without)\s+(collision|contact)", re.IGNORECASE)
     reasons = [a.reason for a in load_acceptances(root / DEFAULT_FILE)]
     assert reasons and not [r for r in reasons if claim.search(r)]
+
+
+def _wall_touch() -> Property:
+    """SIM-NO-COLLISION with the guided arm over the planted wall box only."""
+    base = PROPERTIES["SIM-NO-COLLISION"]
+    return replace(base, id="SIM-WALL-TOUCH", boxes=("wall end at a front corner",))
+
+
+def test_the_guided_arm_refutes_where_hypothesis_found_nothing(tmp_path: Path) -> None:
+    """At a seed whose one hypothesis example does not collide, the guided arm finds a wall collision; it is saved and replays."""
+    out = run_campaign(
+        _wall_touch(),
+        CORRECTED,
+        "ray",
+        examples=1,
+        seed=2,
+        budget_s=120,
+        save_dir=str(tmp_path),
+        families=("clutter",),
+        guided=120,
+    )
+    assert out.verdict is Verdict.refuted and isinstance(out.details, FuzzDetails) and out.details.replayed
+    assert isinstance(out.witness, FuzzWitness) and out.witness.family == "one_wall" and "guided arm" in out.message
+    assert out.details.examples > 1
+    sc = load_scenario(tmp_path / out.witness.scenario)
+    assert sc.expected is not None and sc.run().digest() == sc.expected.digest
+
+
+def test_the_guided_arm_draws_the_same_points_at_the_same_seed() -> None:
+    """Two runs of one campaign at one seed with the guided arm give the same counterexample document."""
+    runs = [
+        run_campaign(
+            _wall_touch(), CORRECTED, "ray", examples=1, seed=2, budget_s=120, save_dir=None, families=("clutter",), guided=120
+        )
+        for _ in range(2)
+    ]
+    docs = [r.details.scenario_json for r in runs if isinstance(r.details, FuzzDetails)]
+    assert len(docs) == 2 and docs[0] and docs[0] == docs[1]
+
+
+def test_running_out_of_time_while_shrinking_still_reports_the_counterexample(monkeypatch: pytest.MonkeyPatch) -> None:
+    """When the time budget ends during shrinking, the campaign is refuted with its replayed counterexample, not an error."""
+    late = [0.0]
+    monkeypatch.setattr(campaign, "time", SimpleNamespace(monotonic=lambda: time.monotonic() + late[0]))
+
+    def late_after_a_collision(*args: Any, **kwargs: Any) -> Episode:
+        ep = run_episode(*args, **kwargs)
+        if ep.outcome == "collision":
+            late[0] = 1e6  # the clock jumps past the budget: every later example is answered from memory
+        return ep
+
+    out = run_campaign(
+        "SIM-NO-COLLISION",
+        CORRECTED,
+        "ray",
+        examples=20,
+        seed=0,
+        budget_s=600.0,
+        save_dir=None,
+        families=("poles",),
+        runner=late_after_a_collision,
+    )
+    assert out.verdict is Verdict.refuted and isinstance(out.details, FuzzDetails) and out.details.replayed, out.message
