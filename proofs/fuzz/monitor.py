@@ -28,6 +28,7 @@ from proofs.records import FuzzWitness
 from proofs.results import Verdict
 from proofs.smt.userprops import monitor
 from spec.configs import Config, Selected
+from spec.params import Params
 from spec.pipeline import Pipeline, pipeline
 from spec.propfile import PropertyFile, UserProperty
 from spec.rules import Const, Select, State
@@ -72,7 +73,7 @@ def _property(pf: PropertyFile, p: UserProperty, config: Config) -> Property:
     # each episode; the first has the goal, so it judges the ticks and the second reads its answer.
     last: dict[str, object] = {}
 
-    def robustness(episode: Episode, feasible: bool | None, case: FuzzCase) -> float:
+    def robustness(episode: Episode, feasible: bool | None, case: FuzzCase, params: Params) -> float:
         bad = violations(compiled, episode, case.goal)
         last.update(episode=episode, bad=bad)  # the episode held, so the identity test below is sound
         return 1.0 if not len(bad) else 1.0 - float(bad.mean())
