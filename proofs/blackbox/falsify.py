@@ -72,14 +72,14 @@ def falsify_property(
     """Search ``FAMILIES`` worlds for an episode that refutes the closed-loop property ``prop_id``."""
     prop = PROPERTIES[prop_id]
     t0 = time.monotonic()
-    t_end = t0 + budget_s
+    t_end = time.process_time() + budget_s  # CPU time: a loaded machine does not cut the search short
     found = _Search()
 
     @seeded_search(examples, campaign_seed(seed, prop.id, box.name, sensor), [Phase.generate, Phase.shrink])
     @given(case=fuzz_cases(box.params, FAMILIES))
     def search(case: FuzzCase) -> None:
         key = repr((case.world.obstacles, case.start, case.goal))
-        if time.monotonic() > t_end:
+        if time.process_time() > t_end:
             if not found.failing:
                 found.out_of_time = True
                 reject()
@@ -96,7 +96,7 @@ def falsify_property(
 
     run_search(search)
     seconds = time.monotonic() - t0
-    note = " (time budget reached)" if found.out_of_time else ""
+    note = " (CPU budget reached)" if found.out_of_time else ""
     if not found.failing:
         per = seconds / max(found.examples, 1)
         return BlackBoxResult(

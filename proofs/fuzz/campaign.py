@@ -196,7 +196,7 @@ def _search(
     phases = [Phase.generate, *([Phase.target] if targeting else []), *([Phase.shrink] if shrink else [])]
 
     def fails(case: FuzzCase) -> bool:
-        if time.monotonic() > t_end:
+        if time.process_time() > t_end:
             if not found.failing:
                 found.out_of_time = True  # the search itself was cut, not only its shrinking
                 reject()
@@ -267,7 +267,7 @@ def _guided(
     boxes = [p for p in PLANTED if p.name in prop.boxes]
 
     def robustness(planted: Planted, x: Array) -> float:
-        if time.monotonic() > t_end:
+        if time.process_time() > t_end:
             raise _OutOfTime
         task = planted.task(x)
         if clearance(task.world, footprint, task.start)[0] <= START_MARGIN_M:
@@ -329,7 +329,9 @@ def run_campaign(
     ``guided`` is the guided arm's budget of points a seed (``_guided``; 0: none)."""
     prop = PROPERTIES[prop] if isinstance(prop, str) else prop
     assert seeds >= 1, seeds
-    t0 = time.monotonic()
+    # The budget is this process's CPU time: a loaded machine, which shares the CPU, does not cut a
+    # campaign short (as z3's budgets are in resource units: proofs.smt.budget).
+    t0 = time.process_time()
     t_stop = t0 + max(1.0, 0.85 * budget_s - 1.0)
     done = 0
 
@@ -343,7 +345,7 @@ def run_campaign(
     for k in range(seeds):
         s = seed + k
         # Each seed gets an even share of what is left, so a slow seed cannot starve the rest.
-        t_end = time.monotonic() + (t_stop - time.monotonic()) / (seeds - k)
+        t_end = time.process_time() + (t_stop - time.process_time()) / (seeds - k)
         # Only the first seed shrinks as it goes; a later seed's failure is shrunk by a rerun.
         runs.append(
             _search(
@@ -373,7 +375,7 @@ def run_campaign(
             sensor,
             reported.seed,
             examples=examples,
-            t_end=max(t_stop, time.monotonic() + 1.0),
+            t_end=max(t_stop, time.process_time() + 1.0),
             families=families,
             targeting=targeting,
             shrink=True,
@@ -404,7 +406,7 @@ def run_campaign(
         infeasible_worlds=reported.infeasible if prop.needs_feasibility else None,
         stability=stability,
     )
-    budget_note = " (time budget reached)" if any(r.out_of_time for r in runs) else ""
+    budget_note = " (CPU budget reached)" if any(r.out_of_time for r in runs) else ""
     over = f"; {stability.line()}" if stability is not None else ""
     if not reported.failing:
         total = sum(r.examples for r in runs)

@@ -188,7 +188,7 @@ def test_the_guided_arm_draws_the_same_points_at_the_same_seed() -> None:
 def test_running_out_of_time_while_shrinking_still_reports_the_counterexample(monkeypatch: pytest.MonkeyPatch) -> None:
     """When the time budget ends during shrinking, the campaign is refuted with its replayed counterexample, not an error."""
     late = [0.0]
-    monkeypatch.setattr(campaign, "time", SimpleNamespace(monotonic=lambda: time.monotonic() + late[0]))
+    monkeypatch.setattr(campaign, "time", SimpleNamespace(process_time=lambda: time.process_time() + late[0]))
 
     def late_after_a_collision(*args: Any, **kwargs: Any) -> Episode:
         ep = run_episode(*args, **kwargs)
