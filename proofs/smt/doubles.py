@@ -167,6 +167,11 @@ def mirrored_point(p: DoublePoint, params: Params, domain: str, tag: str) -> Dou
     return DoublePoint(d, tuple(D), p.rho, z3.fpNeg(p.xi), tuple(cons))
 
 
+def memory_variable(i: int) -> z3.FPRef:
+    """The double that memory slot i holds in every double-semantics term."""
+    return z3.FP(f"m{i}", F64)
+
+
 class DoubleArithmetic:
     """IEEE double semantics of the rule language at one point, for one form's ``min``."""
 
@@ -228,7 +233,7 @@ class DoubleArithmetic:
     def memory(self, i: int, values: tuple[float, ...]) -> z3.FPRef:
         # Any double, not only the slot's values: a claim proved here holds whatever the
         # controller remembered (a witness replays from the initial memory).
-        return z3.FP(f"m{i}", F64)
+        return memory_variable(i)
 
     def mul(self, a: z3.FPRef, b: z3.FPRef) -> z3.FPRef:
         return z3.fpMul(RNE, a, b)

@@ -12,7 +12,7 @@ from fractions import Fraction
 
 import z3
 
-from proofs.smt.doubles import FLAVOURS, DoubleEncoding, fp
+from proofs.smt.doubles import FLAVOURS, DoubleEncoding, fp, memory_variable
 from proofs.smt.reals import RealArithmetic, RealEncoding
 from proofs.smt.term import TreeTerm
 from spec.derived import eq5_constants
@@ -39,10 +39,14 @@ def double_leaf(tree: Tree, params: Params, flavour: str = "python") -> Leaf:
     """Leaf index the double-semantics term picks, with Eq. 5 as z3 floating-point operations."""
     enc = DoubleEncoding(params, "double", exact=True)
     p = enc.point
-    run = substituter(enc.terms(tree)[FLAVOURS.index(flavour)].leaf_index(), [*p.d, p.rho])
+    # A stateful tree is evaluated from its initial memory, as the controller starts.
+    slots = memory_nodes(tree)
+    memory = [memory_variable(n.index) for n in slots]
+    initial = [fp(float(n.initial)) for n in slots]
+    run = substituter(enc.terms(tree)[FLAVOURS.index(flavour)].leaf_index(), [*p.d, p.rho, *memory])
 
     def leaf(ranges: Sequence[float], rho: float) -> int:
-        return run([*(fp(float(v)) for v in ranges), fp(float(rho))]).as_long()
+        return run([*(fp(float(v)) for v in ranges), fp(float(rho)), *initial]).as_long()
 
     return leaf
 

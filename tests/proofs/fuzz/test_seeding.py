@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 from hypothesis.internal.conjecture import providers
 
+from proofs.fuzz import GUIDED_PER_EXAMPLE
 from proofs.fuzz.campaign import Property, run_campaign
 from proofs.fuzz.seeding import campaign_seed, pinned_constants
 from proofs.fuzz.worlds import FuzzCase
@@ -131,7 +132,16 @@ def test_cli_and_api_campaigns_agree_at_a_seed(tmp_path: Path) -> None:
     )
     assert proc.returncode in (0, 1)
     [cli] = [o for o in json.loads(out.read_text(encoding="utf-8"))["obligations"] if o["id"] == "SIM-NO-COLLISION-RAY"]
-    api = run_campaign("SIM-NO-COLLISION", CONFIGS["corrected"], "ray", examples=8, seed=4, budget_s=600, save_dir=None)
+    api = run_campaign(
+        "SIM-NO-COLLISION",
+        CONFIGS["corrected"],
+        "ray",
+        examples=8,
+        seed=4,
+        budget_s=600,
+        save_dir=None,
+        guided=GUIDED_PER_EXAMPLE * 8,  # as every campaign obligation runs it
+    )
     assert api.details is not None
     mine = encode(api.details)
     for key in ("examples", "shrink_episodes", "outcomes", "families", "min_clearance_m"):
