@@ -88,6 +88,7 @@ def test_pinned_constants_replaces_the_hook_hypothesis_reads(tmp_path: Path, mon
     (tmp_path / "navproof_constant_probe.py").write_text("PROBE = 4242.4242\n", encoding="utf-8")
     monkeypatch.syspath_prepend(str(tmp_path))
     __import__("navproof_constant_probe")
+    monkeypatch.setattr(providers, "_sys_modules_len", None)  # its rescan is keyed on len(sys.modules) alone
     assert 4242.4242 in providers.HypothesisProvider(None)._local_constants.floats
     with pinned_constants():
         pinned = providers.HypothesisProvider(None)._local_constants

@@ -8,10 +8,10 @@ import navproof
 from proofs.smt.budget import Budget
 from proofs.smt.claims import reaches, takes
 from proofs.smt.prove import encodings
-from proofs.smt.solve import FOUND, ask_witness
+from proofs.smt.solve import ABSENT, CLEAR_M, FOUND, _ask_one, ask_witness
 from spec.params import CORRECTED, Params, load_params
 from spec.properties import BY_ID
-from spec.rules import State, Tree, leaves
+from spec.rules import State, Tree
 from spec.supervisor import supervisor_tree
 
 RING = Path(navproof.__file__).with_name("examples") / "ring360"
@@ -34,5 +34,8 @@ def test_a_leaf_that_needs_an_equality_is_still_reached() -> None:
     """The ring's Backward under DL == DR has no clear witness; the ordinary question still reaches it."""
     tree, params = _ring()
     encs = encodings(BY_ID["SUP-BRANCH-COVERAGE"], params)
-    answers = {path: ask_witness(takes(tree, path), encs, Budget(60.0)) for path, _ in leaves(tree)}
-    assert answers["EEETEE"].status == FOUND and answers["EEETEE"].semantics == "double"
+    question = takes(tree, "EEETEE")
+    real = next(e for e in encs if e.semantics == "real")
+    assert _ask_one(question, real, Budget(60.0), CLEAR_M).status == ABSENT
+    answer = ask_witness(question, encs, Budget(60.0))
+    assert answer.status == FOUND and answer.witness is not None and question.shows(answer.witness)
