@@ -50,9 +50,12 @@ class BlackBoxResult:
         """Proved, or tested without a counterexample."""
         return self.verdict in (Verdict.proved, Verdict.not_refuted)
 
+    def details(self, controller: str) -> BlackBoxDetails:
+        """How this result was decided, as the shared record's details."""
+        return BlackBoxDetails(self.method, self.evidence, self.examples, controller)
+
     def result(self, controller: str) -> Result:
         """This result as the shared record (kind ``blackbox``, a requirement of ``controller``)."""
-        details = BlackBoxDetails(self.method, self.evidence, self.examples, controller)
         return Result(
             self.id,
             BLACKBOX,
@@ -63,7 +66,7 @@ class BlackBoxResult:
             self.statement,
             self.witness,
             self.message,
-            details,
+            self.details(controller),
         )
 
 

@@ -27,6 +27,11 @@ def applies(prop: CommandProperty) -> str:
     return next((NOT_APPLICABLE[a] for f in prop.forbids for a in f.premise if a in NOT_APPLICABLE), "")
 
 
+def not_applicable() -> tuple[tuple[str, str], ...]:
+    """(id, why) of each catalogue property that does not apply to a black box."""
+    return tuple((p.id, why) for p in CATALOGUE if (why := applies(p)))
+
+
 def black_box_properties() -> tuple[CommandProperty, ...]:
     """The catalogue's properties that apply to a black box, in catalogue order."""
     return tuple(p for p in CATALOGUE if not applies(p))
@@ -51,4 +56,4 @@ def judge(params: Params, forbid: Forbid, call: Call, command: tuple[float, floa
     return Judgement(bool(j.premise[0]), bool(j.violated[0]), rho, xi)
 
 
-__all__ = ["NOT_APPLICABLE", "Judgement", "applies", "black_box_properties", "judge"]
+__all__ = ["NOT_APPLICABLE", "Judgement", "applies", "black_box_properties", "judge", "not_applicable"]

@@ -31,6 +31,7 @@ from spec.configs import SELECTIONS
 from spec.errors import InputError
 
 if TYPE_CHECKING:
+    from proofs.blackbox.function import BlackBox
     from proofs.obligation import Obligation
     from proofs.report.evidence import Budget, Evidence
     from proofs.results import Result
@@ -101,6 +102,12 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="a controller file (spec/treefile.py format) to check instead of the built-in variants",
     )
     p.add_argument(
+        "--blackbox",
+        metavar="MODULE:FUNCTION",
+        help="a Python function decide(readings, goal, pose) -> (v, omega) to check instead of the built-in variants "
+        "(navproof blackbox's obligations: proved by z3 where it is plain arithmetic, tested otherwise)",
+    )
+    p.add_argument(
         "--properties",
         metavar="FILE",
         help="user-written properties (TOML, spec/propfile.py format) over the controller's quantities, proved by z3",
@@ -127,13 +134,24 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 
 def obligations(
-    sel: Sequence[Selected], budget: Budget, save_dir: Path, properties: PropertyFile | None = None
+    sel: Sequence[Selected],
+    budget: Budget,
+    save_dir: Path,
+    properties: PropertyFile | None = None,
+    blackbox: BlackBox | None = None,
 ) -> list[Obligation]:
-    """Every obligation of the selected configurations, from every backend, and of the user's properties."""
+    """Every obligation of the selected configurations, from every backend, of the user's
+    properties, and of a black-box controller."""
+    from proofs.blackbox.check import CHECK_EFFORT, plan
+    from proofs.blackbox.check import obligations as blackbox_obligations
     from proofs.fuzz.monitor import obligations as user_campaigns
     from proofs.run.catalogue import montecarlo_obligations, proof_obligations, search_obligations
     from proofs.smt.userprops import obligations as user_obligations
 
+    if blackbox is not None:
+        examples, episodes = CHECK_EFFORT[budget.name]
+        steps = plan(blackbox, examples=examples, episodes=episodes, seed=budget.seed, sensor=budget.sensors[0])
+        return blackbox_obligations(blackbox, steps)
     return [
         *proof_obligations(sel),
         *(user_obligations(sel, properties) if properties is not None else []),
@@ -177,8 +195,10 @@ def execute(
     mutation: tuple[Result, ...] = (),
     mutation_file: str | None = None,
     properties: PropertyFile | None = None,
+    blackbox: BlackBox | None = None,
 ) -> Evidence:
-    """Run a check and publish its report; returns the evidence the report was rendered from."""
+    """Run a check and publish its report; returns the evidence the report was rendered from.
+    With ``blackbox`` the run checks that function alone (``sel`` is empty)."""
     from proofs.obligation import select_obligations
     from proofs.render.progress import Progress
     from proofs.report import write_report
@@ -193,7 +213,7 @@ def execute(
     t0 = time.monotonic()
     staging = Staging(out_dir)
     try:
-        obs = select_obligations(obligations(sel, budget, staging.path / "scenarios", properties), only)
+        obs = select_obligations(obligations(sel, budget, staging.path / "scenarios", properties, blackbox), only)
         if not obs:
             raise InputError(f"only={list(only)!r}: no obligation matches")
         with Progress(progress_stream or sys.stderr, len(obs)) as progress:
@@ -210,7 +230,7 @@ def execute(
             results = tuple(staging.relocate(by_ob[id(ob)]) for ob in obs)
             judgement = judge(results, acceptances, strict)
             ev = Evidence(
-                run=replace(run_record(results, sel), judged=judgement.record),
+                run=replace(run_record(results, sel, blackbox), judged=judgement.record),
                 judgement=judgement,
                 acceptances=acceptances,
                 accept_file=accept_path,
@@ -235,7 +255,10 @@ def execute(
 def _command(args: argparse.Namespace) -> str:
     """The command line that reproduces this check, for the report."""
     words = ["navproof", "check", *(["--fast"] if args.fast else [])]
-    words += ["--controller", args.controller] if args.controller else ["--variant", args.variant]
+    if args.blackbox:
+        words += ["--blackbox", args.blackbox]
+    else:
+        words += ["--controller", args.controller] if args.controller else ["--variant", args.variant]
     words += ["--out", args.out]
     for flag, value in (
         ("--params", args.params),
@@ -251,6 +274,22 @@ def _command(args: argparse.Namespace) -> str:
     return " ".join(shlex.quote(w) for w in words)
 
 
+def _blackbox_arg(args: argparse.Namespace) -> BlackBox | None:
+    """The ``--blackbox`` function at ``--params`` (navproof's own parameters by default), or None."""
+    if not args.blackbox:
+        return None
+    from proofs.blackbox.function import black_box, load_function
+    from proofs.cli.args import params_arg
+    from spec.params import CORRECTED
+
+    for flag, value in (("controller", args.controller), ("properties", args.properties), ("mutation", args.mutation)):
+        if value:
+            raise InputError(f"{flag}={value!r}: --blackbox checks one Python function; drop --{flag}")
+    if args.variant != "all":
+        raise InputError(f"variant={args.variant!r}: --blackbox checks one Python function; drop --variant")
+    return black_box(load_function(args.blackbox), params_arg(args.params, CORRECTED), args.blackbox)
+
+
 def run(args: argparse.Namespace) -> int:
     """Execute ``check``."""
     from proofs.cli.args import acceptances_arg, jobs_arg, properties_arg
@@ -258,16 +297,20 @@ def run(args: argparse.Namespace) -> int:
     from proofs.render.progress import clock
     from proofs.render.table import closing_lines, judged_summary_line
     from proofs.report.mutation import mutation_results
-    from proofs.results import KINDS
+    from proofs.results import RESULT_KINDS
     from proofs.run.selection import select_configs, select_controller
 
     jobs_arg(args)
     output_dir(args.out, "out")
     if args.controller and args.variant != "all":
         raise InputError(f"variant={args.variant!r}: --controller checks one controller file; drop --variant")
-    sel = select_controller(args.controller, args.params) if args.controller else select_configs(args.variant, args.params)
-    selection = sel[0].config.name if args.controller else args.variant
-    props = properties_arg(args.properties, sel)
+    box = _blackbox_arg(args)
+    if box is not None:
+        sel, selection, props = [], box.name, None
+    else:
+        sel = select_controller(args.controller, args.params) if args.controller else select_configs(args.variant, args.params)
+        selection = sel[0].config.name if args.controller else args.variant
+        props = properties_arg(args.properties, sel)
     acceptances, accept_path = acceptances_arg(args.accept)
     budget = budgets(args.fast, args.seed, args.jobs)
     mutation = mutation_results(Path(args.mutation)) if args.mutation else ()
@@ -284,11 +327,12 @@ def run(args: argparse.Namespace) -> int:
         mutation=mutation,
         mutation_file=args.mutation,
         properties=props,
+        blackbox=box,
     )
     results = ev.run.results
     j = ev.judgement
     print(judged_summary_line(results, j))
-    for kind in KINDS:
+    for kind in RESULT_KINDS:
         rs = [r for r in results if r.kind == kind]
         if rs:
             print(

@@ -6,12 +6,13 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from nav_impl.sim.sonar import MODEL_DESCRIPTIONS
+from proofs.report.blackbox import blackbox_section
 from proofs.report.document import Document
 from proofs.report.equations import equations_section
 from proofs.report.evidence import Evidence
 from proofs.report.experiment import experiment_section
 from proofs.report.falsification import falsification_section
-from proofs.report.ledger import config_params, ledger_section
+from proofs.report.ledger import config_params, ledger_section, not_applicable
 from proofs.report.mutation import mutation_section
 from proofs.report.plots import counts_chart, experiment_figures, trajectory_figure
 from proofs.report.provenance import provenance_section
@@ -37,12 +38,14 @@ def build_document(ev: Evidence, scenarios: Path | None = None) -> Document:
         f"{len(ev.run.results)} obligations · {ev.started_utc}"
     )
     # Present only when the results hold mutants, or check was given a mutate run's results.
+    blackbox = blackbox_section(ev.run.results, ev.judgement, not_applicable(ev.run.params))
     mutation = mutation_section(ev.mutation or ev.run.results, ev.mutation_file if ev.mutation else None)
     return Document(
         title="navproof safety report",
         subtitle=subtitle,
         sections=(
             summary_section(ev, counts_chart(ev.run.results)),
+            *((blackbox,) if blackbox is not None else ()),
             ledger_section(ev, MODEL_DESCRIPTIONS),
             equations_section(ev),
             supervisor_section(ev),

@@ -28,6 +28,8 @@ from spec.provenance import CORRECTED_CHANGES, PARAM_SOURCES
 from spec.regions import regions
 
 _META = ("variant", "law", "policy", "role")
+#: A configuration's catalogue properties that do not apply to it, with the reason (not a parameter).
+NOT_APPLICABLE = "not_applicable"
 _UNITS = (("_radps", "rad/s"), ("_mps", "m/s"), ("_rad", "rad"), ("_m", "m"), ("_s", "s"))
 
 
@@ -38,7 +40,12 @@ def unit(name: str) -> str:
 
 def config_params(doc: Mapping[str, Any]) -> Params:
     """Params back from one configuration's entry in the results' parameter document."""
-    return params_from_dict({k: v for k, v in doc.items() if k not in _META}, Params())
+    return params_from_dict({k: v for k, v in doc.items() if k not in (*_META, NOT_APPLICABLE)}, Params())
+
+
+def not_applicable(params: Mapping[str, Any]) -> dict[str, dict[str, str]]:
+    """Per configuration of the results' parameter document: property id -> why it does not apply."""
+    return {n: dict(doc.get(NOT_APPLICABLE, {})) for n, doc in params.items() if isinstance(doc, Mapping)}
 
 
 def paragraphs(doc: str | None) -> list[str]:
@@ -70,7 +77,7 @@ def _fmt(v: object) -> str:
 def _params_table(configs: Mapping[str, Mapping[str, Any]]) -> Table:
     names = list(configs)
     first = configs[names[0]]
-    fields = [k for k in first if k not in _META and k != "sensors"]
+    fields = [k for k in first if k not in (*_META, NOT_APPLICABLE, "sensors")]
     rows: list[tuple[Text, ...]] = []
     for f in fields:
         values = [configs[n].get(f) for n in names]

@@ -8,7 +8,7 @@ from proofs.records import FindingRecord, Overall
 from proofs.report.badge import config_name, note, verdict_badge
 from proofs.report.document import Badge, Block, Bullets, Code, Inline, Link, Note, Para, Section, Strong, Table, Text
 from proofs.report.evidence import Evidence
-from proofs.results import KINDS, Result, Verdict
+from proofs.results import BLACKBOX, KINDS, Result, Verdict
 
 #: What a verdict of each kind establishes (static prose; the counts beside it are data).
 KIND_MEANING = {
@@ -24,6 +24,9 @@ KIND_MEANING = {
     "fuzz": "hypothesis searches of closed-loop episodes in the kinematic simulator with sonar physics; "
     "not_refuted means no counterexample among the examples tried, which is evidence, not a proof.",
     "sim": "simulated runs of fixed scenarios such as the paper's experiment; they show one trajectory, not all of them.",
+    BLACKBOX: "a user's Python controller (check --blackbox): each result is proof (z3 over the function's source) "
+    "or testing (hypothesis, closed-loop simulation), as the black-box section says per result; a tested "
+    "not_refuted is no counterexample found, not a proof.",
     "campaign": "Monte-Carlo campaigns: independent episodes in random worlds of the same families, with outcome rates "
     "and 95 % Wilson intervals; a rate bounds how often a failure occurs in these worlds, it proves nothing.",
 }
@@ -34,7 +37,11 @@ KIND_TITLES = {
     "fuzz": "falsification (hypothesis)",
     "sim": "simulation",
     "campaign": "Monte-Carlo campaigns",
+    BLACKBOX: "black box (proof or testing)",
 }
+
+#: The kinds the summary counts: a check's, and a black box's (mutants have their own section).
+_SUMMARY_KINDS = (*KINDS, BLACKBOX)
 
 #: What no obligation of navproof addresses, whatever its verdicts (static prose).
 OUT_OF_SCOPE = (
@@ -48,7 +55,7 @@ OUT_OF_SCOPE = (
 
 
 def _counts_table(results: Sequence[Result]) -> Table:
-    kinds = [k for k in KINDS if any(r.kind == k for r in results)]
+    kinds = [k for k in _SUMMARY_KINDS if any(r.kind == k for r in results)]
     verdicts = [v for v in Verdict if any(r.verdict is v for r in results)]
     rows: list[tuple[Text, ...]] = []
     for k in kinds:
@@ -253,7 +260,7 @@ def _join(items: Sequence[Code]) -> list[Inline]:
 def _coverage(ev: Evidence) -> list[Block]:
     results = ev.run.results
     covered: list[Text] = []
-    for k in KINDS:
+    for k in _SUMMARY_KINDS:
         rs = [r for r in results if r.kind == k]
         if rs:
             configs = sorted({config_name(r) for r in rs})

@@ -4,10 +4,14 @@ from __future__ import annotations
 
 import platform
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from proofs import __version__
-from proofs.results import Result, RunResults
-from spec.configs import Selected
+from proofs.results import BLACKBOX, Result, RunResults
+from spec.configs import REQUIREMENT, Selected
+
+if TYPE_CHECKING:
+    from proofs.blackbox.function import BlackBox
 
 
 def params_document(sel: Sequence[Selected]) -> dict[str, object]:
@@ -41,6 +45,12 @@ def environment() -> dict[str, str]:
     }
 
 
-def run_record(results: Sequence[Result], sel: Sequence[Selected]) -> RunResults:
-    """The results of a run over ``sel``, with its parameters and this environment."""
-    return RunResults(tuple(results), params_document(sel), __version__, environment())
+def run_record(results: Sequence[Result], sel: Sequence[Selected], blackbox: BlackBox | None = None) -> RunResults:
+    """The results of a run over ``sel`` (or of a black-box controller), with its parameters and this environment."""
+    params = params_document(sel)
+    if blackbox is not None:
+        from proofs.blackbox.judge import not_applicable
+
+        doc = {"variant": BLACKBOX, "role": REQUIREMENT, "not_applicable": dict(not_applicable())}
+        params[blackbox.name] = {**doc, **blackbox.params.to_dict()}
+    return RunResults(tuple(results), params, __version__, environment())
