@@ -8,6 +8,7 @@ from proofs.records import FindingRecord, Overall
 from proofs.report.badge import config_name, note, verdict_badge
 from proofs.report.document import Badge, Block, Bullets, Code, Inline, Link, Note, Para, Section, Strong, Table, Text
 from proofs.report.evidence import Evidence
+from proofs.report.ledger import not_applicable
 from proofs.results import BLACKBOX, KINDS, Result, Verdict
 
 #: What a verdict of each kind establishes (static prose; the counts beside it are data).
@@ -278,6 +279,8 @@ def _coverage(ev: Evidence) -> list[Block]:
                 " ran (--only).",
             )
         )
+    for name, skipped in not_applicable(ev.run.params).items():
+        missing.extend((Code(pid), f" does not apply to {name}: {why}.") for pid, why in skipped.items())
     missing.extend((f"Not modelled: {s}.",) for s in OUT_OF_SCOPE)
     return [
         Para(("What the evidence covers:",)),

@@ -15,17 +15,22 @@ if TYPE_CHECKING:
 
 
 def params_document(sel: Sequence[Selected]) -> dict[str, object]:
-    """The parameters of every selected configuration, for the results file."""
-    return {
-        s.config.name: {
+    """The parameters of every selected configuration, for the results file, with the
+    command-level properties that do not apply to it and why (``not_applicable``, when any)."""
+    from proofs.smt.command import not_applicable
+
+    out: dict[str, object] = {}
+    for s in sel:
+        skipped = not_applicable(s.config)
+        out[s.config.name] = {
             "variant": s.config.variant,
             "law": s.config.law,
             "policy": s.config.policy,
             "role": s.role,
+            **({"not_applicable": skipped} if skipped else {}),
             **s.config.params.to_dict(),
         }
-        for s in sel
-    }
+    return out
 
 
 def environment() -> dict[str, str]:

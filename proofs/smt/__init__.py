@@ -17,9 +17,9 @@ from functools import partial
 
 from proofs.obligation import Obligation, Outcome
 from proofs.records import SmtDetails
-from proofs.smt.command import decide_command
+from proofs.smt.command import command_properties, decide_command
 from proofs.smt.prove import decide
-from spec.commands import CommandProperty, command_properties_for
+from spec.commands import CommandProperty
 from spec.configs import Config, Selected
 from spec.pipeline import pipeline
 from spec.properties import Property, properties_for
@@ -75,7 +75,7 @@ def obligations(selected: Sequence[Selected]) -> list[Obligation]:
         + [
             _smt(p.id, p.statement, sel, partial(_check_command, p, sel.config, sel.role))
             for sel in selected
-            for p in command_properties_for(sel.config.variant)
+            for p in command_properties(sel.config)
         ]
         + [
             _smt(f"IMPL-CONTROLLER-EQUIV-{form.upper()}", equiv.format(form=form), sel, partial(_equivalence, form, sel.config))

@@ -43,16 +43,20 @@ from proofs.smt.ieee import libm_facts, product_facts, quotient_facts, sum_facts
 from proofs.smt.image import monotone
 from proofs.smt.judge import Judged, NumpyAtoms, Point, Z3Atoms, judge, threshold_reading
 from proofs.smt.term import TreeTerm, expr_term
-from spec.commands import CommandProperty, Forbid
+from spec.commands import CATALOGUE, CommandProperty, Forbid, command_properties_for
+from spec.configs import Config
 from spec.derived import param_values, zone_m
 from spec.params import Params
 from spec.pipeline import Pipeline, eq5_distance
 from spec.regions import regions
 from spec.rules import Const, Div, Expr, Mul, Param, Select, State, ge
-from spec.supervisor import quantities
+from spec.supervisor import VARIANTS, quantities
 
-#: Longest single z3 check (seconds): a property's budget is shared by many small checks.
+#: Longest single z3 check (seconds) for Table 1's 8 sonars: a property's budget is shared by many
+#: small checks. A larger array gets more in proportion to the square of its size (the facts
+#: between the products that bound the speed are pairwise): ring360's 16 sonars need ~20 s.
 CHECK_S = 5.0
+_CHECK_SONARS = 8
 #: Most time one property takes at one configuration (seconds), whatever the obligation's budget:
 #: ``prove --variant all`` runs 30 of them.
 PROPERTY_S = 45.0
@@ -448,6 +452,7 @@ class _Asker:
         self.last = budget  # the budget of the last check: what ran out when it gave no answer
         self.params = program.params
         self.z3face = Z3Atoms(program.params)
+        self.check_s = CHECK_S * max(1.0, (len(program.params.sensors) / _CHECK_SONARS) ** 2)
 
     def _encoding(self) -> DoubleEncoding:
         return DoubleEncoding(self.params, self.prop.domain)
@@ -475,7 +480,7 @@ class _Asker:
         return out
 
     def _check(self, s: z3.Solver) -> z3.CheckSatResult | None:
-        self.last = self.budget.part(CHECK_S)
+        self.last = self.budget.part(self.check_s)
         return self.last.check(s)
 
     def ask(self, forbid: Forbid, flavour: str) -> tuple[str, _Found | None, str]:
@@ -584,6 +589,41 @@ def _seed(text: str) -> int:
     return sum((i + 1) * ord(c) for i, c in enumerate(text))
 
 
+# ---- which properties apply to a configuration ---------------------------------------------------
+
+
+def not_applicable(config: Config) -> dict[str, str]:
+    """Catalogue property id -> why it does not apply to ``config`` (the others apply).
+
+    A built-in variant gets the properties the catalogue states for it. A user's controller (a
+    tree file, any velocity law, a plugin's included) gets every property whose assumptions its
+    robot meets: the premises' thresholds on raw readings need each sensor's Eq. 5 monotone, and
+    CMD-NO-REVERSE-WHEN-CLEAR's reason (reversing drives into space no sonar watches) needs an
+    array with no sonar looking behind the robot."""
+    if config.variant in VARIANTS:
+        stated = {p.id for p in command_properties_for(config.variant)}
+        return {p.id: f"the catalogue states it for {', '.join(p.variants)} only" for p in CATALOGUE if p.id not in stated}
+    params = config.params
+    bent = [i for i in range(len(params.sensors)) if not monotone(params, i)]
+    if bent:
+        why = f"Eq. 5 of sonar(s) {bent} is not monotone in the reading: the premises' thresholds on raw readings are undefined"
+        return {p.id: why for p in CATALOGUE}
+    rear = [i for i, s in enumerate(params.sensors.sonars) if abs(s.delta_rad) > math.pi / 2 + params.sector_tol_rad]
+    if rear:
+        why = (
+            f"its reason is that reversing drives into space no sonar watches, and sonar(s) {rear} look behind the robot "
+            "(|delta| > pi/2): the tree may back up on what they see"
+        )
+        return {"CMD-NO-REVERSE-WHEN-CLEAR": why}
+    return {}
+
+
+def command_properties(config: Config) -> list[CommandProperty]:
+    """The command-level properties that apply to ``config``, in catalogue order."""
+    skip = not_applicable(config)
+    return [p for p in CATALOGUE if p.id not in skip]
+
+
 def decide_command(prop: CommandProperty, pipe: Pipeline, params: Params, budget_s: float) -> Outcome:
     """Decide ``prop`` for ``pipe`` compiled at ``params`` within ``budget_s``."""
     budget = Budget(min(budget_s, PROPERTY_S))
@@ -632,4 +672,4 @@ def _refuted(
     return Outcome(Verdict.refuted, witness, msg, details)
 
 
-__all__ = ["decide_command"]
+__all__ = ["command_properties", "decide_command", "not_applicable"]
