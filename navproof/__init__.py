@@ -37,11 +37,10 @@ Robot = Params | str | Path | None
 
 def load_controller(path: str | Path) -> ControllerFile:
     """Read and check a controller file and make it available by its name to every backend."""
-    from navproof.plugins import install
+    from navproof.plugins import when_missing
     from spec.supervisor import register
 
-    install()  # a controller file may name a plugin's direction policy
-    ctl = _load_file(path)
+    ctl = when_missing(lambda: _load_file(path))  # a controller file may name a plugin's law or policy
     register(ctl)
     return ctl
 
@@ -106,6 +105,7 @@ def falsify(
     from spec.propfile import load_properties
 
     sel = _selected(controller, robot)
+    _known_sensors(sensors)
     obs = search_obligations(sel, examples=examples, seed=seed, sensors=sensors, save_dir=None)
     if properties is not None:
         pf = load_properties(properties, controller)
@@ -113,10 +113,19 @@ def falsify(
     return _run(sel, select_obligations(obs, only), timeout_s, jobs)
 
 
+def _known_sensors(names: Sequence[str]) -> None:
+    """Each sonar model name known, a plugin's preset included (the plugins are scanned on a miss)."""
+    from nav_impl.sim.sonar import sonar_model
+    from navproof.plugins import when_missing
+
+    when_missing(lambda: [sonar_model(n) for n in names])
+
+
 def simulate(controller: ControllerFile, robot: Robot = None, *, sensor: str = "ray") -> Episode:
     """One closed-loop episode of ``controller`` in the paper's reconstructed Section 4 world."""
     from proofs.fuzz.paper import paper_scenario
 
+    _known_sensors((sensor,))
     return paper_scenario(_selected(controller, robot)[0].config, sensor).run()
 
 

@@ -15,8 +15,11 @@ and the function adds its contributions by kind::
         plugin.add("world_families", "doors", doors)  # a hypothesis composite: (params) -> FuzzCase strategy
         plugin.add("properties", "my-robot", Path(__file__).with_name("props.toml"))
 
-``install()`` loads every entry point once per process (the CLI, the API and the pytest plugin
-call it) and puts each contribution where its consumer looks it up: a sonar preset runs as
+``install()`` loads every entry point once per process and puts each contribution where its
+consumer looks it up. Scanning the group costs a few tenths of a second, so nothing scans it at
+start-up: a lookup that can name a plugin's contribution scans it when it needs the name (a
+``--sensor``, ``--family`` or ``--properties`` value, a controller file or a scenario that
+names a law, policy or preset no registry knows: ``when_missing``): a sonar preset runs as
 ``--sensor wide-cone``, a policy as a controller file's ``policy``, a velocity law as its ``law``
 (a function building (v, omega) in the rule language, so every backend compiles it and the CMD-*
 properties are proved of it like of a built-in law), a family as ``campaign
@@ -32,11 +35,12 @@ from dataclasses import dataclass
 from functools import cache
 from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from spec.errors import NavproofError
 
 GROUP = "navproof.plugins"
+T = TypeVar("T")
 KINDS = ("sonar_models", "direction_policies", "velocity_laws", "world_families", "properties")
 
 #: Properties files plugins added, by name (``--properties NAME``).
@@ -184,4 +188,26 @@ def install() -> tuple[Contribution, ...]:
     return tuple(_installed)
 
 
-__all__ = ["GROUP", "KINDS", "PROPERTY_FILES", "Contribution", "Plugin", "PluginError", "apply", "collect", "install"]
+def when_missing(load: Callable[[], T]) -> T:
+    """``load()``; when it fails with a NavproofError (a name no registry knows, say) before the
+    entry points were scanned, scan and install them, then ``load()`` again if they added anything."""
+    try:
+        return load()
+    except NavproofError:
+        if _installed is not None or not install():
+            raise
+    return load()
+
+
+__all__ = [
+    "GROUP",
+    "KINDS",
+    "PROPERTY_FILES",
+    "Contribution",
+    "Plugin",
+    "PluginError",
+    "apply",
+    "collect",
+    "install",
+    "when_missing",
+]

@@ -83,9 +83,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     # A terminated command unwinds like an interrupted one: staging removed, lanes stopped.
     previous = signal.signal(signal.SIGTERM, _terminated)
     try:
-        from navproof.plugins import install
-
-        install()  # the navproof.plugins entry points, before any name they add is looked up
+        # No plugin scan here: the lookups that may name a plugin's contribution scan on a miss (navproof.plugins).
         return int(args.func(args))
     except NavproofError as exc:
         print(f"navproof: error: {exc}", file=sys.stderr)

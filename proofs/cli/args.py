@@ -122,12 +122,12 @@ def properties_arg(path: str | None, sel: Sequence[Selected]) -> PropertyFile | 
     """The properties file of ``--properties``, checked against the first selected controller's names."""
     if path is None:
         return None
-    from navproof.plugins import PROPERTY_FILES, install
+    from navproof.plugins import PROPERTY_FILES, when_missing
     from spec.propfile import load_properties
     from spec.supervisor import controller
 
-    install()
-    return load_properties(PROPERTY_FILES.get(path, path), controller(sel[0].config.variant))
+    names = controller(sel[0].config.variant)
+    return when_missing(lambda: load_properties(PROPERTY_FILES.get(path, path), names))  # or a plugin's file by name
 
 
 class DeferredChoices(Sequence[str]):

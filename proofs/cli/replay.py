@@ -31,6 +31,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 def run(args: argparse.Namespace) -> int:
     """Execute ``replay``."""
     from nav_impl.sim.scenario import load_scenario
+    from navproof.plugins import when_missing
     from proofs.cli.paths import output_file
     from proofs.fuzz.figure import episode_figure
     from proofs.render.atomic import write_text_atomic
@@ -43,7 +44,7 @@ def run(args: argparse.Namespace) -> int:
         from proofs.run.selection import select_controller
 
         select_controller(args.controller, None)  # registered before the scenario names it
-    sc = load_scenario(args.file)
+    sc = when_missing(lambda: load_scenario(args.file))  # it may name a plugin's sonar preset or law
     ep = sc.run()
     exp = sc.expected
     same_outcome = None if exp is None else ep.outcome == exp.outcome

@@ -19,12 +19,13 @@ def select_controller(controller_file: str, params_file: str | None) -> list[Sel
     """A user's controller file as the one configuration of a run, held to its requirements, at
     ``params_file`` over navproof's own parameters (a sensor array the file's regions cannot use
     fails here, before any work)."""
+    from navproof.plugins import when_missing
     from spec.configs import REQUIREMENT, Config
     from spec.params import CORRECTED
     from spec.supervisor import register, variant_tree
     from spec.treefile import load_controller
 
-    ctl = load_controller(controller_file)
+    ctl = when_missing(lambda: load_controller(controller_file))  # it may name a plugin's law or policy
     params = CORRECTED if params_file is None else load_params(params_file, CORRECTED)
     variant_tree(register(ctl), params)
     return [Selected(Config(ctl.name, ctl.name, ctl.law, ctl.policy, params, ours=True), REQUIREMENT)]

@@ -207,3 +207,27 @@ def test_controller_file_may_name_a_plugin_law(site: Path, tmp_path: Path) -> No
     _sample(site)
     plugins.apply(plugins.collect(entry_points(group=plugins.GROUP)))
     assert load_controller(tree).law == "creep"
+
+
+def test_a_command_naming_no_plugin_name_does_not_scan(site: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """``decide`` on a built-in variant leaves the entry points unscanned, a plugin on the path or not."""
+    from proofs.cli import main
+
+    _sample(site)
+    monkeypatch.setattr(plugins, "_installed", None)
+    assert main(["decide", "--ranges", ",".join(["5"] * 8), "--json"]) == 0
+    assert plugins._installed is None
+
+
+def test_a_name_no_registry_knows_scans_on_the_miss(site: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Loading a controller file that names a plugin's policy scans the entry points then, and loads."""
+    import navproof
+
+    tree = tmp_path / "tree.toml"
+    tree.write_text(
+        'format = "navproof-tree"\nversion = 1\nname = "gentle-miss"\npolicy = "gentle"\nrules = "Pause"\n', encoding="utf-8"
+    )
+    _sample(site)
+    monkeypatch.setattr(plugins, "_installed", None)
+    assert navproof.load_controller(tree).policy == "gentle"
+    assert plugins._installed is not None
