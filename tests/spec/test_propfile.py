@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
 
 import jsonschema
@@ -10,7 +11,6 @@ import pytest
 
 from spec.errors import InputError, VersionError
 from spec.propfile import PropertyFile, load_properties, schema
-from spec.supervisor import builtin
 
 ROOT = Path(__file__).resolve().parents[2]
 RING = ROOT / "navproof" / "examples" / "ring360"
@@ -30,10 +30,7 @@ never = ["Forward"]
 """
 
 
-def _load(tmp_path: Path, text: str) -> PropertyFile:
-    p = tmp_path / "props.toml"
-    p.write_text(text, encoding="utf-8")
-    return load_properties(p, builtin("corrected"))
+Load = Callable[[str], PropertyFile]
 
 
 @pytest.mark.parametrize(
@@ -69,18 +66,18 @@ def _load(tmp_path: Path, text: str) -> PropertyFile:
         ),
     ],
 )
-def test_malformed_file_is_one_line_naming_the_path(tmp_path: Path, old: str, new: str, where: str) -> None:
+def test_malformed_file_is_one_line_naming_the_path(properties_file: Load, old: str, new: str, where: str) -> None:
     """Each defect is one InputError line starting with the file and naming the path inside it."""
     assert old in GOOD
     with pytest.raises(InputError, match=rf"^props\.toml: {where}") as err:
-        _load(tmp_path, GOOD.replace(old, new))
+        properties_file(GOOD.replace(old, new))
     assert "\n" not in str(err.value)
 
 
-def test_other_version_is_a_version_error(tmp_path: Path) -> None:
+def test_other_version_is_a_version_error(properties_file: Load) -> None:
     """A file of another format version is refused with a VersionError."""
     with pytest.raises(VersionError, match="version: 2"):
-        _load(tmp_path, GOOD.replace("version = 1", "version = 2"))
+        properties_file(GOOD.replace("version = 1", "version = 2"))
 
 
 def test_shipped_schema_is_the_generated_one() -> None:
@@ -117,14 +114,13 @@ def test_schema_refuses_a_property_with_both_never_and_reach() -> None:
         jsonschema.validate({"format": "navproof-properties", "version": 1, "property": [row]}, schema())
 
 
-def test_false_user_property_is_refuted_with_a_replayed_witness(tmp_path: Path) -> None:
+def test_false_user_property_is_refuted_with_a_replayed_witness(properties_file: Load) -> None:
     """A user claim the corrected tree breaks (never Forward with the goal far) is refuted by z3."""
     from proofs.results import Verdict
     from proofs.smt.userprops import _check
     from spec.configs import CONFIGS
 
-    pf = _load(
-        tmp_path,
+    pf = properties_file(
         GOOD.replace(
             'when = { lt = ["front", { add = ["robot_radius_m", "security_distance_m"] }] }', 'when = { gt = ["rho", 1] }'
         ),
@@ -133,13 +129,13 @@ def test_false_user_property_is_refuted_with_a_replayed_witness(tmp_path: Path) 
     assert out.verdict is Verdict.refuted and out.witness is not None
 
 
-def test_true_user_property_is_proved(tmp_path: Path) -> None:
+def test_true_user_property_is_proved(properties_file: Load) -> None:
     """The file's claim (a front echo in the zone stops forward motion) is proved for corrected."""
     from proofs.results import Verdict
     from proofs.smt.userprops import _check
     from spec.configs import CONFIGS
 
-    out = _check(_load(tmp_path, GOOD), "USER-NO-FORWARD-NEAR", CONFIGS["corrected"], 120.0)
+    out = _check(properties_file(GOOD), "USER-NO-FORWARD-NEAR", CONFIGS["corrected"], 120.0)
     assert out.verdict is Verdict.proved, out.message
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 from nav_impl.sim.scenario import load_scenario
@@ -9,8 +10,7 @@ from proofs.fuzz.monitor import _check, _monitor, obligations, violations
 from proofs.records import FuzzDetails, FuzzWitness
 from proofs.results import Verdict
 from spec.configs import CONFIGS, select
-from spec.propfile import PropertyFile, load_properties
-from spec.supervisor import builtin
+from spec.propfile import PropertyFile
 
 PROPS = """\
 format = "navproof-properties"
@@ -37,15 +37,12 @@ statement = "Some input makes the robot pause."
 reach = "Pause"
 """
 
-
-def _props(tmp_path: Path) -> PropertyFile:
-    (tmp_path / "props.toml").write_text(PROPS, encoding="utf-8")
-    return load_properties(tmp_path / "props.toml", builtin("corrected"))
+Load = Callable[[str], PropertyFile]
 
 
-def test_a_run_time_violation_is_refuted_with_a_replaying_scenario(tmp_path: Path) -> None:
+def test_a_run_time_violation_is_refuted_with_a_replaying_scenario(tmp_path: Path, properties_file: Load) -> None:
     """A never claim the robot breaks while driving is refuted; the saved scenario replays and its ticks are flagged."""
-    pf = _props(tmp_path)
+    pf = properties_file(PROPS)
     out = _check(pf, "USER-NEVER-FORWARD-FAR", CONFIGS["corrected"], "ray", 5, 0, str(tmp_path), 120.0)
     assert out.verdict is Verdict.refuted and isinstance(out.details, FuzzDetails) and out.details.replayed
     assert isinstance(out.witness, FuzzWitness)
@@ -54,15 +51,15 @@ def test_a_run_time_violation_is_refuted_with_a_replaying_scenario(tmp_path: Pat
     assert violations(_monitor(pf, p, CONFIGS["corrected"]), sc.run(), sc.goal).any()
 
 
-def test_a_kept_property_is_not_refuted_with_the_episode_count(tmp_path: Path) -> None:
+def test_a_kept_property_is_not_refuted_with_the_episode_count(tmp_path: Path, properties_file: Load) -> None:
     """A command property corrected keeps on every tick is not_refuted, with the episodes it ran."""
-    out = _check(_props(tmp_path), "USER-NO-FORWARD-NEAR", CONFIGS["corrected"], "ray", 5, 0, None, 120.0)
+    out = _check(properties_file(PROPS), "USER-NO-FORWARD-NEAR", CONFIGS["corrected"], "ray", 5, 0, None, 120.0)
     assert out.verdict is Verdict.not_refuted and isinstance(out.details, FuzzDetails) and out.details.examples == 5
 
 
-def test_only_run_time_properties_get_campaigns(tmp_path: Path) -> None:
+def test_only_run_time_properties_get_campaigns(tmp_path: Path, properties_file: Load) -> None:
     """never and command properties get one campaign per sonar model; a reach property gets none."""
-    obs = obligations(select("corrected"), _props(tmp_path), examples=5, seed=0, sensors=("ray", "cone"), save_dir=None)
+    obs = obligations(select("corrected"), properties_file(PROPS), examples=5, seed=0, sensors=("ray", "cone"), save_dir=None)
     assert sorted(o.id for o in obs) == [
         "USER-NEVER-FORWARD-FAR-SIM-CONE",
         "USER-NEVER-FORWARD-FAR-SIM-RAY",

@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 from proofs.records import SmtWitness
 from proofs.results import Verdict
 from proofs.smt.userprops import _check_command
 from spec.configs import CONFIGS
-from spec.propfile import PropertyFile, load_properties
-from spec.supervisor import builtin
+from spec.propfile import PropertyFile
 
 PROPS = """\
 format = "navproof-properties"
@@ -31,21 +31,18 @@ when = { ge = ["front", "op2_m"] }
 command = { speed_at_most = 0.1 }
 """
 
-
-def _props(tmp_path: Path) -> PropertyFile:
-    (tmp_path / "props.toml").write_text(PROPS, encoding="utf-8")
-    return load_properties(tmp_path / "props.toml", builtin("corrected"))
+Load = Callable[[str], PropertyFile]
 
 
-def test_a_broken_speed_bound_is_refuted_with_the_real_command(tmp_path: Path) -> None:
+def test_a_broken_speed_bound_is_refuted_with_the_real_command(tmp_path: Path, properties_file: Load) -> None:
     """corrected cruises faster than 0.1 m/s with the way ahead free; the witness reports its real v, not the monitor's."""
-    out = _check_command(_props(tmp_path), "USER-SLOW-WHEN-FREE", CONFIGS["corrected"], 60.0)
+    out = _check_command(properties_file(PROPS), "USER-SLOW-WHEN-FREE", CONFIGS["corrected"], 60.0)
     assert out.verdict is Verdict.refuted and isinstance(out.witness, SmtWitness) and out.witness.command is not None
     v = out.witness.command.scalar_v_mps
     assert 0.1 < abs(v) <= CONFIGS["corrected"].params.v_max_mps, v
 
 
-def test_a_kept_motion_ban_is_proved(tmp_path: Path) -> None:
+def test_a_kept_motion_ban_is_proved(tmp_path: Path, properties_file: Load) -> None:
     """An echo ahead in the zone means v <= 0 for every double input of the sonar domain: z3 proves it."""
-    out = _check_command(_props(tmp_path), "USER-NO-FORWARD-NEAR", CONFIGS["corrected"], 120.0)
+    out = _check_command(properties_file(PROPS), "USER-NO-FORWARD-NEAR", CONFIGS["corrected"], 120.0)
     assert out.verdict is Verdict.proved, out.message
