@@ -56,15 +56,27 @@ def _monitor(pf: PropertyFile, p: UserProperty, config: Config) -> CompiledPipel
 
 
 def violations(compiled: CompiledPipeline, episode: Episode, goal: Sequence[float]) -> np.ndarray:
-    """Per control period of ``episode``: whether the monitor flags it (premise held, requirement broken)."""
+    """Per control period of ``episode``: whether the monitor flags it (premise held, requirement broken).
+
+    A stateful controller's monitor runs the ticks in order from the initial memory: its memory
+    slots are the controller's own (only the commands differ), so each tick's memory is the one the
+    controller decided from."""
     n = episode.ticks
     if n == 0:
         return np.zeros(0, dtype=bool)
     polar = [goal_polar_scalar(tuple(episode.poses[k]), goal) for k in range(n)]
     rho, xi = np.array([r for r, _ in polar]), np.array([x for _, x in polar])
-    with np.errstate(all="ignore"):
-        run = compiled.batch(np.asarray(episode.readings[:n], dtype=float), rho, xi)
-    return np.asarray(run.v_mps == 1.0)
+    readings = np.asarray(episode.readings[:n], dtype=float)
+    if not compiled.pipeline.memory:
+        with np.errstate(all="ignore"):
+            run = compiled.batch(readings, rho, xi)
+        return np.asarray(run.v_mps == 1.0)
+    out = np.zeros(n, dtype=bool)
+    memory = compiled.initial_memory
+    for k in range(n):
+        step = compiled.run(readings[k].tolist(), float(rho[k]), float(xi[k]), memory)
+        out[k], memory = step.v_mps == 1.0, step.memory
+    return out
 
 
 def _property(pf: PropertyFile, p: UserProperty, config: Config) -> Property:
@@ -103,8 +115,7 @@ def _check(
 def obligations(
     selected: Sequence[Selected], pf: PropertyFile, *, examples: int, seed: int, sensors: Sequence[str], save_dir: str | None
 ) -> list[Obligation]:
-    """One campaign ``<ID>-SIM-<SENSOR>`` per run-time property of ``pf``, configuration and sonar model
-    (none for a stateful controller: the monitor would not know what it remembered)."""
+    """One campaign ``<ID>-SIM-<SENSOR>`` per run-time property of ``pf``, configuration and sonar model."""
     return [
         Obligation(
             id=f"{p.id}-SIM-{sensor.upper()}",
@@ -117,7 +128,6 @@ def obligations(
             stage="fuzz",
         )
         for sel in selected
-        if not pipeline(sel.config.variant, sel.config.params, sel.config.law, sel.config.policy).memory
         for sensor in sensors
         for p in pf.properties
         if p.kind in RUN_TIME

@@ -66,3 +66,36 @@ def test_only_run_time_properties_get_campaigns(tmp_path: Path, properties_file:
         "USER-NO-FORWARD-NEAR-SIM-CONE",
         "USER-NO-FORWARD-NEAR-SIM-RAY",
     ]
+
+
+def test_a_stateful_controller_gets_monitored_campaigns(properties_file: Load) -> None:
+    """A stateful controller's never and command properties get campaigns like a memoryless one's."""
+    obs = obligations(select("corrected-stateful"), properties_file(PROPS), examples=5, seed=0, sensors=("ray",), save_dir=None)
+    assert sorted(o.id for o in obs) == ["USER-NEVER-FORWARD-FAR-SIM-RAY", "USER-NO-FORWARD-NEAR-SIM-RAY"]
+
+
+TURNS = """\
+format = "navproof-properties"
+version = 1
+
+[[property]]
+id = "USER-NEVER-LEFT"
+statement = "The robot never turns left (false: a probe of what the monitor sees)."
+when = { ge = ["rho", 0] }
+never = ["TurnLeft"]
+"""
+
+
+def test_a_stateful_monitor_decides_from_the_controllers_memory(properties_file: Load) -> None:
+    """On a stateful episode the never-TurnLeft monitor flags exactly the ticks the controller turned left."""
+    from proofs.fuzz.paper import _under, world_named
+
+    config = CONFIGS["corrected-stateful"]
+    # A generated paper world where the latch decides: from the initial memory, a tick-by-tick
+    # evaluation would turn otherwise than the controller did on some 60 of its ticks.
+    sc = _under(world_named("paper-s0-w1").scenario, config, config.params.v_max_mps)
+    ep = sc.run()
+    pf = properties_file(TURNS)
+    (p,) = pf.properties
+    expected = [s == "TurnLeft" for s in ep.states[: ep.ticks]]
+    assert any(expected) and violations(_monitor(pf, p, config), ep, sc.goal).tolist() == expected
