@@ -5,13 +5,16 @@ geometry it may take the other branch. Its margin is the smallest |a - b| over e
 a op b of the tree, in metres, at the input (and its mirror image, for a mirror question),
 measured under exact rational geometry (z3 reals on the exact readings) and in the controller's
 doubles (z3's IEEE operations on the same readings). The solver is asked for a witness that
-keeps a margin, from the widest rung of ``LADDER`` down, within a small budget.
+keeps a margin, from the widest rung of ``LADDER`` down, within a small budget. A comparison of
+remembered values with constants (a latched side: ``side > 0``) is no threshold: it is decided
+exactly whatever the rounding, so it counts in neither the margin nor the question for one.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import fields, is_dataclass
 from fractions import Fraction
 
 import z3
@@ -22,7 +25,7 @@ from proofs.smt.reals import RealArithmetic, RealEncoding
 from proofs.smt.replay import Witness
 from proofs.smt.term import TreeTerm
 from spec.derived import eq5_constants
-from spec.rules import Cmp, Tree, comparisons, cond_text, memory_nodes
+from spec.rules import Bearing, Cmp, Dist, Goal, Reading, Tree, comparisons, cond_text, memory_nodes
 
 #: The margins asked for, widest first (metres); the first that gives a replaying witness wins.
 LADDER = (0.10, 0.05, 0.025, 0.01, 0.001)
@@ -31,6 +34,24 @@ KNIFE_EDGE_M = 0.001
 #: Budget of the whole margin search for one property (seconds, in z3 units: proofs.smt.budget), and of one rung.
 BUDGET_S = 6.0
 RUNG_S = 2.0
+
+
+def _reads_input(x: object) -> bool:
+    """Whether a rule-language node reads a sonar, the goal or its bearing (not only memory,
+    parameters and constants)."""
+    if isinstance(x, Dist | Goal | Reading | Bearing):
+        return True
+    if isinstance(x, tuple):
+        return any(_reads_input(y) for y in x)
+    if is_dataclass(x) and not isinstance(x, type):
+        return any(_reads_input(getattr(x, f.name)) for f in fields(x))
+    return False
+
+
+def thresholds(tree: Tree) -> tuple[Cmp, ...]:
+    """The comparisons of ``tree`` a rounding of the inputs can move across: those that read an
+    input. Memory holds one of its slot's exact values, so ``side > 0`` at side = 0 is no knife-edge."""
+    return tuple(c for c in comparisons(tree) if _reads_input(c))
 
 
 def keeps(enc: Encoding, question: Question, margin_m: float) -> z3.BoolRef:
@@ -43,7 +64,7 @@ def keeps(enc: Encoding, question: Question, margin_m: float) -> z3.BoolRef:
     out = []
     for t in terms:
         arith, m = t.arith, t.arith.const(margin_m)
-        for c in comparisons(question.tree):
+        for c in thresholds(question.tree):
             a, b = t.expr(c.a), t.expr(c.b)
             out.append(z3.Or(arith.compare(">=", arith.sub(a, b), m), arith.compare(">=", arith.sub(b, a), m)))
     return z3.And(out)
@@ -70,10 +91,11 @@ def _exact_gaps(tree: Tree, w: Witness) -> list[tuple[float, Cmp]]:
         d = Fraction(float(v))
         pairs.append((enc.point.U[i], z3.Sqrt(z3.RealVal(d * d + Fraction(k[i]) + 2 * d * Fraction(c[i])))))
     pairs.append((enc.point.rho, z3.RealVal(Fraction(float(w.rho)))))
-    diffs = [t.expr(cmp.a) - t.expr(cmp.b) for cmp in comparisons(tree)]  # makes the memory variables
+    cmps = thresholds(tree)
+    diffs = [t.expr(cmp.a) - t.expr(cmp.b) for cmp in cmps]  # makes the memory variables
     pairs += [(enc.env.memory[i], z3.RealVal(Fraction(v))) for i, v in _remembered(tree, w).items() if i in enc.env.memory]
     out = []
-    for cmp, diff in zip(comparisons(tree), diffs):
+    for cmp, diff in zip(cmps, diffs):
         v = z3.simplify(z3.substitute(diff, *pairs))
         v = v.approx(30) if z3.is_algebraic_value(v) else v
         out.append((abs(float(Fraction(v.numerator_as_long(), v.denominator_as_long()))), cmp))
@@ -89,7 +111,7 @@ def _double_gaps(tree: Tree, w: Witness) -> list[tuple[float, Cmp]]:
     arith = t.arith
     pairs += [(arith.memory(i, ()), fp(v)) for i, v in _remembered(tree, w).items()]
     out = []
-    for cmp in comparisons(tree):
+    for cmp in thresholds(tree):
         a, b = (to_float(z3.simplify(z3.substitute(t.expr(e), *pairs))) for e in (cmp.a, cmp.b))
         gap = abs(float(Fraction(a) - Fraction(b))) if math.isfinite(a) and math.isfinite(b) else math.inf
         out.append((gap, cmp))

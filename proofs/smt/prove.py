@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 
 from proofs.obligation import Outcome
 from proofs.records import Margin, SmtDetails, SmtWitness
@@ -82,11 +83,14 @@ def _widest(
         if b.status == UNREALISABLE and fallback is not None:
             b = fallback(qu, b, rung, until)
         if b.status == FOUND and b.witness is not None and _realisable(b.witness):
-            w = Witness(b.witness.ranges, b.witness.rho, b.witness.params, chosen or b.witness.free_params)
+            # The rung's witness with the memory the solver chose for it: measured (and replayed)
+            # from the initial memory instead, a latched witness loses both its branch and its margin.
+            w = replace(b.witness, free_params=chosen or b.witness.free_params)
             b = Answer(FOUND, w, b.semantics, b.note)
             got = measure(qu.tree, w, qu.mirrored)
             if got[0] > best_m[0]:
                 best, best_m, floor = b, got, rung
+            absent = False  # a witness was found at this rung: whatever it measured, no unsat here
             break
         absent = absent and b.status == ABSENT
     knife = best_m[0] < margin.KNIFE_EDGE_M
@@ -184,7 +188,7 @@ def _parametric(prop: Property, tree: Tree, params: Params, budget: Budget) -> O
             b = ask(qu, [DoubleEncoding(at)], until, margin_m)
             if b.status == FOUND:
                 assert b.witness is not None
-                w = Witness(b.witness.ranges, b.witness.rho, at, a.unreplayed.free_params)
+                w = replace(b.witness, params=at, free_params=a.unreplayed.free_params)
                 return Answer(FOUND, w, "double", "parameters chosen in real arithmetic")
         return ask(qu, [RealEncoding(params, free_params(params, PARAMETRIC_BOX, exact=True))], until, margin_m)
 

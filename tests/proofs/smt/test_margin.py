@@ -14,10 +14,10 @@ from proofs.smt.margin import KNIFE_EDGE_M, measure
 from proofs.smt.prove import decide
 from proofs.smt.replay import Witness
 from spec.configs import CONFIGS
-from spec.params import PAPER
+from spec.params import CORRECTED, PAPER
 from spec.properties import BY_ID
 from spec.regions import regions
-from spec.rules import And, Branch, Cmp, Leaf, State
+from spec.rules import And, Branch, Cmp, Const, Leaf, Memory, State, Tree
 from spec.supervisor import guard, quantities, supervisor_tree
 from tests.proofs.smt.oracle import shows_violation
 from tests.proofs.smt.test_verdicts import UNIVERSAL_REFUTATIONS
@@ -79,3 +79,26 @@ def test_first_witness_margin_is_recorded(outcome: Get) -> None:
     """The margin record keeps the first witness's exact margin beside the one reported, which is never smaller."""
     m = _witness(outcome("SUP-TOTAL", "prose")).margin
     assert m is not None and m.exact_m >= m.first_exact_m
+
+
+def _latched_left() -> Tree:
+    """A stateful tree that turns left exactly when its latch says left and D^L >= oP1."""
+    q = quantities(regions(CORRECTED))
+    side = Memory(0, "side", 0.0, (-1.0, 0.0, 1.0), (1.0, 0.0, -1.0))
+    rule = Branch(And((Cmp(">", side, Const(0.0)), Cmp(">=", q.DL, q.op1))), Leaf(State.TurnLeft), Leaf(State.Pause))
+    return guard(rule, len(CORRECTED.sensors))
+
+
+def test_memory_comparison_is_no_threshold() -> None:
+    """A comparison of remembered values with a constant (side > 0 at side = 0) does not set a witness's margin."""
+    w = Witness((1.0,) * len(CORRECTED.sensors), 3.0, CORRECTED, memory=(0.0,))
+    exact, double, nearest = measure(_latched_left(), w)
+    assert exact > 0.5 and double > 0.5 and nearest == "DL >= oP1"
+
+
+def test_latched_refutation_keeps_its_memory_and_a_margin() -> None:
+    """A refutation only a latched memory reaches is reported with that memory, 1 cm or more from every threshold."""
+    out = decide(BY_ID["SUP-TURN-MORE-OPEN"], _latched_left(), CORRECTED, 60.0)
+    w = _witness(out)
+    assert out.verdict is Verdict.refuted and w.inputs is not None and w.inputs.memory == (1.0,)
+    assert w.margin is not None and not w.margin.knife_edge and w.margin.exact_m >= 0.01
