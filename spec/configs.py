@@ -13,13 +13,13 @@ D_s_min = 0.01 m in one, at the paper's R = 0.22 m: the paper's trees stop befor
 mechanism to the passage. Every property is held at D_s_min.
 
 ``corrected-stateful`` is navproof's stateful variant (spec/trees/corrected-stateful.toml: a
-latched turn side, hysteresis on Option 1, sonars 0 and 7 checked against oP1) at corrected's
-parameters. It is audited, not required: its latch keeps turning toward the latched side where
-the other side is more open (SUP-TURN-MORE-OPEN is refuted), the price of its bounded no-ping-pong
-checks, and it reaches the target in none of the Section 4 worlds. ``corrected-stateful-dsred`` is navproof's design for
-the Section 4 worlds: that stateful tree with the run-time D_s reduction of corrected-dsred at the
-paper's R = 0.22 m (the doorways are 0.46-0.62 m, so R + D_s = 0.4 m cannot pass them). It is
-audited, not required: held at D_s_min, it keeps corrected-dsred's refutations.
+latched turn side that decides only when neither side is more open, hysteresis on Option 1,
+sonars 0 and 7 checked against oP1) at corrected's parameters: a requirement beside corrected,
+held to corrected's catalogue (it proves every obligation corrected proves) and to the bounded
+checks of its memory (BMC-*). ``corrected-stateful-dsred`` is navproof's design for the Section 4
+worlds: that stateful tree with the run-time D_s reduction of corrected-dsred at the paper's R =
+0.22 m (the doorways are 0.46-0.62 m, so R + D_s = 0.4 m cannot pass them). It is audited, not
+required: held at D_s_min, it keeps corrected-dsred's refutations.
 """
 
 from __future__ import annotations
@@ -42,8 +42,7 @@ class Config:
     law: str
     policy: str
     params: Params
-    ours: bool  # navproof's own vs the paper's (audited beside ours)
-    audited: bool = False  # navproof's own, but audited beside corrected rather than required
+    ours: bool  # navproof's own (a requirement) vs audited beside ours
 
     def with_params(self, params: Params) -> Config:
         """The same configuration at other parameters."""
@@ -54,7 +53,7 @@ CONFIGS: dict[str, Config] = {
     "printed": Config("printed", "printed", "eq16", "paper", PAPER, ours=False),
     "prose": Config("prose", "prose", "eq16", "paper", PAPER, ours=False),
     "corrected": Config("corrected", "corrected", "arc", "sector", CORRECTED, ours=True),
-    "corrected-stateful": Config("corrected-stateful", "corrected-stateful", "arc", "sector", CORRECTED, ours=True, audited=True),
+    "corrected-stateful": Config("corrected-stateful", "corrected-stateful", "arc", "sector", CORRECTED, ours=True),
     "corrected-dsred": Config("corrected-dsred", "corrected", "arc", "sector", PAPER_DSRED, ours=False),
     "corrected-stateful-dsred": Config(
         "corrected-stateful-dsred", "corrected-stateful", "arc", "sector", PAPER_DSRED, ours=False
@@ -93,6 +92,6 @@ def select(selection: str, params: Params | None = None) -> list[Selected]:
     out = []
     for name in names:
         cfg = CONFIGS[name] if params is None else CONFIGS[name].with_params(params)
-        role = REQUIREMENT if (selection != "all" or (cfg.ours and not cfg.audited)) else AUDIT
+        role = REQUIREMENT if (selection != "all" or cfg.ours) else AUDIT
         out.append(Selected(cfg, role))
     return out

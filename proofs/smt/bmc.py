@@ -25,6 +25,7 @@ from proofs.obligation import Obligation, Outcome
 from proofs.records import Behaviour, Inputs, SmtDetails, SmtWitness
 from proofs.results import Verdict
 from proofs.smt.budget import Budget
+from proofs.smt.margin import reads_input, thresholds
 from proofs.smt.reals import RealArithmetic, RealParams, RealPoint, fixed_params, rational, reading_for, real_point
 from proofs.smt.term import TreeTerm
 from spec.configs import Config, Selected
@@ -35,6 +36,12 @@ from spec.rules import Expr, State
 
 #: Ticks unrolled by default: long enough for a latch to flip twice and come back.
 DEFAULT_TICKS = 6
+#: A refutation's model is first asked to keep every threshold this far (metres) from equality at
+#: every tick (or to tie two readings' quantities exactly), within this share of the budget
+#: (seconds): a model on a threshold (D_min = R + D_s exactly) may take the other branch once its
+#: readings are rounded to doubles, and not replay.
+CLEAR_M = 1e-9
+CLEAR_S = 5.0
 #: The checks, in report order.
 CHECKS = ("no-forward-backward-pingpong", "no-turn-pingpong", "pause-releases", "memory-in-domain")
 _PAIRS = {
@@ -103,6 +110,7 @@ class _Unrolled:
     memory: tuple[tuple[z3.ArithRef, ...], ...]  # memory[t] is what tick t reads (t = 0..k)
     states: tuple[z3.ArithRef, ...]  # State.code decided at tick t (t = 0..k-1)
     constraints: tuple[z3.BoolRef, ...]
+    clear: z3.BoolRef  # every threshold of every tick at least CLEAR_M from equality
 
 
 def _value(v: z3.ExprRef) -> Fraction:
@@ -130,13 +138,20 @@ def unroll(pipe: Pipeline, params: Params, ticks: int) -> _Unrolled:
     cons += [xi >= rational(-math.pi), xi <= rational(math.pi)]
     mem0 = tuple(z3.Real(f"bmc_m0_{s.node.name}") for s in pipe.memory)
     cons += [_in_domain(m, s.values) for m, s in zip(mem0, pipe.memory)]
-    memory, states = [mem0], []
+    memory, states, clear = [mem0], [], []
+    eps = rational(CLEAR_M)
     for _ in range(ticks):
         term = TreeTerm(pipe.tree, _TickArithmetic(point, env, params, memory[-1]))
         states.append(term.state_code())
         memory.append(tuple(term.chosen(partial(_next, pipe, i)) for i in range(len(pipe.memory))))
+        for c in thresholds(pipe.tree):
+            a, b = term.expr(c.a), term.expr(c.b)
+            # Two readings' quantities may also tie exactly (D^L = D^R: the mirror sensors read
+            # alike, and equal readings round alike), the ties a latch exists for.
+            tie = [a == b] if reads_input(c.a) and reads_input(c.b) else []
+            clear.append(z3.Or(a - b >= eps, b - a >= eps, *tie))
     cons += list(env.constraints)
-    return _Unrolled(point, xi, tuple(memory), tuple(states), tuple(cons))
+    return _Unrolled(point, xi, tuple(memory), tuple(states), tuple(cons), z3.And(clear))
 
 
 def _claim(check: str, u: _Unrolled, pipe: Pipeline, params: Params) -> z3.BoolRef:
@@ -168,6 +183,12 @@ def check(pipe: Pipeline, params: Params, name: str, ticks: int = DEFAULT_TICKS,
     if answer is None or answer == z3.unknown:
         return BmcResult(name, Verdict.unknown, ticks, elapsed, budget.why(None if answer is None else s))
     m = s.model()
+    # A model clear of every threshold replays once rounded to doubles; only a found one is taken.
+    wide = z3.Bool("bmc_clear")
+    s.add(z3.Implies(wide, u.clear))
+    if budget.part(CLEAR_S).check(s, wide) == z3.sat:
+        m = s.model()
+    elapsed = time.perf_counter() - t0
     codes = [m.eval(x, model_completion=True).as_long() for x in u.states]
     trace = " -> ".join(State.from_code(c).value for c in codes)
     mem = [[str(m.eval(x, model_completion=True)) for x in row] for row in u.memory]

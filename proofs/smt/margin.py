@@ -36,22 +36,22 @@ BUDGET_S = 6.0
 RUNG_S = 2.0
 
 
-def _reads_input(x: object) -> bool:
+def reads_input(x: object) -> bool:
     """Whether a rule-language node reads a sonar, the goal or its bearing (not only memory,
     parameters and constants)."""
     if isinstance(x, Dist | Goal | Reading | Bearing):
         return True
     if isinstance(x, tuple):
-        return any(_reads_input(y) for y in x)
+        return any(reads_input(y) for y in x)
     if is_dataclass(x) and not isinstance(x, type):
-        return any(_reads_input(getattr(x, f.name)) for f in fields(x))
+        return any(reads_input(getattr(x, f.name)) for f in fields(x))
     return False
 
 
 def thresholds(tree: Tree) -> tuple[Cmp, ...]:
     """The comparisons of ``tree`` a rounding of the inputs can move across: those that read an
     input. Memory holds one of its slot's exact values, so ``side > 0`` at side = 0 is no knife-edge."""
-    return tuple(c for c in comparisons(tree) if _reads_input(c))
+    return tuple(c for c in comparisons(tree) if reads_input(c))
 
 
 def keeps(enc: Encoding, question: Question, margin_m: float) -> z3.BoolRef:

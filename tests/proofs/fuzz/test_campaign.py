@@ -62,7 +62,7 @@ def test_obligations_per_configuration_and_sensor() -> None:
     obs = obligations(select("all"), examples=5, seed=0, sensors=["ray", "cone"], save_dir=None)
     assert len(obs) == len(CONFIGS) * 2 * 2 and {o.kind for o in obs} == {"fuzz"}
     assert {o.id for o in obs} == {"SIM-NO-COLLISION-RAY", "SIM-NO-DEADLOCK-RAY", "SIM-NO-COLLISION-CONE", "SIM-NO-DEADLOCK-CONE"}
-    ours = {c for c, cfg in CONFIGS.items() if cfg.ours and not cfg.audited}
+    ours = {c for c, cfg in CONFIGS.items() if cfg.ours}
     assert {(o.variant, o.role) for o in obs} == {(c, "requirement") for c in ours} | {
         (c, "audit") for c in CONFIGS if c not in ours
     }

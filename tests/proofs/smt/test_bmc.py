@@ -10,6 +10,8 @@ from nav_impl.compile import compile_pipeline
 from proofs.results import Verdict
 from proofs.run.catalogue import proof_obligations
 from proofs.smt.bmc import CHECKS, STATEMENTS, check, replays
+from proofs.smt.margin import _exact_gaps, reads_input
+from proofs.smt.replay import Witness
 from spec.configs import select
 from spec.params import CORRECTED
 from spec.pipeline import Pipeline, pipeline
@@ -59,3 +61,16 @@ def test_a_refutation_replays_on_the_compiled_pipeline() -> None:
     r = check(toggling, CORRECTED, "no-turn-pingpong", ticks=3)
     trace = replays(compile_pipeline(toggling, CORRECTED), r)
     assert "TurnLeft -> TurnRight" in trace or "TurnRight -> TurnLeft" in trace
+
+
+def test_a_refutation_keeps_clear_of_every_parameter_threshold() -> None:
+    """A refutation's static readings sit off every threshold against a parameter (D_min = R + D_s exactly would
+    round either way), so the turn ping-pong it shows replays on the compiled pipeline."""
+    toggling = _remembering(STATEFUL, {State.TurnLeft: -1.0, State.TurnRight: 1.0})
+    r = check(toggling, CORRECTED, "no-turn-pingpong", ticks=3)
+    w = Witness(r.ranges, r.rho, CORRECTED, memory=r.memory)
+    gaps = [g for g, c in _exact_gaps(toggling.tree, w) if not (reads_input(c.a) and reads_input(c.b))]
+    assert r.verdict is Verdict.refuted and min(gaps) >= 1e-10
+    assert "TurnLeft -> TurnRight" in replays(compile_pipeline(toggling, CORRECTED), r) or "TurnRight -> TurnLeft" in replays(
+        compile_pipeline(toggling, CORRECTED), r
+    )

@@ -46,7 +46,7 @@ def test_paper_variants_are_audits_beside_corrected(tmp_path: Path, capsys: pyte
         ("printed", "audit", "refuted"),
         ("prose", "audit", "refuted"),
         ("corrected", "requirement", "proved"),
-        ("corrected-stateful", "audit", "proved"),
+        ("corrected-stateful", "requirement", "proved"),
         ("corrected-dsred", "audit", "proved"),
         ("corrected-stateful-dsred", "audit", "proved"),
     }

@@ -24,11 +24,11 @@ REFUTED = {
     "printed": {"SUP-NO-TURN-INTO-BLOCKED", "SUP-TURN-OPEN-SIDE", "SUP-TURN-MORE-OPEN", "SUP-MIRROR", "SUP-PARAMETRIC"},
     "prose": {"SUP-TOTAL", "SUP-BRANCH-COVERAGE", "SUP-MIRROR", "SUP-PARAMETRIC"},
     "corrected": set(),
-    # The latched side mirrored with the world (Memory.mirror) keeps SUP-MIRROR; the latch itself
-    # keeps turning toward the latched side where the other is more open.
-    "corrected-stateful": {"SUP-TURN-MORE-OPEN"},
+    # The latched side mirrored with the world (Memory.mirror) keeps SUP-MIRROR; the latch decides
+    # only where neither side is more open, so it keeps SUP-TURN-MORE-OPEN.
+    "corrected-stateful": set(),
     # The stateful tree with the reduction, held at D_s_min: Backward still needs a blocked way ahead.
-    "corrected-stateful-dsred": {"SUP-PAUSE-CAUSE", "SUP-PARAMETRIC", "SUP-BRANCH-COVERAGE", "SUP-TURN-MORE-OPEN"},
+    "corrected-stateful-dsred": {"SUP-PAUSE-CAUSE", "SUP-PARAMETRIC", "SUP-BRANCH-COVERAGE"},
     # The D_s reduction held at D_s_min (README, "The run-time D_s reduction"); inside a passage
     # (a side nearer than w, the centre farther than both) two branches of the tree are dead.
     "corrected-dsred": {"SUP-PAUSE-CAUSE", "SUP-BACKWARD-BLOCKED", "SUP-PARAMETRIC", "SUP-BRANCH-COVERAGE"},
