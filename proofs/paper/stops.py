@@ -88,6 +88,10 @@ def stop_class(episode: Episode, controller: Controller, goal: tuple[float, floa
         unchecked = [i for i in inside if i not in checked]
         if before == "Forward" and inside and len(unchecked) == len(inside):
             return "Forward skim, then absorbing Pause (sonar " + ", ".join(str(i) for i in unchecked) + " unchecked by Forward)"
+        if inside:
+            # Which sonar saw the echo inside the zone: a side sonar (0 or 7 of Table 1) crossing it
+            # while the robot turns past an obstacle is the common stop of the Section 4 worlds.
+            return f"absorbing Pause (entered from {before}; sonar " + ", ".join(str(i) for i in inside) + " inside the zone)"
         return f"absorbing Pause (entered from {before})"
     n = _window(episode, controller)
     tail = states[-n:]

@@ -15,6 +15,7 @@ from nav_impl.sim.world import World
 from proofs.fuzz.paper import world_named
 from proofs.paper.reproduce import run_reading, wilson
 from proofs.paper.stops import stop_class
+from proofs.paper.worlds import paper_worlds
 from spec.configs import CONFIGS
 from spec.paper import V_MAX_READINGS
 
@@ -58,3 +59,24 @@ def test_printed_flip_flops_in_option_1() -> None:
     ctl = Controller(cfg.variant, cfg.params, law=cfg.law, policy_name=cfg.policy)
     ep = run_episode(ctl, sc.world, sc.start, sc.goal, sc.sonar, limits=sc.limits)
     assert stop_class(ep, ctl, sc.goal) == "TurnLeft/TurnRight flip-flop (Option 1)"
+
+
+def test_stateful_pause_names_the_sonar_inside_the_zone() -> None:
+    """In the first generated world, corrected-stateful stops in Pause entered while turning, and the class names
+    the side sonar whose echo is inside the zone."""
+    cfg = CONFIGS["corrected-stateful"]
+    sc = world_named("paper-s0-w000").scenario
+    ctl = Controller(cfg.variant, cfg.params, law=cfg.law, policy_name=cfg.policy)
+    ep = run_episode(ctl, sc.world, sc.start, sc.goal, sc.sonar, limits=sc.limits)
+    assert stop_class(ep, ctl, sc.goal) == "absorbing Pause (entered from TurnLeft; sonar 7 inside the zone)"
+
+
+@pytest.mark.slow
+def test_stateful_dsred_passes_the_passage_legs_the_memoryless_one_passes() -> None:
+    """Over 20 generated worlds (ray sonar), corrected-stateful-dsred reaches the target from every passage leg
+    corrected-dsred reaches it from: its latch never turns it toward the nearer doorway edge."""
+    ws = tuple(paper_worlds(20, 0))
+    reading = V_MAX_READINGS[-1]
+    memoryless, _ = run_reading(CONFIGS["corrected-dsred"], reading, ws)
+    stateful, _ = run_reading(CONFIGS["corrected-stateful-dsred"], reading, ws)
+    assert memoryless.leg_runs == stateful.leg_runs == 20 and stateful.leg_reached >= memoryless.leg_reached > 0
