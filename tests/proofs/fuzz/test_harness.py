@@ -12,9 +12,12 @@ OBS = {ob.id: ob for ob in harness_obligations(select("corrected"))}
 
 
 def test_harness_checks_run_for_requirement_configurations_only() -> None:
-    """The three self-checks run once per requirement configuration (corrected alone in ``all``), none for the audits."""
+    """The three self-checks run once per requirement configuration (corrected and corrected-stateful in ``all``),
+    none for the audits."""
     obs = harness_obligations(select("all"))
-    assert sorted(ob.id for ob in obs) == sorted(OBS) and {ob.variant for ob in obs} == {"corrected"}
+    required = {s.config.name for s in select("all") if s.role == "requirement"}
+    assert required == {"corrected", "corrected-stateful"}
+    assert sorted(ob.id for ob in obs) == sorted(list(OBS) * len(required)) and {ob.variant for ob in obs} == required
 
 
 def test_the_shipped_simulator_hits_the_pole_at_first_touch() -> None:
