@@ -189,7 +189,10 @@ def _ray_in(ox: float, oy: float, ux: float, uy: float, segs: Any, circ: Any, ta
 # trigonometry); sector s lists every obstacle that a ray starting within ``reach`` of p0, pointing
 # into sector s, can meet within range. Beams read the list of their own direction only. The robot
 # re-indexes when its centre has moved _SLACK_M from p0: turning on the spot never re-indexes.
-# Ranges are widened by two sectors beyond the geometric bound, far above rounding. A ray almost
+# The bound: a ray from within ``reach`` of p0 meets an obstacle only in a direction from p0 to the
+# obstacle grown by ``reach`` (a Minkowski sum): within asin((r + reach) / d) of a circle's centre,
+# and between a segment's ends' directions widened by asin(reach / its distance). Each range gets
+# one more sector on each side, far above rounding. A ray almost
 # parallel to a segment has an ill-conditioned t (the reference may compute a hit far from the
 # geometric one), so each segment is also listed, whatever its distance, in the sectors of its own
 # two directions: every ray within a sector of parallel to it tests it exactly.
@@ -221,9 +224,19 @@ def _sector(x: float, y: float) -> int:
     return k if k < _SECTORS else _SECTORS - 1
 
 
-def _widen(sin_b: float) -> int:
-    """Sectors to add on each side for a half-angle asin(sin_b) <= 0.7 (bounded by its tangent), plus two."""
-    return int(sin_b / math.sqrt(1.0 - sin_b * sin_b) * (_SECTORS / 4.0)) + 2
+def _turned(x: float, y: float, sin_b: float, cos_b: float) -> int:
+    """The sector of direction (x, y) turned by the angle whose sine and cosine are given."""
+    return _sector(x * cos_b - y * sin_b, y * cos_b + x * sin_b)
+
+
+def _cone(tab: Any, cnt: Any, j: int, ax: float, ay: float, bx: float, by: float, sin_b: float) -> None:
+    """List obstacle j in the sectors from direction (ax, ay) turned clockwise by asin(sin_b) <= 0.7
+    counter-clockwise to (bx, by) turned counter-clockwise by it, one more sector on each side
+    (the pseudo-angle is monotone, so the turned directions' sectors bound the cone; the extra
+    sector is far above rounding)."""
+    cos_b = math.sqrt(1.0 - sin_b * sin_b)
+    lo, hi = _turned(ax, ay, -sin_b, cos_b), _turned(bx, by, sin_b, cos_b)
+    _put(tab, cnt, j, lo - 1 + _SECTORS, ((hi - lo) & _WRAP) + 3)
 
 
 def _put(tab: Any, cnt: Any, j: int, lo: int, n: int) -> None:
@@ -256,11 +269,10 @@ def _index(px: float, py: float, reach: float, rmax: float, segs: Any, circ: Any
         elif not (rr < 0.7 * dmin):
             _put(tab, cnt, i, 0, _SECTORS)
         else:
-            la, lb = _sector(ax - px, ay - py), _sector(ax + ex - px, ay + ey - py)
-            if (ax - px) * (ay + ey - py) - (ay - py) * (ax + ex - px) < 0.0:
-                la, lb = lb, la
-            k = _widen(rr / dmin)
-            _put(tab, cnt, i, la - k + _SECTORS, ((lb - la) & _WRAP) + 2 * k + 1)
+            ux, uy, vx, vy = ax - px, ay - py, ax + ex - px, ay + ey - py
+            if ux * vy - uy * vx < 0.0:
+                ux, uy, vx, vy = vx, vy, ux, uy
+            _cone(tab, cnt, i, ux, uy, vx, vy, rr / dmin)
         _put(tab, cnt, i, _sector(ex, ey) - 2 + _SECTORS, 5)
         _put(tab, cnt, i, _sector(-ex, -ey) - 2 + _SECTORS, 5)
     for i in range(circ.shape[0]):
@@ -272,8 +284,7 @@ def _index(px: float, py: float, reach: float, rmax: float, segs: Any, circ: Any
         elif not (r + rr < 0.7 * d):
             _put(tab, cnt, m + i, 0, _SECTORS)
         else:
-            k = _widen((r + rr) / d)
-            _put(tab, cnt, m + i, _sector(wx, wy) - k + _SECTORS, 2 * k + 1)
+            _cone(tab, cnt, m + i, wx, wy, wx, wy, (r + rr) / d)
 
 
 def _keep(dist: float, cos_inc: float, best: float, cos_crit: float, min_range: float, rmax: float) -> float:
@@ -666,6 +677,11 @@ def first_contact(
 # ---- the episode -------------------------------------------------------------------------------------
 
 
+def _same(a: float, b: float) -> bool:
+    """Whether two doubles are the same bits (NaN never is: its pose is computed afresh)."""
+    return a == b and math.copysign(1.0, a) == math.copysign(1.0, b)
+
+
 def _wrap_angle(a: float) -> float:
     u = a + math.pi
     # u % 2pi is u itself on [0, 2pi) (fmod is exact), so the remainder is taken only outside it
@@ -735,6 +751,8 @@ def episode(
     if record:
         poses[0, 0], poses[0, 1], poses[0, 2], clear[0] = x, y, th, c
     still = 0
+    held = False  # whether the pose is bit for bit the last tick's (then it has its scan and bearing)
+    xi = 0.0
     best = math.hypot(gx - x0, gy - y0)
     anchor_rho, anchor_tick, longest = best, 0, 0
     outcome, why, t_end, leaf, k_run = 3, 0, 0.0, -1, 0
@@ -748,8 +766,10 @@ def episode(
         if k == last:
             t_end = t
             break
-        scan(x, y, cos_th, sin_th, segs, circ, mount, son, rmax, ring, rng, d, centre, tab, cnt, seen)
-        xi = _wrap_angle(_wrap_angle(math.atan2(gy - y, gx - x)) - th)
+        if not held:
+            xi = _wrap_angle(_wrap_angle(math.atan2(gy - y, gx - x)) - th)
+        if not (held and son[8] <= 0.0):  # a sonar that draws nothing reads a held pose as it did
+            scan(x, y, cos_th, sin_th, segs, circ, mount, son, rmax, ring, rng, d, centre, tab, cnt, seen)
         r = decide(d, rho, xi, mem)
         leaf = r[0]
         v, w = r[3][0], r[3][1]
@@ -759,8 +779,14 @@ def episode(
                 reads[k, i] = d[i]
         k_run = k + 1
         nx, ny, nth = arc(x, y, th, v, w, dt)
-        nct, nst = math.cos(nth), math.sin(nth)  # shared by the clearance and the next tick's scan
-        c_next = near_clearance(nx, ny, nth, nct, nst, segs, seg_own, circ, circ_own, fp[0], fp[1], fp[2], near, lbs, cstate)[0]
+        held = _same(nx, x) and _same(ny, y) and _same(nth, th)
+        if held:  # standing still (Pause): the clearance, scan and bearing are functions of the pose
+            nct, nst, c_next = cos_th, sin_th, c
+        else:
+            nct, nst = math.cos(nth), math.sin(nth)  # shared by the clearance and the next tick's scan
+            c_next = near_clearance(nx, ny, nth, nct, nst, segs, seg_own, circ, circ_own, fp[0], fp[1], fp[2], near, lbs, cstate)[
+                0
+            ]
         status, ht, hx, hy, hth, hob = first_contact(x, y, th, v, w, dt, c, c_next, tol, world, fp, max_evals, stack)
         if status >= 2:
             outcome, ct, cx = 4, ht, hx
@@ -904,8 +930,8 @@ ALLOCATING = ("episode", "episode_of", "batch", "initial_memory")
 KERNELS = (
     "_sqrt", "_div", "_tan", "_cos", "_sin", "_atan2", "run", "initial_memory", "decide", "_npmin", "_npmax", "_clip01",
     "_seg_t", "_circ_t",
-    "_seg_cos", "_circ_cos", "_ray", "_ray_in", "_pseudo", "_sector", "_widen", "_put", "_index", "_keep", "_inside",
+    "_seg_cos", "_circ_cos", "_ray", "_ray_in", "_pseudo", "_sector", "_turned", "_put", "_cone", "_index", "_keep", "_inside",
     "_echo_segment", "_echo_circle", "_beam", "scan", "_box_distance", "_cross_box", "_clearance_of", "clearance",
     "_near", "near_clearance", "arc", "first_contact",
-    "_wrap_angle", "episode", "episode_of", "batch", "ray_kernel", "ray_track",
+    "_same", "_wrap_angle", "episode", "episode_of", "batch", "ray_kernel", "ray_track",
 )  # fmt: skip
