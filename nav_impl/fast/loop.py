@@ -143,7 +143,7 @@ class _Compiled:
     mod: ModuleType
     mount: Array
     codes: NDArray[np.int64]
-    names: tuple[str, ...]
+    names: NDArray[np.object_]  # each leaf's state name (an object array: indexing it by the leaves is 4x a map)
     params: Params
     rows: dict[Limits, tuple[Array, Array]]
 
@@ -203,7 +203,7 @@ def _compiled(controller: Controller) -> _Compiled:
         _module(controller),
         _mount(controller.params),
         controller.tree.leaf_codes.astype(np.int64),
-        tuple(s.value for s in controller.tree.leaf_states),
+        np.array([s.value for s in controller.tree.leaf_states], dtype=object),
         controller.params,
         {},
     )
@@ -290,8 +290,7 @@ def run_episode(
         _raise(r, pose)
     if outcome == _TOUCHING:
         _touching(world, params, pose)
-    names = comp.names
-    states = tuple(map(names.__getitem__, leaves[:n].tolist()))
+    states: tuple[str, ...] = tuple(comp.names[leaves[:n]].tolist())
     rows = n + 1
     times: Array = np.arange(rows, dtype=np.float64) * dt  # k * dt, as the reference computes each
     contact = None
