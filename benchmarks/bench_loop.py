@@ -5,7 +5,9 @@ as the robot moves) along the single robots' trajectories.
 
 The world: a 10 x 10 m room (4 walls) with 20 poles, 8 beams of 4 m, dt 0.1 s. Each round times
 every contender once, in turn (interleaved, so machine load hits all alike); the script prints each
-one's median time per robot-step over the rounds and the ratios. Not a test: nothing is asserted.
+one's median time per robot-step over the rounds and the ratios. A robot standing still (Pause)
+reuses its scan and decision, so the single robot is also timed on the same episodes ended at a
+1 s stall (``moving``): nearly every step a moving one. Not a test: nothing is asserted.
 Run after ``pip install -e ".[bench]"``: python benchmarks/bench_loop.py [--rounds 7] [--batch 256]
 [--baseline REV] (``--baseline main`` also times main's compiled single robot in a process of its
 own, in the same rounds, and prints the ratio).
@@ -44,6 +46,8 @@ ROOM_M = 10.0
 RADIUS_M = 0.15
 RANGE_M = 4.0
 LIMITS = Limits(time_limit_s=40.0, stall_s=0.0, progress_window_s=1000.0)
+#: The same episodes, ended once the robot has stood still for 1 s: nearly every step a moving one.
+MOVING = Limits(time_limit_s=40.0, stall_s=1.0, progress_window_s=1000.0)
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -147,14 +151,16 @@ def _irsim(poles: list[tuple[float, float]], workdir: str) -> Callable[[int], fl
     return steps
 
 
-def _single(ctl: Controller, world: World, starts: list[tuple[float, float, float]]) -> Callable[[], float]:
+def _single(
+    ctl: Controller, world: World, starts: list[tuple[float, float, float]], limits: Limits = LIMITS
+) -> Callable[[], float]:
     """The compiled single robot's timer: 16 recorded episodes through ``loop.run_episode``."""
     sonar, goal = sonar_model("ray"), (9.0, 9.0)
 
     def single() -> float:
         t0, ticks = time.perf_counter(), 0
         for s in starts[:16]:
-            ticks += loop.run_episode(ctl, world, s, goal, sonar, limits=LIMITS).ticks
+            ticks += loop.run_episode(ctl, world, s, goal, sonar, limits=limits).ticks
         return (time.perf_counter() - t0) / ticks
 
     return single
@@ -230,7 +236,12 @@ def main() -> None:
     rays_poses = np.array(starts)
     rays_out = np.empty((len(starts), 8))
     mod.ray_kernel(rays_poses, pw.segs, pw.circ, mount, rays_out)
-    track = np.concatenate([loop.run_episode(ctl, world, s, goal, sonar, limits=LIMITS).poses for s in starts[:16]])
+    episodes = [loop.run_episode(ctl, world, s, goal, sonar, limits=LIMITS) for s in starts[:16]]
+    track = np.concatenate([e.poses for e in episodes])
+    held = sum(int(np.all(e.poses[1:] == e.poses[:-1], axis=1).sum()) for e in episodes) / sum(e.ticks for e in episodes)
+    moving = [loop.run_episode(ctl, world, s, goal, sonar, limits=MOVING) for s in starts[:16]]
+    held_moving = sum(int(np.all(e.poses[1:] == e.poses[:-1], axis=1).sum()) for e in moving) / sum(e.ticks for e in moving)
+    print(f"single robot's steps standing still (pose held, as in Pause): {held:.0%}; {held_moving:.0%} ending at a 1 s stall")
     track_out = np.empty((len(track), 8))
     ring = float(np.hypot(mount[:, 0], mount[:, 1]).max())
     n_obs = pw.segs.shape[0] + pw.circ.shape[0]
@@ -278,6 +289,7 @@ def main() -> None:
         contenders |= {
             "navproof reference step": reference,
             "compiled single robot": single,
+            "compiled single robot, moving": _single(ctl, world, starts, MOVING),
             "compiled batch (per robot)": batch,
             "bare ray-cast kernel (8 rays)": rays,
             "indexed ray cast (8 rays, loop's)": indexed_rays,
@@ -299,6 +311,8 @@ def main() -> None:
         print(f"IR-SIM ratio: navproof reference {ir_s / med['navproof reference step']:.1f}x")
         print(f"IR-SIM ratio: compiled batch (per robot) {ir_s / med['compiled batch (per robot)']:.0f}x")
         print(f"IR-SIM ratio: compiled single robot {ir_s / med['compiled single robot']:.0f}x")
+        moving_s = med["compiled single robot, moving"]
+        print(f"IR-SIM ratio: compiled single robot, moving (episodes end at a 1 s stall) {ir_s / moving_s:.0f}x")
     print(f"reference / compiled single robot: {med['navproof reference step'] / med['compiled single robot']:.0f}x")
     if args.baseline:
         print(f"{args.baseline} / this tree, compiled single robot: {med[base] / med['compiled single robot']:.2f}x")

@@ -752,7 +752,7 @@ def episode(
         poses[0, 0], poses[0, 1], poses[0, 2], clear[0] = x, y, th, c
     still = 0
     held = False  # whether the pose is bit for bit the last tick's (then it has its scan and bearing)
-    xi = 0.0
+    xi, v, w = 0.0, 0.0, 0.0
     best = math.hypot(gx - x0, gy - y0)
     anchor_rho, anchor_tick, longest = best, 0, 0
     outcome, why, t_end, leaf, k_run = 3, 0, 0.0, -1, 0
@@ -770,9 +770,9 @@ def episode(
             xi = _wrap_angle(_wrap_angle(math.atan2(gy - y, gx - x)) - th)
         if not (held and son[8] <= 0.0):  # a sonar that draws nothing reads a held pose as it did
             scan(x, y, cos_th, sin_th, segs, circ, mount, son, rmax, ring, rng, d, centre, tab, cnt, seen)
-        r = decide(d, rho, xi, mem)
-        leaf = r[0]
-        v, w = r[3][0], r[3][1]
+        if not (held and son[8] <= 0.0 and mem.shape[0] == 0):  # and a memoryless pipeline decides them as it did
+            r = decide(d, rho, xi, mem)
+            leaf, v, w = r[0], r[3][0], r[3][1]
         if record:
             cmds[k, 0], cmds[k, 1], leaves[k] = v, w, leaf
             for i in range(n):
