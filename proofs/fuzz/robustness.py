@@ -93,6 +93,13 @@ def deadlock_robustness(episode: Episode, goal: tuple[float, float], limits: Lim
 #: Weight of the distance to a trap in ``trap_robustness`` (per metre): 0.5 m from the trap weighs
 #: as much as a whole deadlock margin.
 TRAP_WEIGHT_PER_M = 2.0
+#: The distance weight of a Pause trap: a stall in Pause just outside the passage (the robot stops
+#: at its mouth, 0.2-0.3 m out) weighs about as much as driving through it near a wall, so such
+#: stalls are no deeper basins than the near misses inside.
+PAUSE_TRAP_WEIGHT_PER_M = 6.0
+#: Weight (per metre) of the nearest echo of each tick not in Pause, in a Pause trap's margin: how
+#: far the robot was from the Pause guard while it moved, not only whether it stalled.
+PAUSE_GAP_WEIGHT_PER_M = 1.0
 
 
 def deadlock_margins(
@@ -141,9 +148,19 @@ def trap_robustness(
     robot is in the trap and deadlocked" (of a stall in Pause when ``pause``), with ``distance`` of a
     position to the trap in metres and ``margin_k`` from ``deadlock_margins``. 0 exactly when a
     deadlock rule fired while the robot was in the trap; far from the trap it is the weighted
-    closest approach, near it the deadlock margin, so it points first toward the trap, then into it."""
+    closest approach, near it the deadlock margin, so it points first toward the trap, then into it.
+
+    For a Pause trap the distance weighs PAUSE_TRAP_WEIGHT_PER_M, and each tick not in Pause adds
+    PAUSE_GAP_WEIGHT_PER_M times its nearest echo to the margin (0 in Pause, so the value is still 0
+    exactly at a stall in Pause inside): along the trajectory, lower the nearer the robot came to
+    the Pause guard while inside, where a stall outside the passage gave no lead into it."""
     margins = deadlock_margins(episode, goal, limits, period_s, stall_state="Pause" if pause else None)
-    near = np.array([TRAP_WEIGHT_PER_M * float(distance(float(px), float(py))) for px, py in episode.poses[: len(margins), :2]])
+    weight = TRAP_WEIGHT_PER_M
+    if pause and len(margins):
+        weight = PAUSE_TRAP_WEIGHT_PER_M
+        nearest = np.nan_to_num(np.min(np.asarray(episode.readings, dtype=float), axis=1), nan=0.0)
+        margins = margins + PAUSE_GAP_WEIGHT_PER_M * np.where(np.array(episode.states) == "Pause", 0.0, nearest)
+    near = np.array([weight * float(distance(float(px), float(py))) for px, py in episode.poses[: len(margins), :2]])
     return float(np.min(np.maximum(near, margins), initial=FAR_M))
 
 
@@ -154,6 +171,8 @@ __all__ = [
     "clearance_robustness",
     "collision_robustness",
     "contact_robustness",
+    "PAUSE_GAP_WEIGHT_PER_M",
+    "PAUSE_TRAP_WEIGHT_PER_M",
     "TRAP_WEIGHT_PER_M",
     "deadlock_margin",
     "deadlock_margins",

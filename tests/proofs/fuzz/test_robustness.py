@@ -138,6 +138,26 @@ def test_trap_robustness_is_at_most_zero_exactly_when_trapped_inside() -> None:
     assert verdicts[0] and not all(verdicts)
 
 
+def test_pause_trap_robustness_is_at_most_zero_exactly_at_a_stall_in_pause_inside() -> None:
+    """Over drawn passage worlds and a found one, robustness <= 0 iff it stalled in Pause inside, route through, feasible."""
+    [planted] = [p for p in PLANTED if p.name == "Pause trap"]
+    runner = Runner(planted, CFG, "ray")
+    found = cross_entropy(runner.robustness, planted.box, np.random.default_rng(0), 400)
+    hit, hit_ep = runner.episode(np.array(found.best_point))
+    assert found.first_failure is not None and hit_ep is not None
+    last = ticks(PLANTED_LIMITS.stall_s, CFG.params.period_s)
+    verdicts = []
+    for task, ep in [(hit, hit_ep), *((t, e) for _, t, e in _samples("Pause trap", 60, 13))]:
+        assert task.region is not None
+        stalled = ep.reason.startswith("stall") and set(ep.states[-last:]) == {"Pause"}
+        inside = task.region.distance(*ep.poses[len(ep.commands) - 1, :2]) == 0.0
+        feasible = reachable(task.world, task.start[:2], task.goal, zone_m(CFG.params))
+        trapped = stalled and inside and task.unmet_m == 0.0 and feasible
+        assert (planted.robustness(task, ep, CFG, runner.sonar) <= 0.0) == trapped, ep.reason
+        verdicts.append(trapped)
+    assert verdicts[0] and not all(verdicts)
+
+
 def test_pole_robustness_is_at_most_zero_exactly_at_a_touch_between_beams() -> None:
     """Over drawn pole worlds and a found one, the class robustness is <= 0 iff the pole was touched at a point in a gap."""
     [planted] = [p for p in PLANTED if p.name == "pole between beams"]
