@@ -4,10 +4,11 @@ A finding's class includes the sector its obstacle came through, so an accepted 
 the gap between two beams does not excuse one through another gap or inside a beam. The touching
 point is the obstacle's point nearest the footprint at the contact pose: between a convex box and a
 segment (a circle's centre, a polygon's edges) the nearest pair has a vertex of one of them, so the
-candidates are the segment's end points and the box corners' feet on it. Its sector is read off the
-sensor table and the beam: inside beam k's wedge (``beam k``), between two neighbouring wedges
-(``gap i-j``, the gaps SENSE-BLIND-* derives), or in none of them (``outside``: beside or behind
-the array's outermost beams).
+candidates are the segment's end points and the box corners' feet on it. Its sector is read where
+the sonars last looked (the pose of the last scan before the contact) off the sensor table and the
+beam: inside beam k's wedge (``beam k``), between two neighbouring wedges (``gap i-j``, the gaps
+SENSE-BLIND-* derives), or in none of them (``outside``: beside or behind the array's outermost
+beams).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from __future__ import annotations
 import math
 
 from nav_impl.sim.collision import Footprint
+from nav_impl.sim.episode import Episode
 from nav_impl.sim.kinematics import Pose
 from nav_impl.sim.world import Circle, Obstacle, Polygon, Segment
 from spec.params import Params
@@ -92,9 +94,25 @@ def sector(point: tuple[float, float], params: Params, aperture_rad: float) -> s
     return "outside"
 
 
-def contact_sector(obstacle: Obstacle, fp: Footprint, pose: Pose, params: Params, aperture_rad: float) -> str:
-    """The sector a collision with ``obstacle`` at contact ``pose`` came through."""
-    return sector(touching_point(obstacle, fp, pose), params, aperture_rad)
+def scanned_point(point: tuple[float, float], pose: Pose, scanned: Pose) -> tuple[float, float]:
+    """Body-frame ``point`` at ``pose``, in the body frame of ``scanned``."""
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    wx, wy = pose[0] + c * point[0] - s * point[1], pose[1] + s * point[0] + c * point[1]
+    c, s = math.cos(scanned[2]), math.sin(scanned[2])
+    dx, dy = wx - scanned[0], wy - scanned[1]
+    return c * dx + s * dy, c * dy - s * dx
 
 
-__all__ = ["contact_sector", "sector", "touching_point"]
+def contact_sector(obstacle: Obstacle, fp: Footprint, episode: Episode, params: Params, aperture_rad: float) -> str:
+    """The sector a collision of ``episode`` with ``obstacle`` came through: its touching point at
+    contact, where the sonars saw it at their last scan before the contact. Read at the contact pose
+    instead, a pole that was in a gap at every scan reads as inside the beam it reaches only in the
+    last control period, which no scan saw."""
+    assert episode.contact is not None and len(episode.poses) >= 2, "a collision after at least one scan"
+    contact = episode.contact.pose
+    scanned = tuple(float(v) for v in episode.poses[-2])
+    point = scanned_point(touching_point(obstacle, fp, contact), contact, (scanned[0], scanned[1], scanned[2]))
+    return sector(point, params, aperture_rad)
+
+
+__all__ = ["contact_sector", "scanned_point", "sector", "touching_point"]

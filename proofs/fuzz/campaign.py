@@ -127,7 +127,7 @@ def ending(sc: Scenario, ep: Episode) -> tuple[str, str, tuple[float, float, flo
         return "", "", ep.final_pose
     ob = sc.world.obstacles[ep.contact.obstacle]
     x, y, th = ep.contact.pose
-    sector = contact_sector(ob, Footprint.of(sc.params), ep.contact.pose, sc.params, sc.sonar.aperture_rad)
+    sector = contact_sector(ob, Footprint.of(sc.params), ep, sc.params, sc.sonar.aperture_rad)
     return f"{ep.contact.obstacle}:{type(ob).__name__.lower()}", sector, (x, y, wrap(th))
 
 

@@ -182,7 +182,7 @@ class Planted:
             if episode.contact is None:
                 return clearance_robustness(episode, config.params.range_max_m)
             ob = task.world.obstacles[episode.contact.obstacle]
-            where = contact_sector(ob, fp, episode.contact.pose, config.params, sonar.aperture_rad)
+            where = contact_sector(ob, fp, episode, config.params, sonar.aperture_rad)
             return 0.0 if where.startswith("gap") else OTHER_M
         if self.failure == "wall end":
             if episode.contact is None:

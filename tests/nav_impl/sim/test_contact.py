@@ -4,11 +4,15 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
+from nav_impl.controller import Controller
 from nav_impl.sim.collision import Footprint, clearance
 from nav_impl.sim.contact import contact_sector, sector, touching_point
+from nav_impl.sim.episode import run_episode
+from nav_impl.sim.sonar import sonar_model
 from nav_impl.sim.world import Circle, Obstacle, Segment, World, box
 from proofs.fuzz.strategies import poses
 from spec.params import CORRECTED
@@ -59,8 +63,18 @@ def test_touching_point_of_a_circle_lies_on_it(radius: float, pose: tuple[float,
 def test_pole_dead_ahead_comes_through_the_middle_gap() -> None:
     """A thin pole dead ahead lies between sonars 3 and 4 (+-10 degrees) under both the ray and the cone model."""
     pole = Circle(0.4, 0.0, 0.016)
-    got = [contact_sector(pole, FP, (0.0, 0.0, 0.0), CORRECTED, a) for a in (0.0, CONE)]
+    got = [sector(touching_point(pole, FP, (0.0, 0.0, 0.0)), CORRECTED, a) for a in (0.0, CONE)]
     assert got == ["gap 3-4", "gap 3-4"]
+
+
+def test_a_pole_unseen_at_every_scan_comes_through_the_gap_it_was_in() -> None:
+    """A thin pole that no cone scan sees reads as its gap, though it reaches beam 2 within the last control period."""
+    pole = Circle(0.283, 0.103, 0.006)  # 6 cm ahead of the front, between the cones of sonars 2 and 3
+    cone = sonar_model("cone")
+    ep = run_episode(Controller("corrected", CORRECTED), World((pole,)), (0.0, 0.0, 0.0), (2.0, 0.0), cone)
+    assert ep.outcome == "collision" and ep.contact is not None and bool(np.all(ep.readings == CORRECTED.range_max_m))
+    assert sector(touching_point(pole, FP, ep.contact.pose), CORRECTED, cone.aperture_rad) == "beam 2"
+    assert contact_sector(pole, FP, ep, CORRECTED, cone.aperture_rad) == "gap 2-3"
 
 
 def test_point_on_a_beam_axis_is_inside_that_beam() -> None:

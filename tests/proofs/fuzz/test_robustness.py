@@ -149,7 +149,7 @@ def test_pole_robustness_is_at_most_zero_exactly_at_a_touch_between_beams() -> N
     verdicts = []
     for _, task, ep in [(planted, hit_task, hit), *_samples("pole between beams", 60, 13)]:
         gap = ep.contact is not None and contact_sector(
-            task.world.obstacles[ep.contact.obstacle], fp, ep.contact.pose, CFG.params, runner.sonar.aperture_rad
+            task.world.obstacles[ep.contact.obstacle], fp, ep, CFG.params, runner.sonar.aperture_rad
         ).startswith("gap")
         assert (planted.robustness(task, ep, CFG, runner.sonar) <= 0.0) == gap, ep.reason
         verdicts.append(gap)
