@@ -5,20 +5,44 @@ d >= 0 (rounding to nearest is monotone), so the image of an interval of reading
 the images of its ends. The double semantics uses that to replace 8 bit-blasted square roots by
 interval bounds on D_i, and inverts the function by bisection to turn a model's D_i back into a
 raw reading, or to find the gap between two consecutive images that the model fell into.
+
+It is Eq. 5 as written (``spec.pipeline.eq5_distance``, what the encoding's exact D_i is), compiled by
+the controller's compiler and nothing downstream of it: not any variant's pipeline, so a substituted
+pipeline (a mutant) does not move the image, and mutation analysis does not see every part of a
+pipeline read where only Eq. 5 is.
 """
 
 from __future__ import annotations
 
 import math
 import struct
+from functools import lru_cache
 
 import numpy as np
 
-from nav_impl.controller import compiled_pipeline
+from nav_impl.compile import CompiledPipeline, compile_pipeline
 from spec.derived import eq5_constants, eq5_readings
 from spec.params import Params
+from spec.pipeline import Command, Pipeline, eq5_distance
+from spec.rules import Const, Dist, Invalid, Leaf, State
 
 MAX_DOUBLE = 1.7976931348623157e308
+
+
+@lru_cache(maxsize=16)
+def _eq5(params: Params) -> CompiledPipeline:
+    """Eq. 5 as written with its clip, compiled alone: a pipeline whose only content is its distances
+    (a Pause leaf commanding (0, 0)), so nothing but Eq. 5 is evaluated."""
+    n = len(params.sensors)
+    stop = tuple(Command(s, Const(0.0), Const(0.0)) for s in State)
+    only = Pipeline(
+        distances=tuple(eq5_distance(params, i) for i in range(n)),
+        tree=Leaf(State.Pause),
+        invalid=tuple(Invalid(i) for i in range(n)),
+        reported=tuple(Dist(i) for i in range(n)),
+        commands=stop,
+    )
+    return compile_pipeline(only, params)
 
 
 def distance(params: Params, i: int, d: float) -> float:
@@ -26,7 +50,7 @@ def distance(params: Params, i: int, d: float) -> float:
     evaluator; the differential tests hold the scalar form to it bit for bit)."""
     x = np.zeros((1, len(params.sensors)))
     x[0, i] = d
-    return float(compiled_pipeline("corrected", params, "eq16", "sector").distance(x, i)[0])
+    return float(_eq5(params).distance(x, i)[0])
 
 
 def monotone(params: Params, i: int) -> bool:

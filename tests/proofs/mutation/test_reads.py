@@ -16,6 +16,7 @@ from proofs.results import Result, Verdict
 from spec.configs import CONFIGS
 from spec.pipeline import pipeline
 from spec.rules import State
+from spec.substitution import substituted
 from spec.supervisor import supervisor_tree
 
 CFG = CONFIGS["corrected"]
@@ -105,3 +106,26 @@ def test_the_cache_keeps_decided_verdicts_and_asks_undecided_ones_again(tmp_path
     for _ in range(2):
         baseline(obs, CFG.variant, lambda _: 10.0, jobs=1, cache=tmp_path / "cache")
     assert [len(list((tmp_path / oid).iterdir())) for oid in ("SUP-A", "SUP-B")] == [1, 2]
+
+
+def test_a_substituted_distance_does_not_move_eq5s_image() -> None:
+    """The doubles encoding's Eq. 5 image is Eq. 5 as written, whatever pipeline a substitution puts in place."""
+    from proofs.smt.image import distance
+
+    m = next(m for m in pipeline_mutants(CFG.variant, ORIGINAL, CFG.params, CFG.law, CFG.policy) if m.part == "distance[0]")
+    before = [distance(CFG.params, 0, d) for d in (0.0, 0.5, 2.0)]
+    with substituted(CFG.variant, m.apply):
+        during = [distance(CFG.params, 0, d) for d in (0.0, 0.5, 2.0)]
+    assert during == before
+
+
+def test_eq5s_image_reads_no_part_of_the_pipeline(tmp_path: Path) -> None:
+    """Asking Eq. 5's image (what every double-precision SUP proof does) marks no part of the variant's pipeline."""
+    from proofs.smt.image import distance
+
+    def _image(budget_s: float) -> Outcome:
+        distance(CFG.params, 3, 1.0)
+        return Outcome(Verdict.proved)
+
+    tracked(_image, CFG.variant, str(tmp_path / "marks"), 1.0)
+    assert parts_read(str(tmp_path / "marks")) == frozenset()
