@@ -987,7 +987,8 @@ class MutationDetails:
     honest oracles that refuted the mutant where the original was not refuted; ``restated`` the
     refutations by oracles that only restate the rules (never a kill); ``stale`` those whose
     refutation of the original went away (an acceptance gone stale: reported, never a kill);
-    ``undecided`` those that timed out or failed on the mutant; ``oracles`` how many ran.
+    ``undecided`` those that timed out or failed on the mutant; ``oracles`` how many ran;
+    ``layer_mutants`` how many mutants the layer has in all, so that a partial run says so.
     """
 
     layer: str
@@ -1002,6 +1003,7 @@ class MutationDetails:
     stale: tuple[OracleVerdict, ...] = ()
     undecided: tuple[OracleVerdict, ...] = ()
     oracles: int = 0
+    layer_mutants: int = 0
 
 
 @dataclass(frozen=True)

@@ -3,7 +3,8 @@ file, ``--controller``) the evidence (``prove`` plus ``check``'s falsification b
 layer, with every survivor's distinguishing witness.
 
 Score = killed / (mutants not proved equivalent); a mutant whose equivalence is unknown stays in
-the denominator. Exit 0 when every non-equivalent mutant is killed, 1 otherwise, 2 usage errors.
+the denominator. Exit (``proofs.mutation.gate``): 0 when every layer judged scores at least 98% and
+no mutant the recorded full run killed is left unkilled, 1 otherwise, 2 usage errors.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ import argparse
 import fnmatch
 import os
 import sys
+from collections import Counter
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -48,13 +50,19 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="fast: check --fast's budget, stop at the first kill; thorough: check's budget, every oracle",
     )
     p.add_argument("--only", nargs="+", default=[], metavar="PATTERN", help="only mutant ids matching a pattern")
+    p.add_argument(
+        "--record-killed",
+        action="store_true",
+        help="record this full layer run's kills as the ones the gate expects (proofs/mutation/killed.json)",
+    )
     add_jobs_argument(p, os.cpu_count() or 1, "every core")
     outputs.add_arguments(p)
     p.set_defaults(func=run)
 
 
 def score_lines(results: Sequence[Result]) -> list[str]:
-    """Per layer: killed / non-equivalent, then survivors, unknowns and equivalents, one line each."""
+    """Per layer: killed / non-equivalent over the mutants judged of the layer's, then survivors, unknowns
+    and equivalents, one line each."""
     from proofs.records import MutationDetails
     from proofs.results import Verdict
 
@@ -66,10 +74,14 @@ def score_lines(results: Sequence[Result]) -> list[str]:
         scored = len(rs) - n[Verdict.equivalent]
         pct = f"{100.0 * n[Verdict.killed] / scored:.1f}%" if scored else "n/a"
         unknown_eq = sum(r.details.equivalence == "unknown" for r in rs if isinstance(r.details, MutationDetails))
+        total = max(r.details.layer_mutants for r in rs if isinstance(r.details, MutationDetails))
+        judged = f"{len(rs)} of {total}" if total else f"{len(rs)} of an unrecorded number of"
+        partial = f"; PARTIAL: {judged} mutants judged, not the layer's score" if total and len(rs) != total else ""
+        undecided = n[Verdict.unknown] + n[Verdict.error]
         lines.append(
-            f"{layer}: score {n[Verdict.killed]}/{scored} = {pct} ({len(rs)} mutants: {n[Verdict.killed]} killed, "
-            f"{n[Verdict.survived]} survived, {n[Verdict.equivalent]} equivalent, {n[Verdict.unknown] + n[Verdict.error]} "
-            f"undecided; equivalence unknown for {unknown_eq}, kept in the score)"
+            f"{layer}: score {n[Verdict.killed]}/{scored} = {pct} ({judged} mutants judged: {n[Verdict.killed]} killed, "
+            f"{n[Verdict.survived]} survived, {n[Verdict.equivalent]} equivalent, {undecided} undecided; "
+            f"equivalence unknown for {unknown_eq}, kept in the score{partial})"
         )
     for title, verdicts in (("survived", (Verdict.survived,)), ("undecided", (Verdict.unknown, Verdict.error))):
         for r in results:
@@ -96,6 +108,7 @@ def run(args: argparse.Namespace) -> int:
     """Execute ``mutate``."""
     from nav_impl.sim.sonar import SONAR_MODELS
     from proofs.cli.check import budgets
+    from proofs.mutation.gate import gate, record
     from proofs.mutation.kill import baseline, budget, mutant_obligation, sim_obligation, sim_oracles
     from proofs.mutation.mutant import LAYERS, pipeline_mutants
     from proofs.mutation.sim import SIM_MUTANTS
@@ -127,7 +140,9 @@ def run(args: argparse.Namespace) -> int:
         # An id names itself: a distance mutant's "[0]" is no character class.
         return not args.only or any(mutant_id == pat or fnmatch.fnmatchcase(mutant_id, pat) for pat in args.only)
 
-    mutants = [m for m in pipeline_mutants(cfg.variant, original, cfg.params, cfg.law, cfg.policy, layers) if wanted(m.id)]
+    every = pipeline_mutants(cfg.variant, original, cfg.params, cfg.law, cfg.policy, layers)
+    totals = Counter(m.layer for m in every) + Counter("sim" for _ in SIM_MUTANTS if "sim" in layers)
+    mutants = [m for m in every if wanted(m.id)]
     sims = [m for m in SIM_MUTANTS if "sim" in layers and wanted(m.id)]
     if not mutants and not sims:
         raise InputError(f"only={args.only!r}: no mutant matches")
@@ -145,12 +160,27 @@ def run(args: argparse.Namespace) -> int:
             f"navproof mutate: {len(obs)} mutants ({', '.join(layers)}) against {len(asked)} oracles that read the pipeline "
             f"(of {len(oracles)}) on {args.jobs} lane(s)"
         )
-        results = run_obligations(obs, lambda _: limit, args.jobs, progress)
+        results = [with_total(r, totals) for r in run_obligations(obs, lambda _: limit, args.jobs, progress)]
     for line in score_lines(results):
         print(line)
-    record = run_record(results, sel)
-    outputs.write(record, args)
-    return record.exit_code
+    if args.record_killed:
+        print(f"recorded the kills of {', '.join(record(results, cfg.name))} as {cfg.name}'s")
+    verdict = gate(results, cfg.name)
+    for line in verdict.lines():
+        print(line)
+    outputs.write(run_record(results, sel), args)
+    return verdict.exit_code
+
+
+def with_total(r: Result, totals: Counter[str]) -> Result:
+    """``r`` saying how many mutants its layer has in all (judged in this run or not)."""
+    from dataclasses import replace
+
+    from proofs.records import MutationDetails
+
+    if not isinstance(r.details, MutationDetails):
+        return r
+    return replace(r, details=replace(r.details, layer_mutants=totals[r.details.layer]))
 
 
 __all__ = ["register", "run", "score_lines"]

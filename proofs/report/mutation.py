@@ -1,7 +1,8 @@
 """The report's mutation section: the evidence scored on one-slip mutants (``navproof mutate``).
 
 Shown when the results hold mutants (kind ``mutation``): the score per layer (killed over the
-mutants not proved equivalent, equivalence-unknown ones kept in), then every survivor with its
+mutants not proved equivalent, equivalence-unknown ones kept in) with how many of the layer's
+mutants were judged, then every survivor with its
 distinguishing witness (each is a property the catalogue lacks), and the equivalent mutants.
 """
 
@@ -36,7 +37,11 @@ def _layer_row(layer: str, rs: Sequence[Result]) -> tuple[Text, ...]:
     score = f"{n[Verdict.killed]}/{scored} ({100.0 * n[Verdict.killed] / scored:.1f}%)" if scored else "n/a"
     unknown_eq = sum(isinstance(r.details, MutationDetails) and r.details.equivalence == "unknown" for r in rs)
     undecided = n[Verdict.unknown] + n[Verdict.error]
-    cells = (layer, score, str(len(rs)), str(n[Verdict.killed]), str(n[Verdict.survived]), str(n[Verdict.equivalent]))
+    total = max(r.details.layer_mutants for r in rs if isinstance(r.details, MutationDetails))
+    judged = f"{len(rs)}/{total}" if total else f"{len(rs)}/?"
+    if total and len(rs) != total:  # a partial run's score is not the layer's
+        score = f"{score}, partial"
+    cells = (layer, score, judged, str(n[Verdict.killed]), str(n[Verdict.survived]), str(n[Verdict.equivalent]))
     return tuple((c,) for c in (*cells, str(undecided), str(unknown_eq)))
 
 
@@ -51,9 +56,10 @@ def mutation_section(results: Sequence[Result], source: str | None = None) -> Se
         assert isinstance(r.details, MutationDetails)
         layers.setdefault(r.details.layer, []).append(r)
     table = Table(
-        ("layer", "score", "mutants", "killed", "survived", "equivalent", "undecided", "equivalence unknown"),
+        ("layer", "score", "judged/total", "killed", "survived", "equivalent", "undecided", "equivalence unknown"),
         tuple(_layer_row(layer, rs) for layer, rs in layers.items()),
-        caption="Score = killed / mutants not proved equivalent; a mutant whose equivalence z3 left unknown is kept in.",
+        caption="Score = killed / mutants not proved equivalent, over the mutants judged of the layer's total (a partial run's "
+        "score is marked so: it is not the layer's); a mutant whose equivalence z3 left unknown is kept in.",
         numeric=(2, 3, 4, 5, 6, 7),
     )
     survivors: list[Text] = [

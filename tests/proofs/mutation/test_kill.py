@@ -59,9 +59,10 @@ def test_a_refutation_by_a_restatement_is_no_kill(base: Baseline) -> None:
 
 
 def test_law_slip_survives_a_tree_property_with_a_witness(base: Baseline) -> None:
-    """A 5% faster v_max is invisible to a property of the tree: it survives with a distinguishing witness."""
-    verdict, details, witness = _judge(_mutant("command", "", "v[state]: v_max_mps +5%"), base, base.oracles(ORACLES))
-    assert verdict is Verdict.survived and not details.kills and details.oracles == 2
+    """A 5% faster v_max is invisible to the tree's properties: none is asked (they read the tree alone); it survives."""
+    m = _mutant("command", "", "v[state]: v_max_mps +5%")
+    verdict, details, witness = _judge(m, base, base.oracles(ORACLES))
+    assert verdict is Verdict.survived and not details.kills and details.oracles == 0
     assert isinstance(witness, MutationWitness) and witness.original.v_mps != witness.mutant.v_mps
 
 

@@ -62,3 +62,16 @@ def test_a_results_file_without_mutants_is_refused(tmp_path: Path) -> None:
     path.write_text(json.dumps(RunResults((), {}, __version__).to_json()), encoding="utf-8")
     with pytest.raises(InputError):
         mutation_results(path)
+
+
+def test_a_partial_run_is_shown_as_judged_of_total() -> None:
+    """A run that judged 2 of a layer's 295 mutants shows 2/295 judged and marks its score partial."""
+    details = MutationDetails("tree", "tree", "cmp-op", "E", "slip", "different", layer_mutants=295)
+    rs = [
+        Result(f"MUT-{i}", "mutation", "corrected", "requirement", Verdict.killed, 1.0, "slip", None, "why", details)
+        for i in range(2)
+    ]
+    section = mutation_section(rs)
+    assert section is not None
+    row = next(b for b in section.blocks if isinstance(b, Table)).rows[0]
+    assert (row[1], row[2]) == (("2/2 (100.0%), partial",), ("2/295",))

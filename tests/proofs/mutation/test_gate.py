@@ -1,0 +1,60 @@
+"""The mutation gate: a layer's score against the threshold, and the recorded kills against this run's verdicts."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from proofs.mutation.gate import gate, record
+from proofs.records import MutationDetails
+from proofs.results import Result, Verdict
+from spec.errors import InputError
+
+
+def _mutant(i: int, verdict: Verdict, layer: str = "tree", total: int = 100) -> Result:
+    details = MutationDetails(layer, layer, "cmp-op", "E", f"slip {i}", "different", layer_mutants=total)
+    return Result(f"MUT-{i}", "mutation", "corrected", "requirement", verdict, 1.0, f"slip {i}", None, "why", details)
+
+
+def _run(survivors: int, total: int = 100) -> list[Result]:
+    return [_mutant(i, Verdict.survived if i < survivors else Verdict.killed, total=total) for i in range(total)]
+
+
+def test_a_layer_at_the_threshold_passes(tmp_path: Path) -> None:
+    """Two survivors in 100 mutants (98%) pass a gate with no recorded kills."""
+    assert gate(_run(2), "corrected", tmp_path / "killed.json").exit_code == 0
+
+
+def test_a_layer_under_the_threshold_fails(tmp_path: Path) -> None:
+    """Three survivors in 100 mutants (97%) fail the gate and name the layer."""
+    g = gate(_run(3), "corrected", tmp_path / "killed.json")
+    assert (g.exit_code, g.below) == (1, ("tree",))
+
+
+def test_a_recorded_kill_that_survives_fails_above_the_threshold(tmp_path: Path) -> None:
+    """A mutant the recorded run killed that survives now fails the gate though the layer scores 99%."""
+    path = tmp_path / "killed.json"
+    record(_run(0), "corrected", path)
+    g = gate(_run(1), "corrected", path)
+    assert (g.exit_code, g.lost, g.below) == (1, ("MUT-0",), ())
+
+
+def test_an_undecided_recorded_kill_fails(tmp_path: Path) -> None:
+    """A recorded kill left unknown now is lost too: an unknown is never a pass."""
+    path = tmp_path / "killed.json"
+    record(_run(0), "corrected", path)
+    rs = [_mutant(0, Verdict.unknown), *_run(0)[1:]]
+    assert gate(rs, "corrected", path).lost == ("MUT-0",)
+
+
+def test_only_a_full_layer_is_recorded(tmp_path: Path) -> None:
+    """Recording the kills of 10 of a layer's 100 mutants is refused."""
+    with pytest.raises(InputError, match="10 of 100"):
+        record(_run(0)[:10], "corrected", tmp_path / "killed.json")
+
+
+def test_the_simulator_layer_is_not_held_to_the_threshold(tmp_path: Path) -> None:
+    """One survivor of three simulator mutants does not fail the gate (only its recorded kills would)."""
+    rs = [_mutant(i, Verdict.survived if i == 0 else Verdict.killed, "sim", 3) for i in range(3)]
+    assert gate(rs, "corrected", tmp_path / "killed.json").exit_code == 0
