@@ -4,7 +4,9 @@ A run passes when every tree or pipeline layer it judged scores at least ``THRES
 proved equivalent) and no mutant that a recorded full run killed (``killed.json`` beside this
 module, per configuration and layer) is now left unkilled: a survivor, or undecided, since an
 unknown is never a pass. The record is what makes a lost kill visible even where the score
-stays above the threshold; ``--record-killed`` rewrites it from a full layer's run.
+stays above the threshold; ``--record-killed`` rewrites it from a full layer's run. Only kills by an
+SMT proof are recorded: z3's budget is in its own resource units, so they come out the same on any
+machine, where a kill by a search or a sympy check under a CPU-time budget may not.
 """
 
 from __future__ import annotations
@@ -86,6 +88,11 @@ def gate(results: Sequence[Result], config: str, path: Path = KILLED) -> Gate:
     return Gate(tuple(below), tuple(lost))
 
 
+def _proved_kill(r: Result) -> bool:
+    """Whether ``r`` was killed by an SMT obligation (a kill that does not depend on the machine's speed)."""
+    return r.verdict is Verdict.killed and isinstance(r.details, MutationDetails) and r.details.kills[0].kind == "smt"
+
+
 def record(results: Sequence[Result], config: str, path: Path = KILLED) -> list[str]:
     """Record the kills of each layer of ``results`` judged in full as ``config``'s; the layers recorded."""
     doc = _load(path)
@@ -94,7 +101,7 @@ def record(results: Sequence[Result], config: str, path: Path = KILLED) -> list[
         total = max(r.details.layer_mutants for r in rs if isinstance(r.details, MutationDetails))
         if len(rs) != total:
             raise InputError(f"record_killed={layer!r}: {len(rs)} of {total} mutants judged; record a full layer only")
-        doc.setdefault(config, {})[layer] = sorted(r.id for r in rs if r.verdict is Verdict.killed)
+        doc.setdefault(config, {})[layer] = sorted(r.id for r in rs if _proved_kill(r))
         done.append(layer)
     write_text_atomic(path, json.dumps(doc, indent=1, sort_keys=True) + "\n")
     return done

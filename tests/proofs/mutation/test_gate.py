@@ -7,13 +7,14 @@ from pathlib import Path
 import pytest
 
 from proofs.mutation.gate import gate, record
-from proofs.records import MutationDetails
+from proofs.records import MutationDetails, OracleVerdict
 from proofs.results import Result, Verdict
 from spec.errors import InputError
 
 
-def _mutant(i: int, verdict: Verdict, layer: str = "tree", total: int = 100) -> Result:
-    details = MutationDetails(layer, layer, "cmp-op", "E", f"slip {i}", "different", layer_mutants=total)
+def _mutant(i: int, verdict: Verdict, layer: str = "tree", total: int = 100, by: str = "smt") -> Result:
+    kills = (OracleVerdict("SUP-X", "corrected", by, Verdict.proved, Verdict.refuted, "w"),) if verdict is Verdict.killed else ()
+    details = MutationDetails(layer, layer, "cmp-op", "E", f"slip {i}", "different", kills=kills, layer_mutants=total)
     return Result(f"MUT-{i}", "mutation", "corrected", "requirement", verdict, 1.0, f"slip {i}", None, "why", details)
 
 
@@ -58,3 +59,10 @@ def test_the_simulator_layer_is_not_held_to_the_threshold(tmp_path: Path) -> Non
     """One survivor of three simulator mutants does not fail the gate (only its recorded kills would)."""
     rs = [_mutant(i, Verdict.survived if i == 0 else Verdict.killed, "sim", 3) for i in range(3)]
     assert gate(rs, "corrected", tmp_path / "killed.json").exit_code == 0
+
+
+def test_a_kill_by_a_search_is_not_recorded(tmp_path: Path) -> None:
+    """A mutant killed by a falsification campaign (a CPU-time budget) is left out of the recorded kills."""
+    path = tmp_path / "killed.json"
+    record([_mutant(0, Verdict.killed, by="fuzz"), *_run(0)[1:]], "corrected", path)
+    assert "MUT-0" not in path.read_text() and "MUT-1" in path.read_text()

@@ -35,3 +35,14 @@ def test_an_obligation_cannot_be_killed() -> None:
     """Only a mutant is killed, survives or is equivalent: an SMT obligation with such a verdict is refused."""
     with pytest.raises(AssertionError):
         Result("SUP-TOTAL", "smt", "corrected", "requirement", Verdict.killed, 1.0, "x")
+
+
+def test_the_score_line_of_a_partial_run_says_it_is_partial() -> None:
+    """Ten of a layer's 295 mutants print as 10 of 295 judged, marked as not the layer's score."""
+    from dataclasses import replace
+
+    from proofs.cli.mutate import score_lines
+
+    r = Result("MUT-0", "mutation", "corrected", "requirement", Verdict.killed, 1.0, "tree: x", None, "", DETAILS)
+    rs = [replace(r, id=f"MUT-{i}", details=replace(DETAILS, layer_mutants=295)) for i in range(10)]
+    assert "10 of 295 mutants judged" in score_lines(rs)[0] and "PARTIAL" in score_lines(rs)[0]
