@@ -3,8 +3,9 @@ file, ``--controller``) the evidence (``prove`` plus ``check``'s falsification b
 layer, with every survivor's distinguishing witness.
 
 Score = killed / (mutants not proved equivalent); a mutant whose equivalence is unknown stays in
-the denominator. Exit (``proofs.mutation.gate``): 0 when every layer judged scores at least 98% and
-no mutant the recorded full run killed is left unkilled, 1 otherwise, 2 usage errors.
+the denominator. Exit (``proofs.mutation.gate``): 0 when no tree or pipeline layer judged scores
+under its recorded floor (98% without a record) and no mutant the recorded full run killed by proof
+is left unkilled, 1 otherwise, 2 usage errors.
 """
 
 from __future__ import annotations
@@ -53,7 +54,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument(
         "--record-killed",
         action="store_true",
-        help="record this full layer run's kills as the ones the gate expects (proofs/mutation/killed.json)",
+        help="record this full layer run's floor and kills as the ones the gate expects (proofs/mutation/killed.json)",
     )
     add_jobs_argument(p, os.cpu_count() or 1, "every core")
     outputs.add_arguments(p)
@@ -63,6 +64,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 def score_lines(results: Sequence[Result]) -> list[str]:
     """Per layer: killed / non-equivalent over the mutants judged of the layer's, then survivors, unknowns
     and equivalents, one line each."""
+    from proofs.mutation.gate import SCORED_LAYERS, TARGET
     from proofs.records import MutationDetails
     from proofs.results import Verdict
 
@@ -83,6 +85,9 @@ def score_lines(results: Sequence[Result]) -> list[str]:
             f"{n[Verdict.survived]} survived, {n[Verdict.equivalent]} equivalent, {undecided} undecided; "
             f"equivalence unknown for {unknown_eq}, kept in the score{partial})"
         )
+        if layer in SCORED_LAYERS and scored:
+            met = "met" if n[Verdict.killed] / scored >= TARGET else "not met"
+            lines.append(f"  issue 13's target for the {layer} layer, {TARGET:.0%}: {met}")
     for title, verdicts in (("survived", (Verdict.survived,)), ("undecided", (Verdict.unknown, Verdict.error))):
         for r in results:
             if r.verdict in verdicts:

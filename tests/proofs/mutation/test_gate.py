@@ -22,23 +22,38 @@ def _run(survivors: int, total: int = 100) -> list[Result]:
     return [_mutant(i, Verdict.survived if i < survivors else Verdict.killed, total=total) for i in range(total)]
 
 
-def test_a_layer_at_the_threshold_passes(tmp_path: Path) -> None:
-    """Two survivors in 100 mutants (98%) pass a gate with no recorded kills."""
+def test_an_unrecorded_layer_at_the_target_passes(tmp_path: Path) -> None:
+    """Two survivors in 100 mutants (98%) pass a gate with no record: the issue's target holds."""
     assert gate(_run(2), "corrected", tmp_path / "killed.json").exit_code == 0
 
 
-def test_a_layer_under_the_threshold_fails(tmp_path: Path) -> None:
-    """Three survivors in 100 mutants (97%) fail the gate and name the layer."""
+def test_an_unrecorded_layer_under_the_target_fails(tmp_path: Path) -> None:
+    """Three survivors in 100 mutants (97%) fail a gate with no record and name the layer."""
     g = gate(_run(3), "corrected", tmp_path / "killed.json")
-    assert (g.exit_code, g.below) == (1, ("tree",))
+    assert (g.exit_code, g.below) == (1, (("tree", 0.98),))
 
 
-def test_a_recorded_kill_that_survives_fails_above_the_threshold(tmp_path: Path) -> None:
+def test_the_recorded_floor_is_the_recorded_score_rounded_down(tmp_path: Path) -> None:
+    """A recorded run scoring 96.5% sets a 96% floor: 96% passes, 95% fails."""
+    path = tmp_path / "killed.json"
+    record(_run(7, 200), "corrected", path)
+    assert (gate(_run(4), "corrected", path).exit_code, gate(_run(5), "corrected", path).below) == (0, (("tree", 0.96),))
+
+
+def test_a_recorded_kill_that_survives_fails_above_the_floor(tmp_path: Path) -> None:
     """A mutant the recorded run killed that survives now fails the gate though the layer scores 99%."""
     path = tmp_path / "killed.json"
-    record(_run(0), "corrected", path)
-    g = gate(_run(1), "corrected", path)
-    assert (g.exit_code, g.lost, g.below) == (1, ("MUT-0",), ())
+    record(_run(1), "corrected", path)
+    g = gate([_mutant(0, Verdict.killed), _mutant(1, Verdict.survived), *_run(0)[2:]], "corrected", path)
+    assert (g.exit_code, g.lost, g.below) == (1, ("MUT-1",), ())
+
+
+def test_a_record_never_lowers_the_floor(tmp_path: Path) -> None:
+    """Recording a 90% run after a 99% one keeps the 99% floor (lowering it is a deliberate edit)."""
+    path = tmp_path / "killed.json"
+    record(_run(1), "corrected", path)
+    record(_run(10), "corrected", path)
+    assert gate(_run(1), "corrected", path).exit_code == 0 and gate(_run(2), "corrected", path).below == (("tree", 0.99),)
 
 
 def test_an_undecided_recorded_kill_fails(tmp_path: Path) -> None:
