@@ -78,7 +78,8 @@ def score_lines(results: Sequence[Result]) -> list[str]:
         unknown_eq = sum(r.details.equivalence == "unknown" for r in rs if isinstance(r.details, MutationDetails))
         total = max(r.details.layer_mutants for r in rs if isinstance(r.details, MutationDetails))
         judged = f"{len(rs)} of {total}" if total else f"{len(rs)} of an unrecorded number of"
-        partial = f"; PARTIAL: {judged} mutants judged, not the layer's score" if total and len(rs) != total else ""
+        whole = not total or len(rs) == total
+        partial = "" if whole else "; PARTIAL: not the layer's score"
         undecided = n[Verdict.unknown] + n[Verdict.error]
         lines.append(
             f"{layer}: score {n[Verdict.killed]}/{scored} = {pct} ({judged} mutants judged: {n[Verdict.killed]} killed, "
@@ -87,7 +88,9 @@ def score_lines(results: Sequence[Result]) -> list[str]:
         )
         if layer in SCORED_LAYERS and scored:
             met = "met" if n[Verdict.killed] / scored >= TARGET else "not met"
-            lines.append(f"  issue 13's target for the {layer} layer, {TARGET:.0%}: {met}")
+            lines.append(
+                f"  issue 13's target for the {layer} layer, {TARGET:.0%}: {met}" + ("" if whole else " on the mutants judged")
+            )
     for title, verdicts in (("survived", (Verdict.survived,)), ("undecided", (Verdict.unknown, Verdict.error))):
         for r in results:
             if r.verdict in verdicts:
