@@ -173,8 +173,11 @@ def check(pipe: Pipeline, params: Params, name: str, ticks: int = DEFAULT_TICKS,
     """One bounded check of ``pipe`` over ``ticks`` ticks: proved on unsat only."""
     t0 = time.perf_counter()
     u = unroll(pipe, params, ticks)
-    s = z3.Solver()
-    s.add(*u.constraints, _claim(name, u, pipe, params))
+    # In a context of its own, the model z3 picks does not depend on what this process asked z3
+    # before (in the shared context a refutation's model, and whether it replays, did).
+    ctx = z3.Context()
+    s = z3.Solver(ctx=ctx)
+    s.add(*(c.translate(ctx) for c in (*u.constraints, _claim(name, u, pipe, params))))
     budget = Budget(budget_s)
     answer = budget.check(s)
     elapsed = time.perf_counter() - t0
@@ -184,15 +187,16 @@ def check(pipe: Pipeline, params: Params, name: str, ticks: int = DEFAULT_TICKS,
         return BmcResult(name, Verdict.unknown, ticks, elapsed, budget.why(None if answer is None else s))
     m = s.model()
     # A model clear of every threshold replays once rounded to doubles; only a found one is taken.
-    wide = z3.Bool("bmc_clear")
-    s.add(z3.Implies(wide, u.clear))
+    wide = z3.Bool("bmc_clear", ctx)
+    s.add(z3.Implies(wide, u.clear.translate(ctx)))
     if budget.part(CLEAR_S).check(s, wide) == z3.sat:
         m = s.model()
     elapsed = time.perf_counter() - t0
-    codes = [m.eval(x, model_completion=True).as_long() for x in u.states]
+    ev_z3 = lambda x: m.eval(x.translate(ctx), model_completion=True)  # noqa: E731
+    codes = [ev_z3(x).as_long() for x in u.states]
     trace = " -> ".join(State.from_code(c).value for c in codes)
-    mem = [[str(m.eval(x, model_completion=True)) for x in row] for row in u.memory]
-    ev = lambda x: _value(m.eval(x, model_completion=True))  # noqa: E731
+    mem = [[str(ev_z3(x)) for x in row] for row in u.memory]
+    ev = lambda x: _value(ev_z3(x))  # noqa: E731
     ranges = tuple(reading_for(params, i, ev(x)) for i, x in enumerate(u.point.U))
     memory0 = tuple(float(ev(x)) for x in u.memory[0])
     detail = f"states {trace}; memory {mem}"
