@@ -142,6 +142,14 @@ def _live(pgid: int) -> list[int]:
     return out
 
 
+def _as_from_a_shell() -> None:
+    """In the child before exec: the signal state a shell gives a command (no signal blocked, SIGINT
+    and SIGTERM at their defaults), not whatever an earlier test left in this worker."""
+    signal.pthread_sigmask(signal.SIG_SETMASK, set())
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, signal.SIG_DFL)
+
+
 def _wait_for(condition: Callable[[], bool], timeout_s: float) -> bool:
     """Poll ``condition`` until it holds or ``timeout_s`` has passed; whether it held."""
     deadline = time.monotonic() + timeout_s
@@ -160,6 +168,7 @@ def test_terminated_run_keeps_previous_report_and_stops(tmp_path: Path) -> None:
     proc = subprocess.Popen(
         [sys.executable, "-m", "proofs.cli", *argv],
         start_new_session=True,
+        preexec_fn=_as_from_a_shell,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
@@ -228,6 +237,7 @@ def test_ctrl_c_stops_quietly(tmp_path: Path, argv: list[str], processes: int, p
     proc = subprocess.Popen(
         [sys.executable, "-m", "proofs.cli", *argv, *out],
         start_new_session=True,
+        preexec_fn=_as_from_a_shell,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
