@@ -42,12 +42,28 @@ class Answer:
 
 
 def _ask_one(question: Question, enc: Encoding, budget: Budget, margin_m: float = 0.0) -> Answer:
+    """Ask ``question`` in ``enc``; a model that does not replay and leaves nothing to learn is
+    asked again in a z3 context of its own, where the model z3 picks does not depend on what this
+    process asked before (a leaf that needs an exact tie between two readings replays only from
+    a model whose tie survives rounding, and whether the shared context's model does varied)."""
+    a = _ask_in(question, enc, budget, margin_m, None)
+    if a.status != UNREALISABLE:
+        return a
+    again = _ask_in(question, enc, budget, margin_m, z3.Context())
+    return again if again.status == FOUND else a
+
+
+def _ask_in(question: Question, enc: Encoding, budget: Budget, margin_m: float, ctx: z3.Context | None) -> Answer:
     formula = question.formula(enc)  # before the constraints: it may create the mirror point
-    s = z3.Solver()
-    s.add(*enc.constraints())
-    s.add(formula)
+
+    def here(e: z3.BoolRef) -> z3.BoolRef:
+        return e if ctx is None else e.translate(ctx)
+
+    s = z3.Solver() if ctx is None else z3.Solver(ctx=ctx)
+    s.add(*(here(c) for c in enc.constraints()))
+    s.add(here(formula))
     if margin_m > 0:
-        s.add(keeps(enc, question, margin_m))
+        s.add(here(keeps(enc, question, margin_m)))
     last: Witness | None = None
     search = Search()
     for _ in range(MAX_ROUNDS):
@@ -60,7 +76,8 @@ def _ask_one(question: Question, enc: Encoding, budget: Budget, margin_m: float 
             return Answer(ABSENT, semantics=enc.semantics)
         if r == z3.unknown:
             return Answer(UNKNOWN, semantics=enc.semantics, note=budget.why(s))
-        w, refine = enc.concretize(s.model(), search)
+        model = s.model() if ctx is None else s.model().translate(z3.main_ctx())
+        w, refine = enc.concretize(model, search)
         if w is not None and question.shows(w):
             return Answer(FOUND, w, enc.semantics)
         last = w or last
@@ -71,7 +88,7 @@ def _ask_one(question: Question, enc: Encoding, budget: Budget, margin_m: float 
                 unreplayed=last,
                 note=f"{enc.semantics} model does not replay on the controller",
             )
-        s.add(*refine)
+        s.add(*(here(c) for c in refine))
     return Answer(UNKNOWN, semantics=enc.semantics, note=f"no replaying witness after {MAX_ROUNDS} refinements")
 
 
