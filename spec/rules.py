@@ -15,7 +15,7 @@ from __future__ import annotations
 import enum
 import struct
 from abc import ABC, abstractmethod
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, fields, is_dataclass
 from typing import Any, Generic, TypeVar, assert_never, cast, final
 
@@ -672,22 +672,25 @@ def branches(tree: Tree) -> list[tuple[str, Branch]]:
     return [(s.path, s.branch) for s in sites(tree) if s.branch is not None]
 
 
+def walk(x: object) -> Iterator[object]:
+    """Every node of a rule-language value once (a shared sub-expression once), in no set order."""
+    seen: set[int] = set()
+    stack: list[object] = [x]
+    while stack:
+        y = stack.pop()
+        if id(y) in seen:
+            continue
+        seen.add(id(y))
+        yield y
+        if isinstance(y, tuple):
+            stack.extend(y)
+        elif is_dataclass(y) and not isinstance(y, type):
+            stack.extend(getattr(y, f.name) for f in fields(y))
+
+
 def memory_nodes(tree: Tree) -> tuple[Memory, ...]:
     """The Memory nodes the tree reads, by slot (empty for a memoryless tree)."""
-    found: dict[int, Memory] = {}
-    seen: set[int] = set()
-    stack: list[object] = [tree]
-    while stack:
-        x = stack.pop()
-        if id(x) in seen:
-            continue
-        seen.add(id(x))
-        if isinstance(x, Memory):
-            found[x.index] = x
-        elif isinstance(x, tuple):
-            stack.extend(x)
-        elif is_dataclass(x) and not isinstance(x, type):
-            stack.extend(getattr(x, f.name) for f in fields(x))
+    found = {x.index: x for x in walk(tree) if isinstance(x, Memory)}
     return tuple(found[i] for i in sorted(found))
 
 

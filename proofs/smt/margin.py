@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import fields, is_dataclass
 from fractions import Fraction
 
 import z3
@@ -25,7 +24,7 @@ from proofs.smt.reals import RealArithmetic, RealEncoding
 from proofs.smt.replay import Witness
 from proofs.smt.term import TreeTerm
 from spec.derived import eq5_constants
-from spec.rules import Bearing, Cmp, Dist, Goal, Reading, Tree, comparisons, cond_text, memory_nodes
+from spec.rules import Bearing, Cmp, Dist, Goal, Reading, Tree, comparisons, cond_text, memory_nodes, walk
 
 #: The margins asked for, widest first (metres); the first that gives a replaying witness wins.
 LADDER = (0.10, 0.05, 0.025, 0.01, 0.001)
@@ -39,13 +38,7 @@ RUNG_S = 2.0
 def reads_input(x: object) -> bool:
     """Whether a rule-language node reads a sonar, the goal or its bearing (not only memory,
     parameters and constants)."""
-    if isinstance(x, Dist | Goal | Reading | Bearing):
-        return True
-    if isinstance(x, tuple):
-        return any(reads_input(y) for y in x)
-    if is_dataclass(x) and not isinstance(x, type):
-        return any(reads_input(getattr(x, f.name)) for f in fields(x))
-    return False
+    return any(isinstance(y, Dist | Goal | Reading | Bearing) for y in walk(x))
 
 
 def thresholds(tree: Tree) -> tuple[Cmp, ...]:
