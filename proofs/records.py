@@ -459,8 +459,9 @@ class SmtDetails:
     dead_paths: tuple[str, ...] = ()
     unreplayed: Inputs | None = None
     equivalence: Equivalence | None = None  # IMPL-CONTROLLER-EQUIV
-    claim: str = ""  # spec.properties.CLAIMS: "restates" a rule, or states a "consequence"
+    claim: str = ""  # spec.properties.CLAIMS: "restates" a rule, states a "consequence", or "undetermined"
     claim_reason: str = ""
+    restated: tuple[str, ...] = ()  # the questions (claim labels) one rule of the tree decides, by z3
 
     def node(self, path: str) -> NodeCoverage | None:
         """The coverage record of the node at ``path``, if there is one."""

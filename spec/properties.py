@@ -53,8 +53,10 @@ PARAMETRIC_BOX: dict[str, tuple[float, float]] = {
 
 #: What a property's claim is, relative to the rules: ``restates`` (a near-tautology: it only
 #: restates a rule or the guard, so it guards against a broken guard but a tree that has the rule
-#: has the property) or ``consequence`` (it follows from several rules together, or from none).
-CLAIMS = ("restates", "consequence")
+#: has the property), ``consequence`` (it follows from several rules together, or from none) or
+#: ``undetermined`` (z3 did not answer). For ``never`` and ``parametric`` properties z3 decides it
+#: per tree (``proofs.smt.restatement``); the other kinds' labels are written here.
+CLAIMS = ("restates", "consequence", "undetermined")
 
 
 @dataclass(frozen=True)
@@ -87,7 +89,7 @@ class Property:
     id: str
     statement: str
     kind: str
-    label: Label
+    label: Label | None = None  # kinds never and parametric: z3 labels them per tree (CLAIMS)
     variants: tuple[str, ...] = VARIANTS
     domain: str = "sonar"
     semantics: tuple[str, ...] = SEMANTICS
@@ -100,6 +102,7 @@ class Property:
         assert set(self.semantics) <= set(SEMANTICS) and set(self.variants) <= set(VARIANTS), self.id
         assert (self.claims is not None) == (self.kind == "never"), self.id
         assert (self.state is not None) == (self.kind == "reach"), self.id
+        assert (self.label is None) == (self.kind in ("never", "parametric")), self.id
 
 
 # ---- premises in the rule language -------------------------------------------------------------
@@ -175,7 +178,6 @@ CATALOGUE: tuple[Property, ...] = (
         "An obstacle inside the security zone (D_min < R + D_s) makes the robot pause; in particular it "
         "never moves forward while any D_i < R + D_s.",
         "never",
-        label=Label("restates", "the first rule of every tree is D_min < R + D_s -> Pause"),
         claims=_pause_zone,
     ),
     Property(
@@ -183,7 +185,6 @@ CATALOGUE: tuple[Property, ...] = (
         "Once the goal is reached (rho <= goal tolerance) the robot does not move, whatever the sonars read, "
         "free space included.",
         "never",
-        label=Label("restates", "the first rule of every tree is rho ~ 0 -> Pause"),
         claims=_pause_goal,
     ),
     Property(
@@ -191,7 +192,6 @@ CATALOGUE: tuple[Property, ...] = (
         "The robot only stops for a reason: an obstacle in the security zone, the goal reached or an invalid "
         "reading; otherwise it keeps moving.",
         "never",
-        label=Label("restates", "Pause leaves sit only under the guard and the first rule of every tree"),
         claims=_pause_cause,
     ),
     Property(
@@ -223,14 +223,12 @@ CATALOGUE: tuple[Property, ...] = (
         "SUP-FORWARD-CLEAR",
         "The robot moves forward only when the forward rectangle of Fig. 6 is free: min(D_1, D_6) >= oP1 and D^C >= oP2.",
         "never",
-        label=Label("restates", "the Forward leaves sit under the test of the forward rectangle of Fig. 6"),
         claims=_forward_clear,
     ),
     Property(
         "SUP-NO-TURN-INTO-BLOCKED",
         "The robot never turns toward a side whose minimum distance is below oP1 while the other side's is not.",
         "never",
-        label=Label("consequence", "follows from Options 1-3 together, no single rule states it"),
         claims=_no_turn_into_blocked,
     ),
     Property(
@@ -238,7 +236,6 @@ CATALOGUE: tuple[Property, ...] = (
         "The robot turns only toward a side whose minimum distance is at least oP1 (never into a blocked side, "
         "even when both are blocked).",
         "never",
-        label=Label("consequence", "follows from Options 1-3 together, no single rule states it"),
         claims=_turn_open_side,
     ),
     Property(
@@ -246,14 +243,12 @@ CATALOGUE: tuple[Property, ...] = (
         "The robot turns only toward the more open side: never toward a side region whose nearest echo is nearer "
         "than the other side's (D^L < D^R forbids TurnLeft, D^R < D^L forbids TurnRight), both sides open included.",
         "never",
-        label=Label("consequence", "follows from Options 1-3 and the forward-free turns together, no single rule states it"),
         claims=_turn_more_open,
     ),
     Property(
         "SUP-BACKWARD-BLOCKED",
         "The robot reverses (into space no sonar watches) only when the forward rectangle of Fig. 6 is not free.",
         "never",
-        label=Label("consequence", "follows from where the Backward leaves sit under Options 1-3"),
         claims=_backward_blocked,
     ),
     Property(
@@ -269,7 +264,6 @@ CATALOGUE: tuple[Property, ...] = (
         "The safety properties hold for every R, D_s, D-bar < R_th and R_th in the loader's ranges, with oP1 and "
         "oP2 derived from them by Eq. 10-11, not only at this configuration's values (real arithmetic).",
         "parametric",
-        label=Label("consequence", "the properties it lifts, for every parameter in the box"),
         semantics=("real",),
         lifts=(
             "SUP-PAUSE-ZONE",
@@ -284,7 +278,6 @@ CATALOGUE: tuple[Property, ...] = (
         "SUP-FLOAT-NAN",
         "In double arithmetic, a NaN or infinite reading never yields a motion state, whatever the other readings.",
         "never",
-        label=Label("restates", "the guard pauses on any invalid reading (NaN and +-inf included)"),
         domain="nonfinite",
         semantics=("double",),
         claims=_invalid_pause,
@@ -294,7 +287,6 @@ CATALOGUE: tuple[Property, ...] = (
         "In double arithmetic, any invalid reading (NaN, infinite or negative) makes the robot pause, whatever "
         "the other readings (any double, beyond range_max included).",
         "never",
-        label=Label("restates", "the guard pauses on any invalid reading"),
         domain="double",
         semantics=("double",),
         claims=_invalid_pause,
@@ -304,7 +296,6 @@ CATALOGUE: tuple[Property, ...] = (
         "In double arithmetic, a goal distance that is NaN or negative (a broken localisation) makes the robot "
         "pause, whatever the readings.",
         "never",
-        label=Label("consequence", "the first rule is written !(rho > tol), which a NaN rho fails; no rule names NaN"),
         domain="double",
         semantics=("double",),
         claims=_invalid_goal,

@@ -132,18 +132,15 @@ class PropertyFile:
         for p in self.properties:
             if p.kind == "command":
                 continue
-            label = Label(
-                "consequence", f"written by the user in {self.origin}; navproof does not judge whether it restates a rule"
-            )
             if p.kind == "reach":
+                said = f"written by the user in {self.origin}; navproof does not judge whether it restates a rule"
+                label = Label("consequence", said)
                 out.append(
                     Property(p.id, p.statement, "reach", label, domain=p.domain, semantics=p.semantics, state=State(p.states[0]))
                 )
                 continue
             when = b.cond(_data(self)["property"][p.index]["when"], f"property[{p.index}].when")
-            out.append(
-                Property(p.id, p.statement, "never", label, domain=p.domain, semantics=p.semantics, claims=_claims(p, when))
-            )
+            out.append(Property(p.id, p.statement, "never", domain=p.domain, semantics=p.semantics, claims=_claims(p, when)))
         return tuple(out)
 
     def premise(self, pid: str, controller: ControllerFile, params: Params) -> Cond:

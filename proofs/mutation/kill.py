@@ -11,8 +11,9 @@ see it, so they are not rerun. An original refutation that goes away on the
 mutant (an accepted finding that would go stale) is reported but never counts as a kill; nor
 does an oracle that times out or fails on the mutant.
 
-Only honest oracles kill. A property labelled ``restates`` in its catalogue (``spec.properties``,
-``spec.commands``: a near-tautology a tree with the rule satisfies) and the translation validation
+Only honest oracles kill. A supervisor property's question that one rule of the original tree
+decides (z3's label, ``proofs.smt.restatement``: a near-tautology a tree with that rule satisfies),
+a property labelled ``restates`` in its catalogue (``spec.commands``) and the translation validation
 (an equality of the generated code with the model of the same source) would count a copy of the
 rules as evidence: a refutation by one of them is recorded as ``restated`` and never counts, and
 the fast budget does not stop there but asks them last, after every honest oracle.
@@ -25,7 +26,7 @@ import json
 import math
 import tempfile
 import traceback
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from functools import partial
 from pathlib import Path
@@ -36,7 +37,7 @@ from proofs.mutation.mutant import PipelineMutant
 from proofs.mutation.reads import changed_parts, parts_read, tracking
 from proofs.mutation.sim import SimMutant
 from proofs.obligation import Obligation, Outcome
-from proofs.records import MutationDetails, MutationWitness, OracleVerdict
+from proofs.records import MutationDetails, MutationWitness, OracleVerdict, SmtDetails, SmtWitness
 from proofs.render.atomic import write_text_atomic
 from proofs.results import MUTATION, Result, RunResults, Verdict
 from proofs.run.runner import BudgetOf, Display, run
@@ -60,12 +61,22 @@ _ORDER = {"smt": 0, "symbolic": 1, "fuzz": 2, "sim": 3}
 _EQUALITIES = ("IMPL-CONTROLLER-EQUIV-SCALAR", "IMPL-CONTROLLER-EQUIV-NUMPY")
 
 
-def restates(oracle_id: str) -> bool:
-    """Whether an oracle only restates the rules (its catalogue label, or an equality with the pipeline)."""
+def _labelled_restates(oracle_id: str) -> bool:
+    """Whether an oracle states equality with the pipeline, or its catalogue label (written, for the
+    kinds z3 does not label) says it restates a rule."""
     if oracle_id in _EQUALITIES:
         return True
     prop = SUPERVISOR_PROPERTIES.get(oracle_id) or COMMAND_PROPERTIES.get(oracle_id)
-    return prop is not None and prop.label.claim == "restates"
+    return prop is not None and prop.label is not None and prop.label.claim == "restates"
+
+
+def _question(out: Outcome) -> str:
+    """The question a supervisor property's refutation answered, as ``proofs.smt.restatement`` keys it."""
+    w = out.witness
+    b = w.behaviour if isinstance(w, SmtWitness) else None
+    if b is None:
+        return ""
+    return f"{b.property}/{b.claim}" if b.property else b.claim
 
 
 def key(ob: Obligation | Result) -> str:
@@ -80,12 +91,27 @@ class Baseline:
     results: dict[str, Result]
     reads: dict[str, frozenset[str]]
 
+    def restates(self, ob: Obligation) -> bool:
+        """Whether ``ob`` only restates the rules: an equality, a written ``restates`` label, or z3's
+        label of it on the original tree (``proofs.smt.restatement``)."""
+        details = self.results[key(ob)].details
+        return _labelled_restates(ob.id) or (isinstance(details, SmtDetails) and details.claim == "restates")
+
+    def restated(self, ob: Obligation, out: Outcome) -> bool:
+        """Whether a mutant's refutation ``out`` of ``ob`` shows no more than a restatement: ``ob`` is an
+        equality or labelled ``restates``, or the question it refuted is one that one rule of the
+        original decides (or that z3 could not tell)."""
+        if _labelled_restates(ob.id):
+            return True
+        details = self.results[key(ob)].details
+        return isinstance(details, SmtDetails) and bool(details.claim) and _question(out) in details.restated
+
     def oracles(self, obligations: Sequence[Obligation], parts: frozenset[str] | None = None) -> list[Obligation]:
         """The obligations a mutant changing ``parts`` (None: any part) can see: honest oracles before
         restatements, proofs first, the quickest first within a kind (on the original), so that a
         mutant is killed soon."""
         deps = [ob for ob in obligations if self.reads.get(key(ob)) and (parts is None or self.reads[key(ob)] & parts)]
-        return sorted(deps, key=lambda ob: (restates(ob.id), _ORDER.get(ob.kind, len(_ORDER)), self.results[key(ob)].seconds))
+        return sorted(deps, key=lambda ob: (self.restates(ob), _ORDER.get(ob.kind, len(_ORDER)), self.results[key(ob)].seconds))
 
 
 def baseline(
@@ -190,7 +216,11 @@ def _shown(ob: Obligation, w: MutationWitness, params: Params) -> bool:
 
 
 def guided(
-    oracles: Sequence[Obligation], witness: MutationWitness | None, params: Params, parts: frozenset[str] = frozenset({"tree"})
+    oracles: Sequence[Obligation],
+    witness: MutationWitness | None,
+    params: Params,
+    restates: Callable[[Obligation], bool],
+    parts: frozenset[str] = frozenset({"tree"}),
 ) -> list[Obligation]:
     """The oracles in the order the equivalence witness suggests (stable otherwise): first the
     supervisor's properties the witness already breaks, then those whose input domain holds the
@@ -203,11 +233,11 @@ def guided(
         return list(oracles)
     first = "SUP-" if witness.original.state != witness.mutant.state and "tree" in parts else "CMD-"
     rank = {first: 0, "IMPL-": 1} if first == "CMD-" else {first: 0, "CMD-": 1}
-    shown = {key(ob) for ob in oracles if first == "SUP-" and not restates(ob.id) and _shown(ob, witness, params)}
+    shown = {key(ob) for ob in oracles if first == "SUP-" and not restates(ob) and _shown(ob, witness, params)}
 
     def order(ob: Obligation) -> tuple[bool, bool, bool, int]:
         prefix = next((r for p, r in rank.items() if ob.id.startswith(p)), 2)
-        return restates(ob.id), key(ob) not in shown, not _in_domain(_domain(ob), witness, params), prefix
+        return restates(ob), key(ob) not in shown, not _in_domain(_domain(ob), witness, params), prefix
 
     return sorted(oracles, key=order)
 
@@ -243,7 +273,7 @@ def _ask(oracles: Sequence[Obligation], base: Baseline, budget_of: BudgetOf, eve
         tally.asked += 1
         seen = OracleVerdict(ob.id, ob.variant, ob.kind, before, out.verdict, _evidence(out))
         if out.verdict is Verdict.refuted and before is not Verdict.refuted:
-            (tally.restated if restates(ob.id) else tally.kills).append(seen)
+            (tally.restated if base.restated(ob, out) else tally.kills).append(seen)
         elif before is Verdict.refuted and out.verdict in (Verdict.proved, Verdict.not_refuted):
             tally.stale.append(seen)
         elif out.verdict in (Verdict.unknown, Verdict.error) and out.verdict is not before:
@@ -272,7 +302,7 @@ def judge(
     parts = changed_parts(original, m.mutated)
     seeing = base.oracles(oracles, parts)
     with substituted(m.variant, m.apply):
-        tally = _ask(guided(seeing, eq.witness, m.params, parts), base, budget_of, every_oracle)
+        tally = _ask(guided(seeing, eq.witness, m.params, base.restates, parts), base, budget_of, every_oracle)
     details = tally.into(details)
     if tally.kills:
         return Outcome(Verdict.killed, eq.witness, f"killed by {tally.kills[0].id}: {tally.kills[0].evidence}", details)
@@ -348,7 +378,6 @@ __all__ = [
     "judge_sim",
     "key",
     "mutant_obligation",
-    "restates",
     "sim_obligation",
     "sim_oracles",
 ]

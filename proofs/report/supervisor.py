@@ -12,7 +12,6 @@ from proofs.results import Result, Verdict
 from proofs.run.acceptance import Judgement
 from spec.commands import BY_ID as CMD_BY_ID
 from spec.properties import BY_ID as SUP_BY_ID
-from spec.properties import Label
 from spec.rules import Leaf, Tree, leaves, pseudocode, subtree
 
 COVERAGE_ID = "SUP-BRANCH-COVERAGE"
@@ -96,8 +95,7 @@ def _matrix(results: Sequence[Result], judgement: Judgement) -> list[Block]:
         for v in variants:
             found = cell.get((i, v))
             row.append((verdict_badge(found, judgement),) if found else ("-",))
-        label = _label(i)
-        row.append((f"{label.claim}: {label.reason}",) if label is not None else ("",))
+        row.append((_claim([r for r in results if r.id == i]),))
         row.append((statement,))
         rows.append(tuple(row))
     blocks: list[Block] = [
@@ -106,7 +104,9 @@ def _matrix(results: Sequence[Result], judgement: Judgement) -> list[Block]:
             tuple(rows),
             caption="Verdict matrix: supervisor and command-level property x variant (hover a verdict for its "
             "witness); claim says whether a property only restates a rule of the trees (a near-tautology, kept "
-            "to guard against a broken guard or leaf) or states a consequence",
+            "to guard against a broken guard or leaf) or states a consequence: for the supervisor's never and parametric "
+            "properties z3 decides it per tree (restates: every input under a claim's premise reaches one leaf; the "
+            "reason, with the leaves, is in results.json), only for proved ones",
         )
     ]
     shown = [r for r in results if r.verdict is not Verdict.proved and (r.witness or r.message)]
@@ -123,13 +123,18 @@ def _matrix(results: Sequence[Result], judgement: Judgement) -> list[Block]:
     return blocks
 
 
-def _label(pid: str) -> Label | None:
-    """The catalogue label of a supervisor or command-level property, if ``pid`` is one."""
-    if pid in SUP_BY_ID:
-        return SUP_BY_ID[pid].label
-    if pid in CMD_BY_ID:
-        return CMD_BY_ID[pid].label
-    return None
+def _claim(results: Sequence[Result]) -> str:
+    """What the results of one property say of its claim (z3's label per tree, with its reason in
+    results.json, or the catalogue's with its reason), once when every variant agrees, else per variant."""
+    said: dict[str, list[str]] = {}
+    for r in results:
+        d = r.details
+        if isinstance(d, SmtDetails) and d.claim:
+            written = r.id in CMD_BY_ID or (r.id in SUP_BY_ID and SUP_BY_ID[r.id].label is not None)
+            said.setdefault(f"{d.claim}: {d.claim_reason}" if written else d.claim, []).append(config_name(r))
+    if len(said) <= 1:
+        return next(iter(said), "")
+    return "; ".join(f"{text} ({', '.join(names)})" for text, names in said.items())
 
 
 def supervisor_section(ev: Evidence) -> Section:

@@ -31,6 +31,8 @@ def _check(prop: Property, config: Config, budget_s: float) -> Outcome:
     # The details say whether the property only restates a rule (deliverable 5 of issue 10).
     details = out.details if out.details is not None else SmtDetails()
     assert isinstance(details, SmtDetails)
+    if prop.label is None:  # z3 labelled it for this tree (proofs.smt.restatement), if it was proved
+        return replace(out, details=details)
     return replace(out, details=replace(details, claim=prop.label.claim, claim_reason=prop.label.reason))
 
 

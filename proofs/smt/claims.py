@@ -71,6 +71,28 @@ def never(tree: Tree, claim: Never) -> Question:
     return Question(claim.label, formula, shows, lambda w: replace(_states(tree, w), claim=claim.label), tree)
 
 
+def under(tree: Tree, claim: Never) -> Question:
+    """Is there an input where ``claim.when`` holds (whatever the state)?"""
+
+    def formula(enc: Encoding) -> z3.BoolRef:
+        return z3.And([t.cond(claim.when) for t in enc.terms(tree)])
+
+    return Question(claim.label, formula, lambda w: holds(claim.when, w), lambda w: _states(tree, w), tree)
+
+
+def elsewhere(tree: Tree, claim: Never, path: str) -> Question:
+    """Is there an input where ``claim.when`` holds and evaluation (both forms) ends at a leaf other than ``path``?"""
+
+    def formula(enc: Encoding) -> z3.BoolRef:
+        return z3.And([z3.And(t.cond(claim.when), z3.Not(t.node_conditions()[path])) for t in enc.terms(tree)])
+
+    def shows(w: Witness) -> bool:
+        r = replay(tree, w)
+        return holds(claim.when, w) and r.scalar_leaf != path and r.batch_leaf != path
+
+    return Question(claim.label, formula, shows, lambda w: _states(tree, w), tree)
+
+
 def reaches(tree: Tree, state: State) -> Question:
     """Is there an input on which both forms choose ``state``?"""
 

@@ -204,5 +204,19 @@ def decide(prop: Property, tree: Tree, params: Params, budget_s: float) -> Outco
         case "coverage":
             return coverage(tree, encodings(prop, params), budget)
         case "parametric":
-            return _parametric(prop, tree, params, budget)
+            return _labelled(_parametric(prop, tree, params, budget), prop, tree, params, budget)
+        case "never":
+            return _labelled(_universal(prop, tree, params, budget), prop, tree, params, budget)
     return _universal(prop, tree, params, budget)
+
+
+def _labelled(out: Outcome, prop: Property, tree: Tree, params: Params, budget: Budget) -> Outcome:
+    """A proved ``out`` with z3's word on whether the property only restates one rule of ``tree``
+    (``proofs.smt.restatement``): what a mutant's refutation by it is worth."""
+    from proofs.smt.restatement import label
+
+    if out.verdict is not Verdict.proved:
+        return out
+    got = label(prop, tree, params, budget)
+    details = out.details if isinstance(out.details, SmtDetails) else SmtDetails()
+    return replace(out, details=replace(details, claim=got.claim, claim_reason=got.reason, restated=got.restated))

@@ -44,6 +44,8 @@ def _check(pf: PropertyFile, pid: str, config: Config, budget_s: float) -> Outco
     out = decide(prop, supervisor_tree(config.variant, config.params), config.params, budget_s)
     details = out.details if out.details is not None else SmtDetails()
     assert isinstance(details, SmtDetails)
+    if prop.label is None:  # z3 labelled it for this tree (proofs.smt.restatement), if it was proved
+        return replace(out, details=details)
     return replace(out, details=replace(details, claim=prop.label.claim, claim_reason=prop.label.reason))
 
 

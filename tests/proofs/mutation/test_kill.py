@@ -18,7 +18,9 @@ CFG = CONFIGS["corrected"]
 ORIGINAL = pipeline(CFG.variant, CFG.params, CFG.law, CFG.policy)
 MUTANTS = pipeline_mutants(CFG.variant, ORIGINAL, CFG.params, CFG.law, CFG.policy)
 ORACLES = [
-    ob for ob in proof_obligations(select("corrected")) if ob.id in ("SUP-FORWARD-CLEAR", "SUP-NO-TURN-INTO-BLOCKED", "EQ-3")
+    ob
+    for ob in proof_obligations(select("corrected"))
+    if ob.id in ("SUP-PAUSE-ZONE", "SUP-FORWARD-CLEAR", "SUP-NO-TURN-INTO-BLOCKED", "EQ-3")
 ]
 BUDGET_S = 60.0
 
@@ -29,7 +31,7 @@ def _mutant(part: str, path: str, description: str) -> PipelineMutant:
 
 @pytest.fixture(scope="module")
 def base() -> Baseline:
-    """The original's verdicts on the three oracles."""
+    """The original's verdicts on the four oracles."""
     return baseline(ORACLES, CFG.variant, lambda _: BUDGET_S, jobs=1)
 
 
@@ -40,8 +42,9 @@ def _judge(m: PipelineMutant, base: Baseline, oracles: list[Obligation]) -> tupl
 
 
 def test_baseline_notes_which_oracles_read_the_pipeline(base: Baseline) -> None:
-    """SMT properties of the tree read the pipeline, the honest one first; the paper's Eq. 3 does not, so no mutant reruns it."""
-    assert [ob.id for ob in base.oracles(ORACLES)] == ["SUP-NO-TURN-INTO-BLOCKED", "SUP-FORWARD-CLEAR"]
+    """SMT properties of the tree read the pipeline, the restatement last; the paper's Eq. 3 does not, so no mutant reruns it."""
+    ids = [ob.id for ob in base.oracles(ORACLES)]
+    assert set(ids[:2]) == {"SUP-NO-TURN-INTO-BLOCKED", "SUP-FORWARD-CLEAR"} and ids[2:] == ["SUP-PAUSE-ZONE"]
 
 
 def test_turn_into_the_blocked_side_is_killed(base: Baseline) -> None:
@@ -52,10 +55,16 @@ def test_turn_into_the_blocked_side_is_killed(base: Baseline) -> None:
 
 
 def test_a_refutation_by_a_restatement_is_no_kill(base: Baseline) -> None:
-    """Moving forward where the tree backs up is refuted only by SUP-FORWARD-CLEAR (it restates a rule): it survives."""
-    verdict, details, _ = _judge(_mutant("tree", "EEEEEE", "Backward -> Forward"), base, base.oracles(ORACLES))
+    """A security zone 5% short of D_s is refuted only by SUP-PAUSE-ZONE (z3: one rule decides it): it survives."""
+    verdict, details, _ = _judge(_mutant("tree", "E", "Dmin < R + D_s: D_s -5%"), base, base.oracles(ORACLES))
     assert verdict is Verdict.survived and not details.kills
-    assert [r.id for r in details.restated] == ["SUP-FORWARD-CLEAR"]
+    assert [r.id for r in details.restated] == ["SUP-PAUSE-ZONE"]
+
+
+def test_a_refutation_by_a_consequence_is_a_kill(base: Baseline) -> None:
+    """Moving forward where the tree backs up is killed by SUP-FORWARD-CLEAR, whose premise z3 shows spans several leaves."""
+    verdict, details, _ = _judge(_mutant("tree", "EEEEEE", "Backward -> Forward"), base, base.oracles(ORACLES))
+    assert verdict is Verdict.killed and "SUP-FORWARD-CLEAR" in [k.id for k in details.kills]
 
 
 def test_law_slip_survives_a_tree_property_with_a_witness(base: Baseline) -> None:

@@ -71,6 +71,11 @@ def test_a_mutant_is_judged_only_by_the_obligations_that_read_what_it_changes() 
     assert [ob.id for ob in base.oracles(obs, frozenset({"commands"}))] == ["CMD-B"]
 
 
+def _restates_none(ob: Obligation) -> bool:
+    """No oracle restates a rule: the witness alone orders them."""
+    return False
+
+
 def _witness(ranges: tuple[float, ...], original: str, mutant: str) -> MutationWitness:
     return MutationWitness(ranges, 3.0, 0.0, Decided(original, 0.0, 0.0), Decided(mutant, 0.3, 0.0))
 
@@ -79,14 +84,14 @@ def test_a_nan_witness_asks_the_properties_of_invalid_readings_first() -> None:
     """Where the mutant differs only on a NaN reading, a property over valid readings is asked after one over any double."""
     w = _witness((math.nan, *(5.0,) * 7), "Pause", "Forward")
     obs = [_obligation(i) for i in ("SUP-PAUSE-ZONE", "SUP-TURN-MORE-OPEN", "SUP-INVALID-GOAL")]
-    assert [ob.id for ob in guided(obs, w, CFG.params)][0] == "SUP-INVALID-GOAL"
+    assert [ob.id for ob in guided(obs, w, CFG.params, _restates_none)][0] == "SUP-INVALID-GOAL"
 
 
 def test_a_property_the_witness_breaks_is_asked_first() -> None:
     """A witness turning left toward the nearer side puts SUP-TURN-MORE-OPEN before every other supervisor property."""
     w = _witness((1.0, 1.0, 5.0, 0.75, 0.75, 5.0, 5.0, 5.0), "TurnRight", "TurnLeft")
     obs = [_obligation(i) for i in ("SUP-PAUSE-ZONE", "SUP-REACH-PAUSE", "SUP-TURN-MORE-OPEN")]
-    assert [ob.id for ob in guided(obs, w, CFG.params)][0] == "SUP-TURN-MORE-OPEN"
+    assert [ob.id for ob in guided(obs, w, CFG.params, _restates_none)][0] == "SUP-TURN-MORE-OPEN"
 
 
 def _counted(verdict: Verdict, folder: str, budget_s: float) -> Outcome:

@@ -134,11 +134,12 @@ def test_threshold_reading_is_where_the_reference_echo_reaches_the_distance() ->
 
 @pytest.mark.parametrize("pid", ["SUP-PAUSE-ZONE", "SUP-PAUSE-GOAL", "SUP-INVALID-PAUSE", "SUP-FLOAT-NAN"])
 def test_a_first_rule_restating_label_is_implied_by_the_first_rule_alone(pid: str) -> None:
-    """A SUP property labelled as restating the guard or first rule holds whatever the tree below the first rule."""
+    """A SUP property z3 labels as restating the guard or first rule holds whatever the tree below the first rule."""
     prop = SUP_BY_ID[pid]
-    assert prop.label.claim == "restates"
     params = CORRECTED.params
     tree = supervisor_tree("corrected", params)
+    labelled = decide(prop, tree, params, BUDGET_S).details
+    assert isinstance(labelled, SmtDetails) and labelled.claim == "restates"
     assert isinstance(tree, Branch) and isinstance(tree.else_, Branch)
     first = tree.else_
     for state in MOTION:
