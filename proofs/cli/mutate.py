@@ -56,6 +56,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         action="store_true",
         help="record this full layer run's floor and kills as the ones the gate expects (proofs/mutation/killed.json)",
     )
+    p.add_argument(
+        "--fresh",
+        action="store_true",
+        help="judge every mutant again (by default a run resumes from the journal of an earlier run of this source and options)",
+    )
     add_jobs_argument(p, os.cpu_count() or 1, "every core")
     outputs.add_arguments(p)
     p.set_defaults(func=run)
@@ -117,6 +122,7 @@ def run(args: argparse.Namespace) -> int:
     from nav_impl.sim.sonar import SONAR_MODELS
     from proofs.cli.check import budgets
     from proofs.mutation.gate import gate, record
+    from proofs.mutation.journal import Journal, digest, resumed
     from proofs.mutation.kill import baseline, budget, mutant_obligation, sim_obligation, sim_oracles
     from proofs.mutation.mutant import LAYERS, pipeline_mutants
     from proofs.mutation.sim import SIM_MUTANTS
@@ -163,12 +169,18 @@ def run(args: argparse.Namespace) -> int:
     harness = sim_oracles(oracles)
     obs += [sim_obligation(m, base, harness, budget_of, sel[0].role, cfg.name) for m in sims]
     limit = max(budget(eq_s, asked, budget_of), budget(0.0, harness, budget_of) if sims else 0.0)
-    with Progress(sys.stderr, len(obs)) as progress:
+    journal = Journal(_cache_dir() / f"mutate-journal-{digest(base.digest, cfg.name, args.budget, repr(eq_s))}.jsonl")
+    if args.fresh and journal.path.exists():
+        journal.path.unlink()
+    todo, kept = resumed(obs, journal)
+    with Progress(sys.stderr, len(todo)) as progress:
         progress.message(
             f"navproof mutate: {len(obs)} mutants ({', '.join(layers)}) against {len(asked)} oracles that read the pipeline "
             f"(of {len(oracles)}) on {args.jobs} lane(s)"
+            + (f"; {len(kept)} judged by an earlier run of this source, from its journal (--fresh: judge again)" if kept else "")
         )
-        results = [with_total(r, totals) for r in run_obligations(obs, lambda _: limit, args.jobs, progress)]
+        judged = {r.id: r for r in run_obligations(todo, lambda _: limit, args.jobs, journal.display(progress))}
+    results = [with_total(kept[ob.id] if ob.id in kept else judged[ob.id], totals) for ob in obs]
     for line in score_lines(results):
         print(line)
     if args.record_killed:

@@ -90,6 +90,7 @@ class Baseline:
 
     results: dict[str, Result]
     reads: dict[str, frozenset[str]]
+    digest: str = ""  # of what the verdicts depend on (``_digest``)
 
     def restates(self, ob: Obligation) -> bool:
         """Whether ``ob`` only restates the rules: an equality, a written ``restates`` label, or z3's
@@ -127,7 +128,8 @@ def baseline(
     reads of its pipeline; with ``cache``, a folder, reuse the decided answers of an earlier run of
     the same source (``extra``: what else the verdicts depend on, a user's tree file) and ask again
     only what it left unknown or in error."""
-    path = None if cache is None else cache / f"mutate-baseline-{_digest(obligations, variant, budget_of, extra)}.json"
+    source = _digest(obligations, variant, budget_of, extra)
+    path = None if cache is None else cache / f"mutate-baseline-{source}.json"
     results: dict[str, Result] = {}
     reads: dict[str, frozenset[str]] = {}
     if path is not None and path.exists():
@@ -147,7 +149,7 @@ def baseline(
             "results": RunResults(tuple(results[key(ob)] for ob in obligations), {}, __version__).to_json(),
         }
         write_text_atomic(path, json.dumps(doc, allow_nan=False))
-    return Baseline(results, reads)
+    return Baseline(results, reads, source)
 
 
 #: Sources the original's verdicts cannot depend on: the mutation analysis itself (but for what
