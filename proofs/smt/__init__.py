@@ -12,11 +12,9 @@ property (``spec.commands``) becomes one obligation about the configuration's wh
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import replace
 from functools import partial
 
 from proofs.obligation import Obligation, Outcome
-from proofs.records import SmtDetails
 from proofs.smt.command import command_properties, decide_command
 from proofs.smt.prove import decide
 from spec.commands import CommandProperty
@@ -27,13 +25,8 @@ from spec.supervisor import supervisor_tree
 
 
 def _check(prop: Property, config: Config, budget_s: float) -> Outcome:
-    out = decide(prop, supervisor_tree(config.variant, config.params), config.params, budget_s)
     # The details say whether the property only restates a rule (deliverable 5 of issue 10).
-    details = out.details if out.details is not None else SmtDetails()
-    assert isinstance(details, SmtDetails)
-    if prop.label is None:  # z3 labelled it for this tree (proofs.smt.restatement), if it was proved
-        return replace(out, details=details)
-    return replace(out, details=replace(details, claim=prop.label.claim, claim_reason=prop.label.reason))
+    return decide(prop, supervisor_tree(config.variant, config.params), config.params, budget_s)
 
 
 #: Seconds a command-level property may take for an audited configuration (a requirement's may

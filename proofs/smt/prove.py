@@ -196,27 +196,31 @@ def _parametric(prop: Property, tree: Tree, params: Params, budget: Budget) -> O
 
 
 def decide(prop: Property, tree: Tree, params: Params, budget_s: float) -> Outcome:
-    """Decide ``prop`` for ``tree`` (a guarded supervisor tree) at ``params`` within ``budget_s``."""
+    """Decide ``prop`` for ``tree`` (a guarded supervisor tree) at ``params`` within ``budget_s``; the
+    details say whether the property only restates a rule (its written label, or z3's)."""
     budget = Budget(budget_s)
     match prop.kind:
         case "reach":
-            return _reach(prop, tree, params, budget)
+            out = _reach(prop, tree, params, budget)
         case "coverage":
-            return coverage(tree, encodings(prop, params), budget)
+            out = coverage(tree, encodings(prop, params), budget)
         case "parametric":
-            return _labelled(_parametric(prop, tree, params, budget), prop, tree, params, budget)
-        case "never":
-            return _labelled(_universal(prop, tree, params, budget), prop, tree, params, budget)
-    return _universal(prop, tree, params, budget)
+            out = _parametric(prop, tree, params, budget)
+        case _:
+            out = _universal(prop, tree, params, budget)
+    return _labelled(out, prop, tree, params, budget)
 
 
 def _labelled(out: Outcome, prop: Property, tree: Tree, params: Params, budget: Budget) -> Outcome:
-    """A proved ``out`` with z3's word on whether the property only restates one rule of ``tree``
-    (``proofs.smt.restatement``): what a mutant's refutation by it is worth."""
+    """``out`` with its property's label: the written one, or for a proved ``never`` or parametric
+    property z3's word on whether it only restates one rule of ``tree`` (``proofs.smt.restatement``):
+    what a mutant's refutation by it is worth."""
     from proofs.smt.restatement import label
 
+    details = out.details if isinstance(out.details, SmtDetails) else SmtDetails()
+    if prop.label is not None:
+        return replace(out, details=replace(details, claim=prop.label.claim, claim_reason=prop.label.reason))
     if out.verdict is not Verdict.proved:
         return out
     got = label(prop, tree, params, budget)
-    details = out.details if isinstance(out.details, SmtDetails) else SmtDetails()
     return replace(out, details=replace(details, claim=got.claim, claim_reason=got.reason, restated=got.restated))

@@ -21,7 +21,7 @@ import numpy as np
 
 from nav_impl.compile import compile_pipeline
 from proofs.obligation import Obligation, Outcome
-from proofs.records import SmtDetails, SmtWitness
+from proofs.records import SmtWitness
 from proofs.results import Verdict
 from proofs.smt.command import decide_command
 from proofs.smt.prove import decide
@@ -41,12 +41,7 @@ def _label(pf: PropertyFile) -> Label:
 
 def _check(pf: PropertyFile, pid: str, config: Config, budget_s: float) -> Outcome:
     (prop,) = [p for p in pf.catalogue(controller(config.variant), config.params) if p.id == pid]
-    out = decide(prop, supervisor_tree(config.variant, config.params), config.params, budget_s)
-    details = out.details if out.details is not None else SmtDetails()
-    assert isinstance(details, SmtDetails)
-    if prop.label is None:  # z3 labelled it for this tree (proofs.smt.restatement), if it was proved
-        return replace(out, details=details)
-    return replace(out, details=replace(details, claim=prop.label.claim, claim_reason=prop.label.reason))
+    return decide(prop, supervisor_tree(config.variant, config.params), config.params, budget_s)
 
 
 def monitor(pipe: Pipeline, user: UserCommand) -> Pipeline:
